@@ -1,0 +1,148 @@
+"""Compiled Dormand–Prince 8(5,3) stepper with 7th-order dense output.
+
+The tableau is the one scipy's ``DOP853`` uses (Hairer, Nørsett & Wanner,
+*Solving ODEs I*, §II.5), taken from scipy so that the compiled and the
+reference paths integrate with the same method. This module only steps and
+interpolates: it knows nothing about guards, phases or resets.
+
+Every function takes the vector field ``f(mode, t, y, p, dy)`` as its first
+argument; numba specialises them per model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _c
+
+N_STAGES = _c.N_STAGES  # 12
+N_STAGES_EXTENDED = _c.N_STAGES_EXTENDED  # 16
+INTERPOLATOR_POWER = _c.INTERPOLATOR_POWER  # 7
+ORDER = 7  # order of the error estimator: err ~ h**(ORDER + 1)
+
+A = np.ascontiguousarray(_c.A[:N_STAGES, :N_STAGES])
+B = np.ascontiguousarray(_c.B)
+C = np.ascontiguousarray(_c.C[:N_STAGES])
+E3 = np.ascontiguousarray(_c.E3)
+E5 = np.ascontiguousarray(_c.E5)
+A_EXTRA = np.ascontiguousarray(_c.A[N_STAGES + 1 :])
+C_EXTRA = np.ascontiguousarray(_c.C[N_STAGES + 1 :])
+D = np.ascontiguousarray(_c.D)
+
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+
+
+@njit(cache=True)
+def _rms(v: np.ndarray) -> float:
+    return np.sqrt(np.mean(v * v))
+
+
+@njit
+def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
+    """Starting step size of Hairer, Nørsett & Wanner §II.4 (as scipy's
+    ``select_initial_step``); called after every reset so that step-size
+    control restarts at each event."""
+    interval = abs(t_bound - t0)
+    if interval == 0.0:
+        return 0.0
+    scale = atol + np.abs(y0) * rtol
+    d0 = _rms(y0 / scale)
+    d1 = _rms(f0 / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, interval)
+    y1 = y0 + h0 * f0
+    f(mode, t0 + h0, y1, p, work)
+    d2 = _rms((work - f0) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (ORDER + 1))
+    return min(100.0 * h0, h1, interval, h_max)
+
+
+@njit
+def rk_step(f, mode, t, y, f_old, h, p, K, y_new):
+    """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
+    last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``."""
+    n = y.shape[0]
+    K[0, :] = f_old
+    dy = np.empty(n)
+    for s in range(1, N_STAGES):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A[s, j] * K[j, i]
+            dy[i] = y[i] + h * acc
+        f(mode, t + C[s] * h, dy, p, K[s])
+    for i in range(n):
+        acc = 0.0
+        for j in range(N_STAGES):
+            acc += B[j] * K[j, i]
+        y_new[i] = y[i] + h * acc
+    f(mode, t + h, y_new, p, K[N_STAGES])
+
+
+@njit
+def error_norm(K, h, y, y_new, rtol, atol):
+    """Scaled error norm of the DOP853 embedded estimate (scipy's
+    ``_estimate_error_norm``)."""
+    n = y.shape[0]
+    e5 = 0.0
+    e3 = 0.0
+    for i in range(n):
+        sc = atol + max(abs(y[i]), abs(y_new[i])) * rtol
+        a5 = 0.0
+        a3 = 0.0
+        for j in range(N_STAGES + 1):
+            a5 += E5[j] * K[j, i]
+            a3 += E3[j] * K[j, i]
+        e5 += (a5 / sc) ** 2
+        e3 += (a3 / sc) ** 2
+    if e5 == 0.0 and e3 == 0.0:
+        return 0.0
+    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
+
+
+@njit
+def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F):
+    """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of
+    the step just taken (three extra stages, as scipy's ``_dense_output_impl``)."""
+    n = y_old.shape[0]
+    dy = np.empty(n)
+    for e in range(A_EXTRA.shape[0]):
+        s = N_STAGES + 1 + e
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A_EXTRA[e, j] * K[j, i]
+            dy[i] = y_old[i] + h * acc
+        f(mode, t_old + C_EXTRA[e] * h, dy, p, K[s])
+    for i in range(n):
+        delta = y_new[i] - y_old[i]
+        F[0, i] = delta
+        F[1, i] = h * K[0, i] - delta
+        F[2, i] = 2.0 * delta - h * (f_new[i] + K[0, i])
+        for r in range(INTERPOLATOR_POWER - 3):
+            acc = 0.0
+            for j in range(N_STAGES_EXTENDED):
+                acc += D[r, j] * K[j, i]
+            F[3 + r, i] = h * acc
+
+
+@njit(cache=True)
+def dense_eval(F, t_old, h, y_old, t, out):
+    """Evaluate the DOP853 interpolant of one step at time ``t`` into ``out``."""
+    x = (t - t_old) / h
+    n = y_old.shape[0]
+    m = F.shape[0]
+    for i in range(n):
+        acc = 0.0
+        for k in range(m):
+            acc += F[m - 1 - k, i]
+            if k % 2 == 0:
+                acc *= x
+            else:
+                acc *= 1.0 - x
+        out[i] = acc + y_old[i]

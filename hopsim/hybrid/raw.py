@@ -1,0 +1,58 @@
+"""The raw record of a run, as both engines produce it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .outcomes import Status
+
+
+@dataclass
+class RawRun:
+    """Samples, event log and end state of one run, before it becomes a
+    :class:`~.trajectory.Trajectory`."""
+
+    sampling: bool
+    s_t: list[float] = field(default_factory=list)
+    s_y: list[np.ndarray] = field(default_factory=list)
+    s_mode: list[int] = field(default_factory=list)
+    e_t: list[float] = field(default_factory=list)
+    e_k: list[int] = field(default_factory=list)
+    e_yb: list[np.ndarray] = field(default_factory=list)
+    e_ya: list[np.ndarray] = field(default_factory=list)
+    status: Status = Status.COMPLETED
+    k_end: int = -1
+    t: float = 0.0
+    y: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mode: int = 0
+
+    @classmethod
+    def start(cls, t0: float, y0: np.ndarray, mode0: int, sampling: bool) -> RawRun:
+        run = cls(sampling=sampling)
+        run.sample(t0, y0, mode0)
+        return run
+
+    def sample(self, t: float, y: np.ndarray, mode: int) -> None:
+        if self.sampling:
+            self.s_t.append(float(t))
+            self.s_y.append(np.array(y, dtype=float))
+            self.s_mode.append(int(mode))
+
+    def event(self, t: float, k: int, yb: np.ndarray, ya: np.ndarray, mode_b: int,
+              mode_a: int) -> None:  # fmt: skip
+        self.e_t.append(float(t))
+        self.e_k.append(int(k))
+        self.e_yb.append(np.array(yb, dtype=float))
+        self.e_ya.append(np.array(ya, dtype=float))
+        self.sample(t, yb, mode_b)
+        if mode_a != mode_b or not np.array_equal(ya, yb):
+            self.sample(t, ya, mode_a)
+
+    def finish(self, status: Status, k_end: int, t: float, y: np.ndarray, mode: int) -> RawRun:
+        self.status, self.k_end, self.t, self.mode = Status(status), k_end, float(t), mode
+        self.y = np.array(y, dtype=float)
+        if self.sampling and (not self.s_t or self.s_t[-1] < t):
+            self.sample(t, y, mode)
+        return self

@@ -1,0 +1,122 @@
+"""The reference engine: scipy ``solve_ivp`` (DOP853) with terminal events.
+
+Every phase, closed-form ones included, is integrated numerically, so this path
+checks the compiled engine and the closed forms independently. The half-open
+trigger rule of :mod:`.system` is enforced by wrapping each guard: until the
+guard has been seen strictly on its pre-trigger side at a step end it reports a
+post-side value, so scipy never sees a crossing at the phase start.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .outcomes import Status
+from .raw import RawRun
+from .system import START_TOLERANCE, HybridSystem
+
+
+def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, armed: bool):
+    d = float(system.guards[k].direction)
+    state = {"armed": armed}
+
+    def event(t: float, y: np.ndarray) -> float:
+        v = d * system.guard(k, t, y, p)
+        if state["armed"]:
+            return v
+        if v < 0.0 and t > t_start:
+            state["armed"] = True
+            return v
+        return 1.0
+
+    event.terminal = True
+    event.direction = 1.0
+    return event
+
+
+def run_reference(
+    system: HybridSystem,
+    t0: float,
+    y0: np.ndarray,
+    mode0: int,
+    p: np.ndarray,
+    t_end: float,
+    max_events: int,
+    stop_guard: int,
+    stop_count: int,
+    enabled: np.ndarray,
+    rtol: float,
+    atol: float,
+    dt_sample: float,
+    chatter_n: int,
+    chatter_window: float,
+) -> RawRun:
+    """Same contract as the compiled kernel, returned as a :class:`RawRun`."""
+    run = RawRun.start(t0, y0, mode0, sampling=dt_sample > 0.0)
+    t, y, mode = t0, np.array(y0, dtype=float), mode0
+    j_sample, hits, just_fired = 1, 0, -1
+    while True:
+        ks = [k for k in system.guards_of(mode) if enabled[k]]
+        for k in ks:
+            g = system.guards[k]
+            if g.start_violation is not None and (
+                g.direction * system.guard(k, t, y, p) > START_TOLERANCE
+            ):
+                return run.finish(g.start_violation, k, t, y, mode)
+        phase = system.phases[mode]
+        t_phase_end = min(t_end, t + phase.max_duration)
+
+        def fun(tt: float, yy: np.ndarray, mode: int = mode) -> np.ndarray:
+            dy = np.empty_like(yy)
+            system.vector_field(mode, tt, yy, p, dy)
+            return dy
+
+        events = [
+            _armed_event(
+                system, k, p, t,
+                k != just_fired and system.guards[k].direction * system.guard(k, t, y, p) < 0.0,
+            )
+            for k in ks
+        ]  # fmt: skip
+        max_step = np.inf if system.max_step is None else system.max_step(mode, y, p)
+        sol = solve_ivp(
+            fun, (t, t_phase_end), y, method="DOP853", rtol=rtol, atol=atol,
+            events=events, dense_output=dt_sample > 0.0, max_step=max_step,
+        )  # fmt: skip
+        if sol.status == -1:
+            return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
+        fired = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
+        t_stop = min(fired)[0] if fired else float(sol.t[-1])
+        if dt_sample > 0.0:
+            while t0 + j_sample * dt_sample < t_stop:
+                ts = t0 + j_sample * dt_sample
+                run.sample(ts, sol.sol(ts), mode)
+                j_sample += 1
+        if not fired:
+            t, y = float(sol.t[-1]), sol.y[:, -1].copy()
+            status = Status.COMPLETED if t >= t_end else phase.overrun
+            return run.finish(status, -1, t, y, mode)
+        t_ev, i = min(fired)
+        k = ks[i]
+        y_ev = sol.y_events[i][0].copy()
+        t = float(t_ev)
+        g = system.guards[k]
+        if g.target is None:
+            run.event(t, k, y_ev, y_ev, mode, mode)
+            return run.finish(g.outcome, k, t, y_ev, mode)
+        y = np.empty_like(y_ev)
+        system.reset(k, t, y_ev, p, y)
+        system.on_event(k, t, y, p)
+        new_mode = system.phase_index(g.target)
+        run.event(t, k, y_ev, y, mode, new_mode)
+        mode, just_fired = new_mode, k
+        if k == stop_guard:
+            hits += 1
+            if hits >= stop_count:
+                return run.finish(Status.COMPLETED, k, t, y, mode)
+        n_e = len(run.e_t)
+        if n_e >= max_events:
+            return run.finish(Status.COMPLETED, -1, t, y, mode)
+        if n_e >= chatter_n and t - run.e_t[n_e - chatter_n] < chatter_window:
+            return run.finish(Status.CHATTERING, k, t, y, mode)

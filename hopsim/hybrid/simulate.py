@@ -1,0 +1,152 @@
+"""One entry point for both engines: :func:`simulate` returns a Trajectory."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from .compiled import build_kernel
+from .outcomes import REMEDY, Outcome, Status
+from .raw import RawRun
+from .reference import run_reference
+from .trajectory import Event, Trajectory
+
+if TYPE_CHECKING:
+    from ..models.base import Model
+
+Backend = Literal["compiled", "reference"]
+BACKENDS = ("compiled", "reference")
+
+
+def _run_compiled(system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled,
+                  rtol, atol, max_steps, dt_sample, chatter_n, chatter_window) -> RawRun:  # fmt: skip
+    kernel = build_kernel(system)
+    n = y0.shape[0]
+    cap_e = min(max_events, 4096) + 2
+    span = t_end - t0 if np.isfinite(t_end) else 60.0
+    cap_s = int(span / dt_sample) + 2 * cap_e + 16 if dt_sample > 0.0 else 1
+    while True:
+        s_t, s_y, s_mode = np.empty(cap_s), np.empty((cap_s, n)), np.empty(cap_s, np.int64)
+        e_t, e_k = np.empty(cap_e), np.empty(cap_e, np.int64)
+        e_yb, e_ya, y_final = np.empty((cap_e, n)), np.empty((cap_e, n)), np.empty(n)
+        p_run = p.copy()  # resets may update parameters: every attempt starts afresh
+        status, k_end, n_s, n_e, t, mode = kernel(
+            t0, y0, mode0, p_run, t_end, max_events, stop_guard, stop_count, enabled, rtol,
+            atol, max_steps, dt_sample, chatter_n, chatter_window,
+            s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y_final,
+        )  # fmt: skip
+        if status != Status.BUFFER_FULL:
+            break
+        cap_e, cap_s = 2 * cap_e, 2 * cap_s
+    p[:] = p_run
+    run = RawRun(sampling=dt_sample > 0.0)
+    run.s_t, run.s_y, run.s_mode = list(s_t[:n_s]), list(s_y[:n_s]), list(s_mode[:n_s])
+    run.e_t, run.e_k = list(e_t[:n_e]), [int(k) for k in e_k[:n_e]]
+    run.e_yb, run.e_ya = list(e_yb[:n_e]), list(e_ya[:n_e])
+    return run.finish(Status(status), int(k_end), t, y_final, int(mode))
+
+
+def _outcome(system, run: RawRun) -> Outcome:
+    status = run.status
+    where = f"at t = {run.t:.6g} s"
+    if status == Status.COMPLETED:
+        return Outcome(status, f"completed {where}")
+    if run.k_end >= 0:
+        g = system.guards[run.k_end]
+        what = g.description or g.name
+        if (
+            g.start_violation is not None
+            and status == g.start_violation
+            and (not run.e_k or run.e_k[-1] != run.k_end or run.e_t[-1] != run.t)
+        ):
+            what = f"{what} already at the start of {g.phase}"
+        return Outcome(status, f"{status.name.lower()}: {what} {where}; {REMEDY[status]}")
+    return Outcome(status, f"{status.name.lower()} {where}; {REMEDY[status]}")
+
+
+def simulate(
+    model: Model,
+    y0: np.ndarray | None = None,
+    *,
+    phase: str | None = None,
+    t0: float = 0.0,
+    t_end: float = 10.0,
+    max_events: int = 1_000_000,
+    stop_at: str | None = None,
+    stop_count: int = 1,
+    disable: tuple[str, ...] = (),
+    backend: Backend = "compiled",
+    rtol: float = 1e-11,
+    atol: float = 1e-12,
+    dt_sample: float = 1e-3,
+    chatter_n: int = 10,
+    chatter_window: float = 1e-4,
+    max_steps: int = 1_000_000,
+) -> Trajectory:
+    """Run ``model`` from ``y0`` until ``t_end``, ``max_events`` events, the
+    ``stop_count``-th event of guard ``stop_at``, or a terminal outcome.
+
+    ``dt_sample`` is the spacing of the uniform sample grid (0: events only);
+    ``disable`` names guards to ignore (e.g. ``("bottom",)`` for return maps).
+    Physics outcomes are reported in ``Trajectory.outcome``; misuse raises.
+    """
+    system = model.system
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    mode0 = system.phase_index(phase or model.initial_phase)
+    y0 = model.state() if y0 is None else np.array(y0, dtype=float)
+    if y0.shape != (system.n,):
+        raise ValueError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
+    model.validate_state(y0, mode0)
+    if not t_end > t0:
+        raise ValueError(f"t_end must be greater than t0 = {t0}, got {t_end}")
+    if not (rtol > 0 and atol > 0):
+        raise ValueError("rtol and atol must be positive")
+    if max_events < 1 or stop_count < 1:
+        raise ValueError("max_events and stop_count must be at least 1")
+    stop_guard = -1 if stop_at is None else _guard_by_name_or_kind(system, stop_at)
+    enabled = np.ones(len(system.guards), dtype=np.bool_)
+    for name in disable:
+        enabled[system.guard_index(name)] = False
+    p = model.pack()
+    args = (system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled, rtol,
+            atol)  # fmt: skip
+    if backend == "compiled":
+        run = _run_compiled(*args, max_steps, dt_sample, chatter_n, chatter_window)
+    else:
+        run = run_reference(*args, dt_sample, chatter_n, chatter_window)
+    events = [
+        Event(
+            t=float(t), guard=system.guards[k].name, kind=system.guards[k].kind,
+            phase_before=system.guards[k].phase,
+            phase_after=system.guards[k].target or system.guards[k].phase,
+            y_before=np.asarray(yb), y_after=np.asarray(ya),
+        )
+        for t, k, yb, ya in zip(run.e_t, run.e_k, run.e_yb, run.e_ya, strict=True)
+    ]  # fmt: skip
+    y = np.array(run.s_y) if run.s_y else np.zeros((0, system.n))
+    traj = Trajectory(
+        model=model, t=np.array(run.s_t), y=y, mode=np.array(run.s_mode, dtype=np.int64),
+        events=events, outcome=_outcome(system, run), backend=backend, params=p,
+    )  # fmt: skip
+    _check_finite(traj)
+    return traj
+
+
+def _guard_by_name_or_kind(system, name: str) -> int:
+    for k, g in enumerate(system.guards):
+        if g.name == name:
+            return k
+    return system.guard_index(name)  # raises with the list of known guards
+
+
+def _check_finite(traj: Trajectory) -> None:
+    """No NaN reaches a report silently: a non-finite sample is a bug or a
+    singularity, and the run says so."""
+    if traj.y.size and not np.all(np.isfinite(traj.y)):
+        first = int(np.argmax(~np.all(np.isfinite(traj.y), axis=1)))
+        traj.outcome = Outcome(
+            Status.STEP_FAILED,
+            f"non-finite state at t = {traj.t[first]:.6g} s; {REMEDY[Status.STEP_FAILED]}",
+        )

@@ -1,0 +1,166 @@
+"""Declaring a hybrid system: phases, guards, resets (S eq. (1), P eq. (3.19)).
+
+A model *declares*; the engines in :mod:`hopsim.hybrid.compiled` and
+:mod:`hopsim.hybrid.reference` run it. The numerical pieces are numba-jitted
+functions with one signature for both engines:
+
+``vector_field(mode, t, y, p, dy)``
+    writes dy/dt of the phase ``mode`` into ``dy``.
+``guard(k, t, y, p) -> float``
+    value of guard ``k``; it *fires* when it crosses zero in its direction.
+``reset(k, t, y, p, y_out)``
+    jump map of guard ``k``: writes the state after the event into ``y_out``.
+``on_event(k, t, y, p)``
+    event-based parameter update (controllers write into ``p``); no-op by default.
+``flow(mode, tau, y0, p, out)`` and ``event_time(k, y0, p) -> float``
+    optional closed-form flow of a phase and the earliest time its guard ``k``
+    fires from ``y0`` (``inf`` if never).
+
+Trigger rule (half-open)
+------------------------
+Guard ``k`` with direction ``d`` fires on an integration interval (t_a, t_b] when
+``d * g(t_a) < 0`` and ``d * g(t_b) >= 0``; the event time is the root of ``g`` on
+the interpolant, reported at the end of the final bracket that lies on the
+post-trigger side. Hence a guard that is exactly zero (or already past) at the
+start of a phase is not armed, and a guard never fires again right after its own
+event: an apex start with ż = 0 does not produce an apex event at t = 0, and the
+lift-off guard r − r0 = 0 right after touchdown does not fire. The guard that
+produced the event a phase starts from is disarmed at that start, whatever its
+round-off sign (in a closed-form phase it stays disarmed for the whole phase:
+the closed forms of the guards that can fire twice in one phase, such as none
+of the SLIP family's, must handle that themselves). When several guards fire in one interval the earliest root wins;
+roots within ``TIE_TIME`` go to the guard declared first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from .outcomes import Status
+
+TIE_TIME = 1e-12  # s: roots closer than this count as simultaneous
+START_TOLERANCE = 1e-12  # guard units: "strictly past the guard" at a phase start
+
+
+@njit(cache=True)
+def no_update(k, t, y, p):  # pragma: no cover - trivial
+    """Default event-based parameter update: parameters stay as they are."""
+    return None
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A mode of the hybrid system.
+
+    ``closed_form``: the system provides ``flow`` and ``event_time`` for this phase
+    (ballistic flight), so the compiled engine jumps straight to the event.
+    ``max_duration``: a phase lasting longer ends the run with ``overrun``.
+    """
+
+    name: str
+    closed_form: bool = False
+    max_duration: float = np.inf
+    overrun: Status = Status.NO_TOUCHDOWN
+
+
+@dataclass(frozen=True)
+class Guard:
+    """An event: where it is watched, how it fires, and what follows.
+
+    ``target`` is the phase entered after the reset; ``None`` makes the guard
+    terminal and the run ends with ``outcome`` (e.g. ``Status.FELL``).
+    ``start_violation``: if the guard is already strictly past zero when its phase
+    starts (e.g. the foot below the ground at the start of flight), the run ends
+    with this status instead of running on.
+    """
+
+    name: str
+    phase: str
+    direction: int
+    target: str | None
+    kind: str = ""
+    outcome: Status = Status.COMPLETED
+    start_violation: Status | None = None
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if self.direction not in (-1, 1):
+            raise ValueError(f"guard {self.name!r}: direction must be +1 or -1")
+        if not self.kind:
+            object.__setattr__(self, "kind", self.name)
+
+
+@dataclass(frozen=True)
+class HybridSystem:
+    """Everything an engine needs to run a model (with its controller)."""
+
+    name: str
+    state_names: tuple[str, ...]
+    phases: tuple[Phase, ...]
+    guards: tuple[Guard, ...]
+    vector_field: Callable
+    guard: Callable
+    reset: Callable
+    on_event: Callable = no_update
+    flow: Callable | None = None
+    event_time: Callable | None = None
+    max_step: Callable | None = None
+    _kernel_cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        names = [ph.name for ph in self.phases]
+        for g in self.guards:
+            if g.phase not in names:
+                raise ValueError(f"guard {g.name!r} watches unknown phase {g.phase!r}")
+            if g.target is not None and g.target not in names:
+                raise ValueError(f"guard {g.name!r} targets unknown phase {g.target!r}")
+        if any(ph.closed_form for ph in self.phases) and (
+            self.flow is None or self.event_time is None
+        ):
+            raise ValueError("closed-form phases need both flow and event_time")
+
+    @property
+    def n(self) -> int:
+        return len(self.state_names)
+
+    def phase_index(self, name: str) -> int:
+        for i, ph in enumerate(self.phases):
+            if ph.name == name:
+                return i
+        known = ", ".join(ph.name for ph in self.phases)
+        raise ValueError(f"unknown phase {name!r}; known phases: {known}")
+
+    def guard_index(self, name: str) -> int:
+        for i, g in enumerate(self.guards):
+            if g.name == name:
+                return i
+        known = ", ".join(g.name for g in self.guards)
+        raise ValueError(f"unknown guard {name!r}; known guards: {known}")
+
+    def guards_of(self, mode: int) -> list[int]:
+        name = self.phases[mode].name
+        return [k for k, g in enumerate(self.guards) if g.phase == name]
+
+    def tables(self) -> dict[str, np.ndarray]:
+        """Flat arrays describing phases and guards, for compiled code."""
+        ph = {p.name: i for i, p in enumerate(self.phases)}
+        return {
+            "g_phase": np.array([ph[g.phase] for g in self.guards], dtype=np.int64),
+            "g_dir": np.array([float(g.direction) for g in self.guards]),
+            "g_target": np.array(
+                [-1 if g.target is None else ph[g.target] for g in self.guards],
+                dtype=np.int64,
+            ),
+            "g_outcome": np.array([int(g.outcome) for g in self.guards], dtype=np.int64),
+            "g_violation": np.array(
+                [-1 if g.start_violation is None else int(g.start_violation) for g in self.guards],
+                dtype=np.int64,
+            ),
+            "ph_closed": np.array([p.closed_form for p in self.phases], dtype=np.bool_),
+            "ph_max_duration": np.array([p.max_duration for p in self.phases]),
+            "ph_overrun": np.array([int(p.overrun) for p in self.phases], dtype=np.int64),
+        }

@@ -1,0 +1,144 @@
+"""A simulated run: dense samples, the event log, observables, export."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .outcomes import Outcome
+
+if TYPE_CHECKING:
+    from ..models.base import Model
+
+
+@dataclass(frozen=True)
+class Event:
+    """One event: time, guard, phases and the state just before and after."""
+
+    t: float
+    guard: str
+    kind: str
+    phase_before: str
+    phase_after: str
+    y_before: np.ndarray
+    y_after: np.ndarray
+
+
+@dataclass
+class Trajectory:
+    """Everything a run produced.
+
+    ``t``, ``y``, ``mode`` are the samples (a uniform grid plus the states just
+    before and after every event, so jumps show in plots); ``events`` is the log.
+    """
+
+    model: Model
+    t: np.ndarray
+    y: np.ndarray
+    mode: np.ndarray
+    events: list[Event]
+    outcome: Outcome
+    backend: str
+    params: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return self.model.state_names
+
+    @property
+    def phase_names(self) -> list[str]:
+        return [ph.name for ph in self.model.system.phases]
+
+    def x(self, name: str) -> np.ndarray:
+        """Samples of one named state coordinate."""
+        return self.y[:, self.state_names.index(name)]
+
+    @cached_property
+    def observables(self) -> dict[str, np.ndarray]:
+        return self.model.observables(self.y, self.mode)
+
+    def events_of(self, kind: str) -> list[Event]:
+        return [e for e in self.events if e.kind == kind or e.guard == kind]
+
+    def event_states(self, kind: str, after: bool = False) -> np.ndarray:
+        evs = self.events_of(kind)
+        if not evs:
+            return np.zeros((0, len(self.state_names)))
+        return np.array([e.y_after if after else e.y_before for e in evs])
+
+    def phase_intervals(self, phase: str) -> list[tuple[float, float]]:
+        """(start, end) times of every occurrence of ``phase``."""
+        out: list[tuple[float, float]] = []
+        start = self.t[0] if self.phase_names[int(self.mode[0])] == phase else None
+        for e in self.events:
+            if e.phase_before == phase and e.phase_after != phase and start is not None:
+                out.append((start, e.t))
+                start = None
+            elif e.phase_after == phase and e.phase_before != phase:
+                start = e.t
+        if start is not None:
+            out.append((start, float(self.t[-1])))
+        return out
+
+    def step_durations(self) -> list[dict[str, float]]:
+        """Flight time T_f and stance time T_s of each step (S Fig. 15): a step
+        is a flight phase followed by a stance phase."""
+        flights = self.phase_intervals("flight")
+        stances = self.phase_intervals("stance")
+        rows = []
+        for i, (s0, s1) in enumerate(stances):
+            before = [f for f in flights if abs(f[1] - s0) < 1e-12]
+            if not before or s1 <= s0:
+                continue
+            rows.append({"step": i + 1, "T_f": before[0][1] - before[0][0], "T_s": s1 - s0})
+        return rows
+
+    # --- export ---------------------------------------------------------------
+    def columns(self) -> dict[str, np.ndarray]:
+        cols: dict[str, np.ndarray] = {"t": self.t, "phase": self.mode.astype(np.int64)}
+        for i, name in enumerate(self.state_names):
+            cols[name] = self.y[:, i]
+        cols.update(self.observables)
+        return cols
+
+    def to_parquet(self, path: str | Path) -> Path:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        path = Path(path)
+        table = pa.table({k: np.asarray(v) for k, v in self.columns().items()})
+        meta = {b"model": self.model.name.encode(), b"outcome": self.outcome.reason.encode()}
+        pq.write_table(table.replace_schema_metadata(meta), path)
+        return path
+
+    def to_csv(self, path: str | Path) -> Path:
+        path = Path(path)
+        cols = self.columns()
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(list(cols))
+            w.writerows(zip(*(np.asarray(v).tolist() for v in cols.values()), strict=True))
+        return path
+
+    def events_to_csv(self, path: str | Path) -> Path:
+        path = Path(path)
+        names = self.state_names
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(
+                ["t", "guard", "kind", "phase_before", "phase_after"]
+                + [f"{n}_before" for n in names]
+                + [f"{n}_after" for n in names]
+            )
+            for e in self.events:
+                w.writerow(
+                    [repr(e.t), e.guard, e.kind, e.phase_before, e.phase_after]
+                    + [repr(float(v)) for v in e.y_before]
+                    + [repr(float(v)) for v in e.y_after]
+                )
+        return path

@@ -1,0 +1,19 @@
+"""Running models by name."""
+
+from __future__ import annotations
+
+from ..params import ParameterError
+from .base import Model
+from .slip import SLIP, BodySLIP, PitchingSLIP
+
+MODELS: dict[str, type[Model]] = {m.name: m for m in (SLIP, PitchingSLIP, BodySLIP)}
+
+
+def get_model(name: str) -> type[Model]:
+    try:
+        return MODELS[name]
+    except KeyError:
+        raise ParameterError(f"unknown model {name!r}; known: {', '.join(MODELS)}") from None
+
+
+__all__ = ["MODELS", "SLIP", "BodySLIP", "Model", "PitchingSLIP", "get_model"]

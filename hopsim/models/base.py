@@ -1,0 +1,79 @@
+"""What every model offers on top of its hybrid system: parameters, named
+initial states, observables and drawing kinematics."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from ..hybrid.system import HybridSystem
+from ..params import ParameterError, Params
+
+
+class Model:
+    """A running model: a :class:`HybridSystem` plus a parameter set.
+
+    Subclasses set ``name``, ``title``, ``source``, ``ParamsType`` and ``system``
+    and implement :meth:`pack`, :meth:`observables` and :meth:`drawing`.
+    """
+
+    name: ClassVar[str]
+    title: ClassVar[str]
+    source: ClassVar[str]
+    ParamsType: ClassVar[type[Params]]
+    system: ClassVar[HybridSystem]
+    initial_phase: ClassVar[str] = "flight"
+
+    def __init__(self, params: Params | None = None, **changes: float) -> None:
+        base = params if params is not None else self.ParamsType()
+        if not isinstance(base, self.ParamsType):
+            raise ParameterError(
+                f"{self.name} takes {self.ParamsType.__name__}, got {type(base).__name__}"
+            )
+        self.params = base.replace(**changes) if changes else base
+
+    # --- to be provided by subclasses -------------------------------------------
+    def pack(self) -> np.ndarray:
+        """Flat float64 parameter array for the compiled functions."""
+        raise NotImplementedError
+
+    def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
+        """Quantities computed uniformly across phases (COM, foot, energies and
+        their parts, ground reaction forces ...) for samples ``y`` (N × n)."""
+        raise NotImplementedError
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        """Named points of the model's picture for one state."""
+        raise NotImplementedError
+
+    def default_state(self) -> dict[str, float]:
+        """Named initial coordinates used where a scenario gives none."""
+        raise NotImplementedError
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        """Raise :class:`ParameterError` if ``y`` is no admissible start."""
+
+    # --- shared -----------------------------------------------------------------
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return self.system.state_names
+
+    def state(self, **named: float) -> np.ndarray:
+        """A full state vector from named coordinates (others from
+        :meth:`default_state`); unknown names raise and list the known ones."""
+        unknown = sorted(set(named) - set(self.state_names))
+        if unknown:
+            raise ParameterError(
+                f"unknown state coordinate(s) {', '.join(unknown)} for {self.name}; "
+                f"known: {', '.join(self.state_names)}"
+            )
+        values = {**self.default_state(), **named}
+        y = np.array([float(values[s]) for s in self.state_names])
+        if not np.all(np.isfinite(y)):
+            bad = [s for s, v in zip(self.state_names, y, strict=True) if not np.isfinite(v)]
+            raise ParameterError(f"initial state has non-finite {', '.join(bad)}")
+        return y
+
+    def named(self, y: np.ndarray) -> dict[str, float]:
+        return {s: float(v) for s, v in zip(self.state_names, y, strict=True)}

@@ -1,0 +1,406 @@
+"""The SLIP family of Stivala (2023) §4: SLIP, pitching-SLIP and body-SLIP.
+
+All three share one state (S eq. (27)) and one set of equations, which reduce to
+each model's own by three constants in the flat parameter array:
+
+* ``J_c`` – leg inertia (body-SLIP, §4.3); 0 for the others,
+* ``preload`` – 1 if the spring pushes with m g at r = r0 (body-SLIP), else 0,
+* ``fixed_angle`` – 1 if the leg is reset to ``alpha_TD`` at lift-off and held
+  there in flight (SLIP, eq. (23), (25)); 0 if it keeps its rate (eq. (30), (32)).
+
+Convention (CONVENTIONS.md): in stance x_c = x_f − r sin α, z_c = r cos α, so the
+foot is at x_c + r sin α and α > 0 at touchdown means forward running.
+
+In stance the COM slots are integrated with their exact kinematic derivatives
+(from α, r and their rates) so that every sample holds the full state (27).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from numba import njit
+
+from ..hybrid.outcomes import Status
+from ..hybrid.system import Guard, HybridSystem, Phase
+from ..params import ParameterError, Params, param
+from .base import Model
+
+# state (S eq. (27))
+XC, DXC, ZC, DZC, AL, DAL, R, DR = range(8)
+STATE_NAMES = ("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "r", "rd")
+
+# flat parameter array
+P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD, P_FIXED, P_ALPHA_TD = range(8)
+N_P = 8
+
+FLIGHT, STANCE = 0, 1
+(TOUCHDOWN, APEX, COM_GROUND, LIFTOFF, BOTTOM, LEG_HORIZONTAL, LEG_COLLAPSED,
+ CONTACT_LOST) = range(8)  # fmt: skip
+MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
+
+
+@njit(cache=True)
+def stance_accelerations(y, p):
+    """(α̈, r̈) in stance: S eq. (49); with J_c = 0 and no preload, eq. (24)/(31)."""
+    m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
+    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+    inertia = J_c + m * r * r
+    ddal = (-2.0 * m * r * dr * dal + m * g * r * math.sin(al)) / inertia
+    ddr = r * dal * dal - g * math.cos(al) + pre * g - K_r / m * (r - r0)
+    return ddal, ddr
+
+
+@njit(cache=True)
+def vector_field(mode, t, y, p, dy):
+    """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate.
+    Stance: eq. (24)/(31)/(49) plus the COM kinematics x_c = x_f − r sin α,
+    z_c = r cos α differentiated twice."""
+    if mode == FLIGHT:
+        dy[XC] = y[DXC]
+        dy[DXC] = 0.0
+        dy[ZC] = y[DZC]
+        dy[DZC] = -p[P_G]
+        dy[AL] = y[DAL]
+        dy[DAL] = 0.0
+        dy[R] = 0.0
+        dy[DR] = 0.0
+        return
+    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+    ddal, ddr = stance_accelerations(y, p)
+    s, c = math.sin(al), math.cos(al)
+    dy[XC] = -dr * s - r * dal * c
+    dy[DXC] = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
+    dy[ZC] = dr * c - r * dal * s
+    dy[DZC] = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
+    dy[AL] = dal
+    dy[DAL] = ddal
+    dy[R] = dr
+    dy[DR] = ddr
+
+
+@njit(cache=True)
+def guard(k, t, y, p):
+    """Guard values; see :data:`GUARDS` for their meaning and direction."""
+    if k == TOUCHDOWN:  # foot height z_c − r0 cos α reaches the ground
+        return y[ZC] - p[P_R0] * math.cos(y[AL])
+    if k == APEX:
+        return y[DZC]
+    if k == COM_GROUND:
+        return y[ZC]
+    if k == LIFTOFF:  # leg back at its natural length
+        return y[R] - p[P_R0]
+    if k == BOTTOM:
+        return y[DR]
+    if k == LEG_HORIZONTAL:
+        return abs(y[AL]) - 0.5 * math.pi
+    if k == LEG_COLLAPSED:
+        return y[R] - MIN_LEG_FRACTION * p[P_R0]
+    # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
+    ddal, ddr = stance_accelerations(y, p)
+    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+    zdd = (ddr * math.cos(al) - 2.0 * dr * dal * math.sin(al) - r * ddal * math.sin(al)
+           - r * dal * dal * math.cos(al))  # fmt: skip
+    return p[P_M] * (zdd + p[P_G])
+
+
+@njit(cache=True)
+def reset(k, t, y, p, out):
+    """Jump maps. Touchdown: S eq. (51)–(52) (with J_c = 0 it is eq. (26)/(33)).
+    Lift-off: eq. (25) (SLIP) or (32)/(50) (ṙ⁺ = 0, see CONVENTIONS.md errata).
+    Apex and bottom are observation events: identity."""
+    out[:] = y
+    if k == TOUCHDOWN:
+        m, J_c, r0 = p[P_M], p[P_JC], p[P_R0]
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        mu = r0 * y[DAL] + c * y[DXC] + s * y[DZC]  # eq. (52)
+        inertia = J_c + m * r0 * r0
+        out[DXC] = y[DXC] - J_c * c / inertia * mu
+        out[DZC] = y[DZC] - J_c * s / inertia * mu
+        out[DAL] = y[DAL] - m * r0 / inertia * mu
+        out[R] = r0
+        out[DR] = -s * out[DXC] + c * out[DZC]
+    elif k == LIFTOFF:
+        al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+        s, c = math.sin(al), math.cos(al)
+        out[DXC] = -dr * s - r * dal * c
+        out[DZC] = dr * c - r * dal * s
+        out[ZC] = r * c
+        out[R] = p[P_R0]
+        out[DR] = 0.0
+        if p[P_FIXED] != 0.0:
+            out[AL] = p[P_ALPHA_TD]
+            out[DAL] = 0.0
+
+
+@njit(cache=True)
+def flow(mode, tau, y0, p, out):
+    """Closed-form flight (S eq. (23)/(30)/(48)): ballistic COM, α = α0 + α̇ τ."""
+    out[:] = y0
+    out[XC] = y0[XC] + y0[DXC] * tau
+    out[ZC] = y0[ZC] + y0[DZC] * tau - 0.5 * p[P_G] * tau * tau
+    out[DZC] = y0[DZC] - p[P_G] * tau
+    out[AL] = y0[AL] + y0[DAL] * tau
+
+
+@njit(cache=True)
+def _foot_height(tau, y0, p):
+    """Foot height h(τ) = z0 + ż0 τ − g τ²/2 − r0 cos(α0 + α̇ τ) and h'(τ)."""
+    g, r0 = p[P_G], p[P_R0]
+    a = y0[AL] + y0[DAL] * tau
+    h = y0[ZC] + y0[DZC] * tau - 0.5 * g * tau * tau - r0 * math.cos(a)
+    return h, y0[DZC] - g * tau + r0 * y0[DAL] * math.sin(a)
+
+
+@njit(cache=True)
+def _first_touchdown(y0, p):
+    """Earliest τ > 0 at which the foot height h(τ) crosses zero downwards, by the
+    half-open rule (a foot below or at the ground at τ = 0 must rise first).
+
+    h'' lies in [−g − r0 α̇², r0 α̇² − g], so h is bounded by parabolas around any
+    point. Stepping to the first root of the lower bound (while h > 0) or of the
+    upper bound (while h ≤ 0) can never jump over a root, even when the
+    somersaulting leg makes h non-monotone (CONVENTIONS.md); near a simple root
+    each step is a Newton step from the safe side."""
+    g, r0 = p[P_G], p[P_R0]
+    z0, dz0, da = y0[ZC], y0[DZC], y0[DAL]
+    m_low = g + r0 * da * da
+    m_up = max(r0 * da * da - g, 0.0)
+    # past this time the COM is more than r0 below ground: the foot surely is too
+    tau_max = (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + r0))) / g
+    tau = 0.0
+    h, dh = _foot_height(tau, y0, p)
+    tol = 1e-16 * r0
+    for _ in range(10000):  # arming: wait until the foot is strictly above ground
+        if h > tol:
+            break
+        if dh <= 0.0 and m_up == 0.0:
+            return np.inf  # never rises: not armed, the fall guard takes over
+        if m_up > 0.0:
+            s = (-dh + math.sqrt(dh * dh - 2.0 * m_up * min(h, 0.0))) / m_up
+        else:
+            s = -h / dh
+        tau += max(s, 1e-15 * (1.0 + tau))
+        if tau > tau_max:
+            return np.inf
+        h, dh = _foot_height(tau, y0, p)
+    for _ in range(10000):  # descent: safe steps on the lower bound
+        s = (dh + math.sqrt(dh * dh + 2.0 * m_low * max(h, 0.0))) / m_low
+        if h <= tol or s <= 1e-15 * (1.0 + tau):
+            break
+        tau += s
+        if tau > tau_max:
+            return np.inf
+        h, dh = _foot_height(tau, y0, p)
+    for _ in range(3):  # polish with Newton from the left
+        if dh >= 0.0 or h <= 0.0:
+            break
+        tau -= h / dh
+        h, dh = _foot_height(tau, y0, p)
+    for _ in range(64):  # report the post-trigger side (half-open rule)
+        if h <= 0.0:
+            break
+        tau = np.nextafter(tau, np.inf)
+        h, dh = _foot_height(tau, y0, p)
+    return tau
+
+
+@njit(cache=True)
+def event_time(k, y0, p):
+    """Exact firing times of the flight guards from the closed-form flight."""
+    g = p[P_G]
+    if k == TOUCHDOWN:
+        return _first_touchdown(y0, p)
+    if k == APEX:
+        return y0[DZC] / g if y0[DZC] > 0.0 else np.inf
+    if k == COM_GROUND:
+        if y0[ZC] <= 0.0:
+            return np.inf
+        return (y0[DZC] + math.sqrt(y0[DZC] ** 2 + 2.0 * g * y0[ZC])) / g
+    return np.inf
+
+
+@njit(cache=True)
+def max_step(mode, y, p):
+    """In flight the leg may rotate at most 0.1 rad per step, so that no pair of
+    foot-height roots hides inside one step of an integrated flight."""
+    if mode == FLIGHT and y[DAL] != 0.0:
+        return 0.1 / abs(y[DAL])
+    return np.inf
+
+
+PHASES = (
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance",
+          description="foot height z_c − r0 cos α reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ż_c = 0 (S eq. (28))"),
+    Guard("com_ground", "flight", -1, None, kind="fall", outcome=Status.FELL,
+          start_violation=Status.FELL, description="COM below ground"),
+    Guard("liftoff", "stance", +1, "flight", description="r = r0"),
+    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
+    Guard("leg_horizontal", "stance", +1, None, kind="fall", outcome=Status.FELL,
+          description="leg beyond ±π/2 in stance"),
+    Guard("leg_collapsed", "stance", -1, None, kind="fall", outcome=Status.FELL,
+          description="leg compressed below 1 % of r0"),
+    Guard("contact_lost", "stance", -1, None, kind="contact_lost",
+          outcome=Status.CONTACT_LOST, description="normal ground force below 0"),
+)  # fmt: skip
+
+SYSTEM = HybridSystem(
+    name="slip-family",
+    state_names=STATE_NAMES,
+    phases=PHASES,
+    guards=GUARDS,
+    vector_field=vector_field,
+    guard=guard,
+    reset=reset,
+    flow=flow,
+    event_time=event_time,
+    max_step=max_step,
+)
+
+
+# --------------------------------------------------------------------------- models
+
+
+@njit(cache=True)
+def _accelerations(y, mode, p):
+    """Time derivatives of all samples (for ground forces): rows of f(y)."""
+    out = np.empty_like(y)
+    for i in range(y.shape[0]):
+        vector_field(mode[i], 0.0, y[i], p, out[i])
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class PitchingSLIPParams(Params):
+    """S Table 4 (also Table 3 of the SLIP)."""
+
+    m: float = param(1.007, "kg", "point mass")
+    K_r: float = param(2000.0, "N/m", "leg spring stiffness")
+    r0: float = param(0.23124, "m", "leg rest length")
+    g: float = param(9.81, "m/s^2", "gravitational acceleration")
+
+
+@dataclasses.dataclass(frozen=True)
+class SLIPParams(PitchingSLIPParams):
+    """S Table 3 plus the touchdown angle α_TD,des of eq. (23)."""
+
+    alpha_TD: float = param(0.35, "rad", "leg angle held in flight", min=-1.5707963,
+                            max=1.5707963, strict=False)  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class BodySLIPParams(PitchingSLIPParams):
+    """S Table 5 (J_c = 0.001 kg m²)."""
+
+    J_c: float = param(0.001, "kg m^2", "leg inertia", strict=False)
+
+
+class _SLIPFamily(Model):
+    system = SYSTEM
+    J_c_default = 0.0
+    preload = 0.0
+    fixed_angle = 0.0
+
+    def pack(self) -> np.ndarray:
+        pr = self.params
+        p = np.zeros(N_P)
+        p[P_M], p[P_KR], p[P_R0], p[P_G] = pr.m, pr.K_r, pr.r0, pr.g
+        p[P_JC] = getattr(pr, "J_c", self.J_c_default)
+        p[P_PRELOAD] = self.preload
+        p[P_FIXED] = self.fixed_angle
+        p[P_ALPHA_TD] = getattr(pr, "alpha_TD", 0.0)
+        return p
+
+    def default_state(self) -> dict[str, float]:
+        pr = self.params
+        return {"x_c": 0.0, "xd_c": 0.0, "z_c": 1.2 * pr.r0, "zd_c": 0.0,
+                "alpha": getattr(pr, "alpha_TD", math.pi), "alphad": 0.0,
+                "r": pr.r0, "rd": 0.0}  # fmt: skip
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        pr = self.params
+        if mode == FLIGHT:
+            foot = y[ZC] - pr.r0 * math.cos(y[AL])
+            if foot < 0.0:
+                raise ParameterError(
+                    f"initial state has the foot {-foot:.4g} m below the ground "
+                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
+                    "raise z_c or change alpha"
+                )
+            if y[R] != pr.r0 or y[DR] != 0.0:
+                raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
+            if self.fixed_angle and y[DAL] != 0.0:
+                raise ParameterError("the SLIP holds its leg in flight: alphad must be 0")
+        elif not 0.0 < y[R] <= pr.r0:
+            raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
+
+    def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
+        """COM and foot, energy parts (S eq. (37), with the preload of §4.3.1 and
+        the J_c term of the body-SLIP), ground reaction force, and the angular
+        momentum about the foot l_f = (J_c + m r²) α̇ in stance (eq. (39))."""
+        p = self.pack()
+        m, K_r, r0, g, J_c, pre = (p[i] for i in (P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD))
+        stance = mode == STANCE
+        al, dal, r = y[:, AL], y[:, DAL], y[:, R]
+        s, c = np.sin(al), np.cos(al)
+        acc = _accelerations(y, mode.astype(np.int64), p)
+        deflection = r - r0 - pre * m * g / K_r
+        l_f_flight = J_c * dal - m * r0 * (s * y[:, DZC] + c * y[:, DXC])
+        obs = {
+            "x_foot": y[:, XC] + r * s,
+            "z_foot": y[:, ZC] - r * c,
+            "E_kin_trans": 0.5 * m * (y[:, DXC] ** 2 + y[:, DZC] ** 2),
+            "E_kin_rot": 0.5 * J_c * dal**2,
+            "E_grav": m * g * y[:, ZC],
+            "E_spring": 0.5 * K_r * deflection**2,
+            "F_x": np.where(stance, m * acc[:, DXC], 0.0),
+            "F_z": np.where(stance, m * (acc[:, DZC] + g), 0.0),
+            "l_f": np.where(stance, (J_c + m * r**2) * dal, l_f_flight),
+        }
+        obs["E_total"] = obs["E_kin_trans"] + obs["E_kin_rot"] + obs["E_grav"] + obs["E_spring"]
+        return obs
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        com = np.array([y[XC], y[ZC]])
+        return {"com": com, "foot": com + y[R] * np.array([s, -c])}
+
+
+class SLIP(_SLIPFamily):
+    name = "slip"
+    title = "SLIP, fixed touchdown angle"
+    source = "Stivala (2023) §4.1, eq. (23)–(26), Table 3"
+    ParamsType = SLIPParams
+    fixed_angle = 1.0
+
+
+class PitchingSLIP(_SLIPFamily):
+    name = "pitching-slip"
+    title = "pitching-SLIP, leg keeps its rate in flight"
+    source = "Stivala (2023) §4.2, eq. (30)–(33), Table 4"
+    ParamsType = PitchingSLIPParams
+
+
+class BodySLIP(_SLIPFamily):
+    name = "body-slip"
+    title = "body-SLIP, leg inertia and touchdown loss"
+    source = "Stivala (2023) §4.3, eq. (48)–(52), Table 5"
+    ParamsType = BodySLIPParams
+    preload = 1.0
+
+
+def touchdown_loss(y_minus: np.ndarray, p: np.ndarray) -> float:
+    """Kinetic energy lost at a body-SLIP touchdown, closed form of the reset
+    (51): ΔE = m J_c μ_TD² / (2 (J_c + m r0²)), with μ_TD from eq. (52)."""
+    m, J_c, r0 = p[P_M], p[P_JC], p[P_R0]
+    s, c = math.sin(y_minus[AL]), math.cos(y_minus[AL])
+    mu = r0 * y_minus[DAL] + c * y_minus[DXC] + s * y_minus[DZC]
+    return 0.5 * m * J_c * mu * mu / (J_c + m * r0 * r0)

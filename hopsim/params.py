@@ -1,0 +1,77 @@
+"""Validated, frozen parameter sets with a flat array form for compiled code."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Self
+
+
+class ParameterError(ValueError):
+    """A parameter or initial state that the model cannot use; the message says
+    what to change."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Params:
+    """Base of every model's parameter set.
+
+    Subclasses declare float fields with ``metadata={"unit": ..., "min": ...,
+    "strict": bool, "doc": ...}``; ``__post_init__`` checks every bound.
+    """
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise ParameterError(f"{f.name} must be a number, got {value!r}")
+            if not math.isfinite(value):
+                raise ParameterError(f"{f.name} must be finite, got {value!r}")
+            lo = f.metadata.get("min")
+            unit = f.metadata.get("unit", "")
+            if lo is not None:
+                strict = f.metadata.get("strict", True)
+                bad = value <= lo if strict else value < lo
+                if bad:
+                    rel = ">" if strict else ">="
+                    raise ParameterError(
+                        f"{f.name} = {value!r} {unit} is out of range: {f.name} must be "
+                        f"{rel} {lo} {unit}".rstrip()
+                    )
+            hi = f.metadata.get("max")
+            if hi is not None and value > hi:
+                raise ParameterError(
+                    f"{f.name} = {value!r} {unit} is out of range: {f.name} must be <= {hi} {unit}"
+                )
+
+    @classmethod
+    def names(cls) -> list[str]:
+        return [f.name for f in dataclasses.fields(cls)]
+
+    def replace(self, **changes: Any) -> Self:
+        """A copy with ``changes`` applied; unknown names raise and list the known."""
+        unknown = sorted(set(changes) - set(self.names()))
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter(s) {', '.join(unknown)} for {type(self).__name__}; "
+                f"known: {', '.join(self.names())}"
+            )
+        return dataclasses.replace(self, **{k: float(v) for k, v in changes.items()})
+
+    def to_dict(self) -> dict[str, float]:
+        return dataclasses.asdict(self)
+
+
+def param(
+    default: float,
+    unit: str,
+    doc: str,
+    min: float | None = 0.0,
+    strict: bool = True,
+    max: float | None = None,
+) -> Any:
+    """A parameter field with its unit, meaning and allowed range."""
+    return dataclasses.field(
+        default=default,
+        metadata={"unit": unit, "doc": doc, "min": min, "strict": strict, "max": max},
+    )
