@@ -145,10 +145,14 @@ def build_kernel(system: HybridSystem):
             # --- phase start: a guard already strictly past zero is a violation
             violated = -1
             for k in range(n_guards):
-                if g_phase[k] == mode and enabled[k] and g_violation[k] >= 0:
-                    if g_dir[k] * gfun(k, t, y, p) > START_TOLERANCE:
-                        violated = k
-                        break
+                if (
+                    g_phase[k] == mode
+                    and enabled[k]
+                    and g_violation[k] >= 0
+                    and g_dir[k] * gfun(k, t, y, p) > START_TOLERANCE
+                ):
+                    violated = k
+                    break
             if violated >= 0:
                 status = g_violation[violated]
                 k_end = violated

@@ -19,8 +19,10 @@ Backend = Literal["compiled", "reference"]
 BACKENDS = ("compiled", "reference")
 
 
-def _run_compiled(system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled,
-                  rtol, atol, max_steps, dt_sample, chatter_n, chatter_window) -> RawRun:  # fmt: skip
+def _run_compiled(
+    system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled, rtol, atol,
+    max_steps, dt_sample, chatter_n, chatter_window,
+) -> RawRun:  # fmt: skip
     kernel = build_kernel(system)
     n = y0.shape[0]
     cap_e = min(max_events, 4096) + 2

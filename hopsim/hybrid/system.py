@@ -26,10 +26,10 @@ start of a phase is not armed, and a guard never fires again right after its own
 event: an apex start with ż = 0 does not produce an apex event at t = 0, and the
 lift-off guard r − r0 = 0 right after touchdown does not fire. The guard that
 produced the event a phase starts from is disarmed at that start, whatever its
-round-off sign (in a closed-form phase it stays disarmed for the whole phase:
-the closed forms of the guards that can fire twice in one phase, such as none
-of the SLIP family's, must handle that themselves). When several guards fire in one interval the earliest root wins;
-roots within ``TIE_TIME`` go to the guard declared first.
+round-off sign; in a closed-form phase it stays disarmed for the whole phase
+(no guard of the SLIP family can fire twice in one flight). When several guards
+fire in one interval the earliest root wins; roots within ``TIE_TIME`` go to the
+guard declared first.
 """
 
 from __future__ import annotations

@@ -178,10 +178,10 @@ def _first_touchdown(y0, p):
             break
         if dh <= 0.0 and m_up == 0.0:
             return np.inf  # never rises: not armed, the fall guard takes over
-        if m_up > 0.0:
+        if m_up > 0.0:  # first root of the upper bound h + h' s + m_up s²/2
             s = (-dh + math.sqrt(dh * dh - 2.0 * m_up * min(h, 0.0))) / m_up
-        else:
-            s = -h / dh
+        else:  # h is concave: its tangent lies above it
+            s = -h / dh  # noqa: SIM108
         tau += max(s, 1e-15 * (1.0 + tau))
         if tau > tau_max:
             return np.inf
