@@ -181,7 +181,7 @@ def _first_touchdown(y0, p):
         if m_up > 0.0:  # first root of the upper bound h + h' s + m_up s²/2
             s = (-dh + math.sqrt(dh * dh - 2.0 * m_up * min(h, 0.0))) / m_up
         else:  # h is concave: its tangent lies above it
-            s = -h / dh  # noqa: SIM108
+            s = -h / dh
         tau += max(s, 1e-15 * (1.0 + tau))
         if tau > tau_max:
             return np.inf
