@@ -24,6 +24,7 @@ _CHATTERING = int(Status.CHATTERING)
 _STEP_FAILED = int(Status.STEP_FAILED)
 _STEP_LIMIT = int(Status.STEP_LIMIT)
 _BUFFER_FULL = int(Status.BUFFER_FULL)
+_NO_RETURN = int(Status.NO_RETURN)
 
 
 @njit(cache=True)
@@ -133,6 +134,7 @@ def build_kernel(system: HybridSystem):
         y_new = np.empty(n)
         y_ev = np.empty(n)
         buf = np.empty(n)
+        work = np.empty(n)
         armed = np.zeros(n_guards, dtype=np.bool_)
         status = _COMPLETED
         k_end = -1
@@ -211,7 +213,7 @@ def build_kernel(system: HybridSystem):
                         if t_new > t_phase_end:
                             t_new = t_phase_end
                         h = t_new - t
-                        rk.rk_step(vf, mode, t, y, f_cur, h, p, K, y_new)
+                        rk.rk_step(vf, mode, t, y, f_cur, h, p, K, y_new, work)
                         err = rk.error_norm(K, h, y, y_new, rtol, atol)
                         if err < 1.0:
                             if err == 0.0:
@@ -236,7 +238,7 @@ def build_kernel(system: HybridSystem):
                         if armed[k] and gb >= 0.0:
                             if not dense:
                                 rk.dense_coefficients(
-                                    vf, mode, t, h, y, y_new, K[rk.N_STAGES], p, K, F
+                                    vf, mode, t, h, y, y_new, K[rk.N_STAGES], p, K, F, work
                                 )
                                 dense = True
                             ga = g_dir[k] * gfun(k, t, y, p)
@@ -248,7 +250,9 @@ def build_kernel(system: HybridSystem):
                     t_stop = min(t_hit, t_new)
                     if sampling and t0 + j_sample * dt_sample < t_stop:
                         if not dense:
-                            rk.dense_coefficients(vf, mode, t, h, y, y_new, K[rk.N_STAGES], p, K, F)
+                            rk.dense_coefficients(
+                                vf, mode, t, h, y, y_new, K[rk.N_STAGES], p, K, F, work
+                            )
                             dense = True
                         while t0 + j_sample * dt_sample < t_stop:
                             if n_s >= cap_s - 2:
@@ -333,3 +337,35 @@ def build_kernel(system: HybridSystem):
 
     system._kernel_cache["kernel"] = kernel
     return kernel
+
+
+def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ...] = ()):
+    """A jitted first-return map to the guard ``section``:
+    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y1)``. No samples, no event log: the lean path for
+    fixed-point searches, Jacobians and sweeps (one call ≈ one kernel run)."""
+    key = ("section", section, tuple(sorted(disable)))
+    if key in system._kernel_cache:
+        return system._kernel_cache[key]
+    kernel = build_kernel(system)
+    stop = system.guard_index(section)
+    enabled = np.ones(len(system.guards), dtype=np.bool_)
+    for name in disable:
+        enabled[system.guard_index(name)] = False
+    cap = 4 * len(system.guards) + 64  # events before the section comes back
+    n = system.n
+
+    @njit
+    def section_map(y0, mode0, p, t_max, rtol, atol):
+        s_t, s_y, s_mode = np.empty(1), np.empty((1, n)), np.empty(1, np.int64)
+        e_t, e_k = np.empty(cap), np.empty(cap, np.int64)
+        e_yb, e_ya, y1 = np.empty((cap, n)), np.empty((cap, n)), np.empty(n)
+        status, k_end, n_s, n_e, t, mode = kernel(
+            0.0, y0, mode0, p, t_max, cap - 2, stop, 1, enabled, rtol, atol, 100000, 0.0,
+            10, 1e-4, s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y1,
+        )  # fmt: skip
+        if status == 0 and k_end != stop:
+            status = _NO_RETURN
+        return status, t, y1
+
+    system._kernel_cache[key] = section_map
+    return section_map

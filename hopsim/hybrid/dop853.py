@@ -29,6 +29,26 @@ A_EXTRA = np.ascontiguousarray(_c.A[N_STAGES + 1 :])
 C_EXTRA = np.ascontiguousarray(_c.C[N_STAGES + 1 :])
 D = np.ascontiguousarray(_c.D)
 
+
+
+def _sparse_rows(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR form (row start, column, value) of a tableau: DOP853's coefficient
+    matrices are a quarter zeros, and skipping them is what the stage loops
+    spend their time on."""
+    start, col, val = [0], [], []
+    for row in M:
+        nz = np.flatnonzero(row)
+        col.extend(nz)
+        val.extend(row[nz])
+        start.append(len(col))
+    return np.array(start, np.int64), np.array(col, np.int64), np.array(val)
+
+
+A_START, A_COL, A_VAL = _sparse_rows(A)
+X_START, X_COL, X_VAL = _sparse_rows(A_EXTRA)
+B_COL = np.flatnonzero(B)
+B_VAL = B[B_COL]
+
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -63,23 +83,34 @@ def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
 
 
 @njit
-def rk_step(f, mode, t, y, f_old, h, p, K, y_new):
+def _combine(start, col, val, row, K, y, h, out):
+    """out = y + h Σ_j M[row, j] K[j] over the nonzero coefficients of row."""
+    n = y.shape[0]
+    for i in range(n):
+        out[i] = 0.0
+    for jj in range(start[row], start[row + 1]):
+        a = val[jj]
+        kj = K[col[jj]]
+        for i in range(n):
+            out[i] += a * kj[i]
+    for i in range(n):
+        out[i] = y[i] + h * out[i]
+
+
+@njit
+def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
     """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
-    last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``."""
+    last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;
+    ``dy`` is work space."""
     n = y.shape[0]
     K[0, :] = f_old
-    dy = np.empty(n)
     for s in range(1, N_STAGES):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A[s, j] * K[j, i]
-            dy[i] = y[i] + h * acc
+        _combine(A_START, A_COL, A_VAL, s, K, y, h, dy)
         f(mode, t + C[s] * h, dy, p, K[s])
     for i in range(n):
         acc = 0.0
-        for j in range(N_STAGES):
-            acc += B[j] * K[j, i]
+        for jj in range(B_COL.shape[0]):
+            acc += B_VAL[jj] * K[B_COL[jj], i]
         y_new[i] = y[i] + h * acc
     f(mode, t + h, y_new, p, K[N_STAGES])
 
@@ -106,19 +137,14 @@ def error_norm(K, h, y, y_new, rtol, atol):
 
 
 @njit
-def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F):
+def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
     """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of
-    the step just taken (three extra stages, as scipy's ``_dense_output_impl``)."""
+    the step just taken (three extra stages, as scipy's ``_dense_output_impl``);
+    ``dy`` is work space."""
     n = y_old.shape[0]
-    dy = np.empty(n)
     for e in range(A_EXTRA.shape[0]):
-        s = N_STAGES + 1 + e
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A_EXTRA[e, j] * K[j, i]
-            dy[i] = y_old[i] + h * acc
-        f(mode, t_old + C_EXTRA[e] * h, dy, p, K[s])
+        _combine(X_START, X_COL, X_VAL, e, K, y_old, h, dy)
+        f(mode, t_old + C_EXTRA[e] * h, dy, p, K[N_STAGES + 1 + e])
     for i in range(n):
         delta = y_new[i] - y_old[i]
         F[0, i] = delta

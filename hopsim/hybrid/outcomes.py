@@ -23,6 +23,7 @@ class Status(IntEnum):
     STEP_LIMIT = 6  # a phase needed more integrator steps than allowed
     BUFFER_FULL = 7  # internal: sample buffer exhausted (engine enlarges it)
     STUCK = 8  # a stance phase lasted longer than its allowed duration
+    NO_RETURN = 9  # a return map ended before the flow came back to its section
 
 
 REMEDY = {
@@ -38,6 +39,8 @@ REMEDY = {
     "may be singular here (leg length near zero?)",
     Status.STEP_LIMIT: "a phase needed too many steps; loosen rtol/atol or raise max_steps",
     Status.BUFFER_FULL: "sample buffer exhausted",
+    Status.NO_RETURN: "the flow did not come back to the section in time; pick a "
+    "section the orbit crosses every stride or raise the time limit",
     Status.STUCK: "no lift-off within the allowed stance time; check the leg stiffness "
     "and the touchdown state",
 }

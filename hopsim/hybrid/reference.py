@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from .outcomes import Status
 from .raw import RawRun
-from .system import START_TOLERANCE, HybridSystem
+from .system import START_TOLERANCE, TIE_TIME, HybridSystem
 
 
 def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, armed: bool):
@@ -30,9 +31,29 @@ def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, ar
             return v
         return 1.0
 
+    event.state = state
     event.terminal = True
     event.direction = 1.0
     return event
+
+
+def _tie_winner(system, p, ks, i, events, sol, t_ev):
+    """Apply the tie rule of :mod:`.system`: scipy stops at the numerically first
+    root, but a guard declared earlier whose root lies within ``TIE_TIME`` of it
+    wins (e.g. lift-off over contact loss when both forces vanish at r = r0)."""
+    t_lo = float(sol.t[-2]) if len(sol.t) > 1 else float(sol.t[0])
+    t_hi = t_ev + TIE_TIME
+    for j in range(i):
+        k = ks[j]
+        d = float(system.guards[k].direction)
+
+        def value(s: float, k: int = k, d: float = d) -> float:
+            return d * system.guard(k, s, sol.sol(s), p)
+
+        if events[j].state["armed"] and value(t_lo) < 0.0 <= value(t_hi):
+            t_j = brentq(value, t_lo, t_hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+            return k, float(t_j), sol.sol(t_j).copy()
+    return ks[i], t_ev, sol.y_events[i][0].copy()
 
 
 def run_reference(
@@ -82,7 +103,7 @@ def run_reference(
         max_step = np.inf if system.max_step is None else system.max_step(mode, y, p)
         sol = solve_ivp(
             fun, (t, t_phase_end), y, method="DOP853", rtol=rtol, atol=atol,
-            events=events, dense_output=dt_sample > 0.0, max_step=max_step,
+            events=events, dense_output=True, max_step=max_step,
         )  # fmt: skip
         if sol.status == -1:
             return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
@@ -98,9 +119,7 @@ def run_reference(
             status = Status.COMPLETED if t >= t_end else phase.overrun
             return run.finish(status, -1, t, y, mode)
         t_ev, i = min(fired)
-        k = ks[i]
-        y_ev = sol.y_events[i][0].copy()
-        t = float(t_ev)
+        k, t, y_ev = _tie_winner(system, p, ks, i, events, sol, float(t_ev))
         g = system.guards[k]
         if g.target is None:
             run.event(t, k, y_ev, y_ev, mode, mode)

@@ -44,13 +44,24 @@ MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 
 @njit(cache=True)
 def stance_accelerations(y, p):
-    """(α̈, r̈) in stance: S eq. (49); with J_c = 0 and no preload, eq. (24)/(31)."""
+    """(α̈, r̈) in stance: S eq. (49); with J_c = 0 and no preload, eq. (24)/(31).
+    Also returns sin α and cos α, which every caller needs next."""
     m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
     al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+    s, c = math.sin(al), math.cos(al)
     inertia = J_c + m * r * r
-    ddal = (-2.0 * m * r * dr * dal + m * g * r * math.sin(al)) / inertia
-    ddr = r * dal * dal - g * math.cos(al) + pre * g - K_r / m * (r - r0)
-    return ddal, ddr
+    ddal = (-2.0 * m * r * dr * dal + m * g * r * s) / inertia
+    ddr = r * dal * dal - g * c + pre * g - K_r / m * (r - r0)
+    return ddal, ddr, s, c
+
+
+@njit(cache=True)
+def com_acceleration(y, ddal, ddr, s, c):
+    """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
+    dal, r, dr = y[DAL], y[R], y[DR]
+    xdd = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
+    zdd = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
+    return xdd, zdd
 
 
 @njit(cache=True)
@@ -68,13 +79,11 @@ def vector_field(mode, t, y, p, dy):
         dy[R] = 0.0
         dy[DR] = 0.0
         return
-    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
-    ddal, ddr = stance_accelerations(y, p)
-    s, c = math.sin(al), math.cos(al)
+    dal, r, dr = y[DAL], y[R], y[DR]
+    ddal, ddr, s, c = stance_accelerations(y, p)
     dy[XC] = -dr * s - r * dal * c
-    dy[DXC] = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
     dy[ZC] = dr * c - r * dal * s
-    dy[DZC] = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
+    dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
     dy[AL] = dal
     dy[DAL] = ddal
     dy[R] = dr
@@ -99,11 +108,8 @@ def guard(k, t, y, p):
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
-    ddal, ddr = stance_accelerations(y, p)
-    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
-    zdd = (ddr * math.cos(al) - 2.0 * dr * dal * math.sin(al) - r * ddal * math.sin(al)
-           - r * dal * dal * math.cos(al))  # fmt: skip
-    return p[P_M] * (zdd + p[P_G])
+    ddal, ddr, s, c = stance_accelerations(y, p)
+    return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
 
 
 @njit(cache=True)

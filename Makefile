@@ -1,0 +1,31 @@
+# hopsim: `make run` runs the default scenario, `make test` the test suite.
+# Both create .venv (if missing) and install hopsim with its dependencies first.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+SCENARIO ?= slip-stable
+
+.PHONY: run test bench lint clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/hopsim run $(SCENARIO)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+bench: $(STAMP)
+	$(BIN)/python bench/bench_return_map.py
+
+lint: $(STAMP)
+	$(BIN)/ruff format --check hopsim tests bench
+	$(BIN)/ruff check hopsim tests bench
+
+clean:
+	rm -rf $(VENV) reports .pytest_cache

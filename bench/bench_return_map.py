@@ -1,0 +1,109 @@
+"""SLIP apex-to-apex return map: compiled path vs scipy reference, one run.
+
+Both paths integrate the same S §4.1.2 SLIP (Table 3, α_TD = 0.35 rad) at
+rtol = 1e-11, atol = 1e-12 from the same apex states; the table reports the
+median time per map over N maps each and the ratio. Results are written to
+bench/results/return_map.json with the date and the machine.
+
+    python bench/bench_return_map.py [--maps 200]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+
+from hopsim import SLIP, simulate
+from hopsim.hybrid.compiled import build_section_map
+
+RTOL, ATOL = 1e-11, 1e-12
+
+
+def machine() -> dict[str, str | int]:
+    cpu = platform.processor() or "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count() or 0, "python": platform.python_version(),
+            "platform": platform.platform()}  # fmt: skip
+
+
+def time_each(fn, states: np.ndarray) -> tuple[float, list[np.ndarray]]:
+    """Median seconds per call of fn over the states, and the results."""
+    times, out = [], []
+    for y in states:
+        t0 = time.perf_counter()
+        out.append(fn(y))
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--maps", type=int, default=200, help="maps per path (>= 200 for the record)")
+    ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
+    args = ap.parse_args()
+
+    model = SLIP()
+    p = model.pack()
+    rng = np.random.default_rng(0)
+    states = np.array([
+        model.state(xd_c=3.0 + 0.05 * rng.standard_normal(), z_c=0.26 + 0.005 * rng.standard_normal())
+        for _ in range(args.maps)
+    ])  # fmt: skip
+    section_map = build_section_map(model.system, "apex", disable=("bottom",))
+    section_map(states[0], 0, p, 60.0, RTOL, ATOL)  # compile outside the timing
+
+    def compiled(y):
+        return section_map(y, 0, p, 60.0, RTOL, ATOL)[2]
+
+    def via_simulate(y, backend):
+        tr = simulate(model, y, stop_at="apex", dt_sample=0.0, disable=("bottom",), t_end=60.0,
+                      backend=backend, rtol=RTOL, atol=ATOL)  # fmt: skip
+        return tr.events[-1].y_before
+
+    via_simulate(states[0], "compiled")
+    rows = []
+    t_c, y_c = time_each(compiled, states)
+    t_s, _ = time_each(lambda y: via_simulate(y, "compiled"), states)
+    t_r, y_r = time_each(lambda y: via_simulate(y, "reference"), states)
+    diff = float(np.max(np.abs(np.array(y_c) - np.array(y_r))))
+    rows = [
+        ("compiled section map (jitted, no log)", t_c),
+        ("compiled via simulate() (Trajectory, event log)", t_s),
+        ("reference: scipy solve_ivp DOP853 + events", t_r),
+    ]
+    print(f"SLIP apex-to-apex return map, {args.maps} maps each, rtol={RTOL}, atol={ATOL}")
+    print(f"{'path':<50} {'median per map':>16} {'vs reference':>13}")
+    for name, t in rows:
+        print(f"{name:<50} {t * 1e6:>13.2f} µs {t_r / t:>12.1f}×")
+    print(f"max |compiled − reference| over all next-apex states: {diff:.2e}")
+    result = {
+        "benchmark": "slip apex-to-apex return map",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "machine": machine(),
+        "maps": args.maps,
+        "rtol": RTOL,
+        "atol": ATOL,
+        "median_us": {name: t * 1e6 for name, t in rows},
+        "ratio_reference_over_compiled": t_r / t_c,
+        "max_state_difference": diff,
+    }
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "return_map.json").write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,84 @@
+"""Command line: ``hopsim list`` and ``hopsim run NAME``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import scenarios
+from .hybrid.simulate import BACKENDS
+from .params import ParameterError
+
+
+def _settings(pairs: list[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise ParameterError(f"--set expects name=value, got {pair!r}")
+        name, value = pair.split("=", 1)
+        out[name.strip()] = value.strip()
+    return out
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    for name in scenarios.names():
+        sc = scenarios.load(name)
+        print(f"{name:<28} {sc.title}  [{sc.source}]")
+    return 0
+
+
+def _format_row(row: dict) -> str:
+    ours = "—" if row["ours"] is None else f"{row['ours']:.6g}"
+    if row["rel_diff"] is not None:
+        diff = f"rel. diff {row['rel_diff']:.2%}"
+    elif row["abs_diff"] is not None:
+        diff = f"abs. diff {row['abs_diff']:.3g}"
+    else:
+        diff = "no such event in this run"
+    return f"  {row['quantity']:<58} thesis {row['thesis']:>10.6g}  ours {ours:>10}  {diff}"
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .report import run_scenario
+
+    sc = scenarios.load(args.name).with_settings(_settings(args.set or []))
+    out = Path(args.out) if args.out else Path("reports") / sc.name
+    print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
+    rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)
+    s = rep.summary
+    print(f"  outcome: {s['outcome']['reason']}")
+    print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']}"
+          f" ({'as in the thesis' if s['outcome_as_thesis'] else 'DIFFERS from the thesis'})")  # fmt: skip
+    for row in s["comparison"]:
+        print(_format_row(row))
+    print(f"report: {out.resolve()}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="hopsim", description="Simulate running models.")
+    sub = ap.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="list the scenarios").set_defaults(func=cmd_list)
+    run = sub.add_parser("run", help="run a scenario and write its report")
+    run.add_argument("name", help="scenario name (see 'hopsim list')")
+    run.add_argument("--out", help="report folder (default: reports/NAME)")
+    run.add_argument("--backend", choices=BACKENDS, default="compiled")
+    run.add_argument("--set", action="append", metavar="NAME=VALUE",
+                     help="override a parameter, an initial coordinate or a run option")  # fmt: skip
+    run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
+    run.set_defaults(func=cmd_run)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ParameterError, ValueError) as exc:
+        print(f"hopsim: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""The theses' experiments, runnable by name.
+
+A scenario is a TOML file beside this module: the model and its parameters, the
+initial state, run options, the outcome the thesis reports, and ``[[compare]]``
+rows that put each number the thesis quotes beside ours (see
+:mod:`hopsim.metrics` for the ``ours`` expressions).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..models import get_model
+from ..models.base import Model
+from ..params import ParameterError
+
+RUN_OPTIONS = {"t_end": float, "dt_sample": float, "max_events": int, "rtol": float,
+               "atol": float}  # fmt: skip
+DEFAULT_RUN = {"t_end": 10.0, "dt_sample": 1e-3}
+STATUSES = {"completed", "fell", "no_touchdown", "chattering", "contact_lost", "any"}
+
+
+@dataclasses.dataclass(frozen=True)
+class Compare:
+    quantity: str
+    thesis: float
+    ours: str
+    note: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    name: str
+    title: str
+    source: str
+    model: str
+    description: str
+    params: dict[str, float]
+    initial: dict[str, float]
+    phase: str
+    run: dict[str, float]
+    expect_status: str
+    compare: tuple[Compare, ...]
+
+    def build_model(self) -> Model:
+        return get_model(self.model)(**self.params)
+
+    def with_settings(self, settings: dict[str, str]) -> Scenario:
+        """Apply ``--set name=value`` overrides to parameters, initial state or
+        run options; an unknown name raises and lists the known ones."""
+        cls = get_model(self.model)
+        params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
+        state_names = cls.system.state_names
+        for name, text in settings.items():
+            try:
+                value = float(text)
+            except ValueError:
+                raise ParameterError(f"--set {name}={text}: value must be a number") from None
+            if name in cls.ParamsType.names():
+                params[name] = value
+            elif name in state_names:
+                initial[name] = value
+            elif name in RUN_OPTIONS:
+                run[name] = RUN_OPTIONS[name](value)
+            else:
+                known = ", ".join([*cls.ParamsType.names(), *state_names, *RUN_OPTIONS])
+                raise ParameterError(f"--set: unknown name {name!r} for {self.name}; known: {known}")
+        return dataclasses.replace(self, params=params, initial=initial, run=run)
+
+
+def _path(name: str) -> Path:
+    return Path(str(resources.files(__package__) / f"{name}.toml"))
+
+
+def names() -> list[str]:
+    folder = Path(str(resources.files(__package__)))
+    return sorted(p.stem for p in folder.glob("*.toml"))
+
+
+def load(name: str) -> Scenario:
+    """The scenario ``name``; an unknown name raises and lists the known ones."""
+    if name not in names():
+        raise ParameterError(f"unknown scenario {name!r}; known: {', '.join(names())}")
+    return parse(tomllib.loads(_path(name).read_text()), source=f"{name}.toml")
+
+
+def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
+    """Validate a scenario table; errors say which key to fix."""
+
+    def need(key: str, kind: type) -> Any:
+        if key not in data:
+            raise ParameterError(f"{source}: missing key {key!r}")
+        if not isinstance(data[key], kind):
+            raise ParameterError(f"{source}: {key!r} must be a {kind.__name__}")
+        return data[key]
+
+    name = need("name", str)
+    model = need("model", str)
+    cls = get_model(model)
+    params = dict(data.get("params", {}))
+    initial = dict(data.get("initial", {}))
+    phase = str(initial.pop("phase", cls.initial_phase))
+    run = {**DEFAULT_RUN, **data.get("run", {})}
+    unknown_run = sorted(set(run) - set(RUN_OPTIONS))
+    if unknown_run:
+        raise ParameterError(
+            f"{source}: unknown [run] option(s) {', '.join(unknown_run)}; known: "
+            f"{', '.join(RUN_OPTIONS)}"
+        )
+    expect = str(data.get("expect", {}).get("status", "any"))
+    if expect not in STATUSES:
+        raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
+    rows = []
+    for i, row in enumerate(data.get("compare", [])):
+        missing = {"quantity", "thesis", "ours"} - set(row)
+        if missing:
+            raise ParameterError(f"{source}: [[compare]] row {i + 1} lacks {sorted(missing)}")
+        rows.append(Compare(str(row["quantity"]), float(row["thesis"]), str(row["ours"]),
+                            str(row.get("note", ""))))  # fmt: skip
+    scenario = Scenario(
+        name=name, title=str(data.get("title", name)), source=str(data.get("source", "")),
+        model=model, description=str(data.get("description", "")).strip(), params=params,
+        initial=initial, phase=phase, run=run, expect_status=expect, compare=tuple(rows),
+    )  # fmt: skip
+    scenario.build_model().state(**initial)  # unknown names and bad values fail here
+    return scenario

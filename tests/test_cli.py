@@ -1,0 +1,130 @@
+"""Scenarios, reports and the command line: numbers beside the thesis's."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pyarrow.parquet as pq
+import pytest
+
+from hopsim import scenarios
+from hopsim.cli import main
+from hopsim.params import ParameterError
+from hopsim.report import run_scenario
+
+EXPECTED = {
+    "slip-stable", "slip-unstable", "pitching-slip-passive", "pitching-slip-open-loop",
+    "body-slip-passive",
+}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def reports(tmp_path_factory):
+    out = {}
+    for name in sorted(EXPECTED):
+        folder = tmp_path_factory.mktemp(name)
+        out[name] = run_scenario(scenarios.load(name), folder, figures=False, animation=False)
+    return out
+
+
+def test_every_scenario_is_listed():
+    assert EXPECTED <= set(scenarios.names())
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_outcome_as_in_thesis(reports, name):
+    s = reports[name].summary
+    assert s["outcome_as_thesis"], s["outcome"]
+
+
+def test_summary_contents(reports):
+    s = json.loads((reports["slip-stable"].folder / "summary.json").read_text())
+    for key in ("scenario", "model", "parameters", "outcome", "steps", "apex", "touchdown",
+                "liftoff", "step_durations", "comparison"):  # fmt: skip
+        assert key in s
+    assert s["parameters"]["alpha_TD"] == 0.35
+    assert s["initial_state"]["xd_c"] == 3.0
+    assert set(s["apex"][0]) == {"t", "x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "r", "rd"}
+    # S §4.1.2: the SLIP converges; successive apex speeds agree to 1e-9 at the end
+    assert abs(s["apex"][-1]["xd_c"] - s["apex"][-2]["xd_c"]) < 1e-9
+    assert len(s["step_durations"]) >= 50
+    row = s["comparison"][0]
+    assert row["ours"] < 1e-9 and row["rel_diff"] is None and row["abs_diff"] < 1e-9
+
+
+def test_exports_match_the_trajectory(reports):
+    rep = reports["slip-unstable"]
+    table = pq.read_table(rep.folder / "trajectory.parquet")
+    assert table.num_rows == len(rep.trajectory.t)
+    assert {"t", "phase", "x_c", "E_total", "F_z"} <= set(table.column_names)
+    lines = (rep.folder / "events.csv").read_text().splitlines()
+    assert len(lines) == len(rep.trajectory.events) + 1
+    assert lines[-1].split(",")[1] == "com_ground"  # the fall is the last event
+
+
+@pytest.mark.parametrize(
+    ("name", "tolerance"),
+    # The scenario starts are the thesis's rounded apex states (3–4 digits), so the
+    # first stride matches the tables to the rounding: 0.5 %.
+    [("pitching-slip-passive", 5e-3), ("pitching-slip-open-loop", 5e-3),
+     ("body-slip-passive", 5e-3)],
+)  # fmt: skip
+def test_first_stride_matches_thesis_tables(reports, name, tolerance):
+    for row in reports[name].summary["comparison"]:
+        if row["quantity"].startswith("steps"):
+            continue  # qualitative (CONVENTIONS.md)
+        if row["rel_diff"] is None:
+            assert row["abs_diff"] < 1e-6, row
+        else:
+            assert row["rel_diff"] < tolerance, row
+
+
+def test_cli_list(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in EXPECTED)
+
+
+def test_cli_run_with_settings(tmp_path, capsys):
+    code = main(["run", "slip-stable", "--out", str(tmp_path), "--no-animation",
+                 "--set", "t_end=1.5", "--set", "xd_c=3.1", "--set", "K_r=2100"])  # fmt: skip
+    assert code == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["parameters"]["K_r"] == 2100.0 and s["initial_state"]["xd_c"] == 3.1
+    assert s["run"]["t_end"] == 1.5
+    assert "report:" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "no-such-scenario"], "known: "),
+        (["run", "slip-stable", "--set", "stiffness=3"], "unknown name 'stiffness'"),
+        (["run", "slip-stable", "--set", "K_r=-5"], "K_r must be > 0"),
+        (["run", "slip-stable", "--set", "m=0"], "m must be > 0"),
+        (["run", "slip-stable", "--set", "r0=0"], "r0 must be > 0"),
+        (["run", "slip-stable", "--set", "z_c=0.1"], "below the ground"),
+        (["run", "slip-stable", "--set", "K_r"], "name=value"),
+    ],
+)
+def test_cli_bad_input(argv, message, capsys, tmp_path):
+    assert main([*argv, "--out", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_malformed_scenario_names_the_key():
+    with pytest.raises(ParameterError, match="missing key 'model'"):
+        scenarios.parse({"name": "x"})
+    with pytest.raises(ParameterError, match=r"unknown \[run\] option"):
+        scenarios.parse({"name": "x", "model": "slip", "run": {"tend": 3}})
+    with pytest.raises(ParameterError, match="unknown state coordinate"):
+        scenarios.parse({"name": "x", "model": "slip", "initial": {"speed": 3}})
+
+
+def test_console_script_exit_code():
+    proc = subprocess.run([sys.executable, "-m", "hopsim.cli", "run", "nope"],
+                          capture_output=True, text=True)  # fmt: skip
+    assert proc.returncode == 2
+    assert "unknown scenario 'nope'" in proc.stderr

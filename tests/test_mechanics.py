@@ -1,0 +1,169 @@
+"""The symbolic-mechanics tools on textbook systems with known equations."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+from sympy.physics.mechanics import LagrangesMethod, dynamicsymbols
+
+from hopsim.mechanics import (
+    contact_jacobian,
+    euler_lagrange,
+    impact_map,
+    lambdify_expr,
+    lambdify_rhs,
+    projection_impact_map,
+    velocity_constraint_jacobian,
+)
+
+m, ell, g, k, c, F0, w = sp.symbols("m l g k c F0 omega", positive=True)
+
+
+def is_zero(expr) -> bool:
+    return sp.simplify(sp.Matrix(expr)) == sp.zeros(*sp.Matrix(expr).shape)
+
+
+# ------------------------------------------------------------------ Euler–Lagrange
+
+
+def test_damped_pendulum():
+    """θ measured from the downward vertical: m l² θ̈ = −m g l sin θ − c θ̇."""
+    th = dynamicsymbols("theta")
+    form = euler_lagrange([th], T=m * ell**2 * th.diff() ** 2 / 2, V=-m * g * ell * sp.cos(th),
+                          Q=[-c * th.diff()])  # fmt: skip
+    (q,), (qd,) = form.q, form.qd
+    assert is_zero(form.mass_matrix - sp.Matrix([[m * ell**2]]))
+    assert is_zero(form.forcing - sp.Matrix([-m * g * ell * sp.sin(q) - c * qd]))
+    # energy decays at the rate of the damper's power
+    E = m * ell**2 * qd**2 / 2 - m * g * ell * sp.cos(q)
+    assert is_zero([form.time_derivative(E) + c * qd**2])
+    rhs = lambdify_rhs(form, [m, ell, g, c])
+    p = [2.0, 0.5, 9.81, 0.3]
+    np.testing.assert_allclose(
+        rhs([0.7], [-1.3], p), [-9.81 / 0.5 * np.sin(0.7) + 0.3 * 1.3 / (2.0 * 0.25)], rtol=1e-14
+    )
+
+
+def test_forced_mass_spring_with_plain_symbols_and_time():
+    """m ẍ = −k x + F0 cos(ω t), given as plain symbols with an explicit time."""
+    x, xd, t = sp.symbols("x xd t")
+    form = euler_lagrange([x], T=m * xd**2 / 2, V=k * x**2 / 2, Q=[F0 * sp.cos(w * t)], qd=[xd],
+                          t=t)  # fmt: skip
+    assert form.q == (x,) and form.qd == (xd,)
+    assert is_zero(form.mass_matrix - sp.Matrix([[m]]))
+    assert is_zero(form.forcing - sp.Matrix([-k * x + F0 * sp.cos(w * t)]))
+    rhs = lambdify_rhs(form, [m, k, F0, w])
+    np.testing.assert_allclose(
+        rhs([0.1], [0.0], [2.0, 50.0, 3.0, 4.0], t=0.25),
+        [(-50.0 * 0.1 + 3.0 * np.cos(1.0)) / 2.0],
+        rtol=1e-14,
+    )
+
+
+def test_plain_symbols_need_rates():
+    x = sp.Symbol("x")
+    with pytest.raises(ValueError, match="rates"):
+        euler_lagrange([x], T=x**2)
+
+
+@pytest.fixture(scope="module")
+def polar():
+    """A point mass in a uniform field −g ŷ in polar coordinates (r, θ)."""
+    r, th = dynamicsymbols("r theta")
+    T = m * (r.diff() ** 2 + r**2 * th.diff() ** 2) / 2
+    V = m * g * r * sp.sin(th)
+    return r, th, T, V, euler_lagrange([r, th], T, V)
+
+
+def test_polar_point_mass_hand_derived(polar):
+    """M = diag(m, m r²); F = (m r θ̇² − m g sin θ, −2 m r ṙ θ̇ − m g r cos θ)."""
+    *_, form = polar
+    r, th = form.q
+    rd, thd = form.qd
+    assert is_zero(form.mass_matrix - sp.diag(m, m * r**2))
+    F = sp.Matrix(
+        [m * r * thd**2 - m * g * sp.sin(th), -2 * m * r * rd * thd - m * g * r * sp.cos(th)]
+    )
+    assert is_zero(form.forcing - F)
+
+
+def test_polar_point_mass_matches_sympy_lagranges_method(polar):
+    r, th, T, V, form = polar
+    lm = LagrangesMethod(T - V, [r, th])
+    lm.form_lagranges_equations()
+    plain = {r.diff(): form.qd[0], th.diff(): form.qd[1]}
+    plain.update({r: form.q[0], th: form.q[1]})
+    assert is_zero(lm.mass_matrix.subs(plain) - form.mass_matrix)
+    assert is_zero(lm.forcing.subs(plain) - form.forcing)
+
+
+def test_polar_point_mass_is_ballistic_in_cartesian(polar):
+    """x = r cos θ, y = r sin θ twice differentiated along the flow: ẍ = 0, ÿ = −g."""
+    *_, form = polar
+    r, th = form.q
+    assert is_zero([form.time_derivative(r * sp.cos(th), order=2)])
+    assert is_zero([form.time_derivative(r * sp.sin(th), order=2) + g])
+    # and numerically through lambdify
+    acc = lambdify_rhs(form, [m, g])([1.3, 0.4], [0.2, -0.7], [1.5, 9.81])
+    xdd = lambdify_expr(form.time_derivative(r * sp.cos(th), order=2), form, [m, g])
+    assert abs(float(xdd([1.3, 0.4], [0.2, -0.7], [1.5, 9.81]))) < 1e-14
+    assert acc.shape == (2,)
+
+
+# ------------------------------------------------------------------ impact
+
+
+@pytest.fixture(scope="module")
+def rod():
+    """A uniform rod (mass m, length l) in coordinates (x, z, θ) of its centre;
+    its left end p = (x − l/2 cos θ, z − l/2 sin θ) becomes a fixed pivot."""
+    x, z, th = q = sp.symbols("x z theta")
+    M = sp.diag(m, m, m * ell**2 / 12)
+    end = sp.Matrix([x - ell / 2 * sp.cos(th), z - ell / 2 * sp.sin(th)])
+    return q, M, end
+
+
+def test_rod_hitting_a_pivot_with_its_end(rod):
+    """Horizontal rod falling flat with speed v, its end catches on a pivot:
+    angular momentum about the pivot m v l/2 = (m l²/3) ω gives ω = 3v/(2l),
+    the centre moves at 3v/4, the impulse is m v/4 up and m v²/8 is lost."""
+    q, M, end = rod
+    mv, lv, v = 2.0, 0.8, 1.5
+    impact = impact_map(M, contact_jacobian(end, q), q, [m, ell])
+    qd_plus, Lam = impact([0.3, 1.0, 0.0], [0.0, -v, 0.0], [mv, lv])
+    np.testing.assert_allclose(qd_plus, [0.0, -0.75 * v, -1.5 * v / lv], atol=1e-14)
+    np.testing.assert_allclose(Lam, [0.0, mv * v / 4], atol=1e-14)
+    Mn = np.diag([mv, mv, mv * lv**2 / 12])
+    loss = 0.5 * mv * v**2 - 0.5 * qd_plus @ Mn @ qd_plus
+    assert loss == pytest.approx(mv * v**2 / 8, rel=1e-13)
+
+
+def test_rod_projection_form_agrees(rod):
+    """(II) with G = ∂q/∂θ of the pinned rod equals (I) at a generic state."""
+    q, M, end = rod
+    th = q[2]
+    # pinned at the end: centre = pivot + l/2 (cos θ, sin θ)
+    G = sp.Matrix([-ell / 2 * sp.sin(th), ell / 2 * sp.cos(th), 1])
+    aug = impact_map(M, contact_jacobian(end, q), q, [m, ell])
+    proj = projection_impact_map(M, G, q, [m, ell])
+    state, rates, p = [0.1, 0.7, 0.4], [1.2, -2.3, 3.1], [1.7, 0.6]
+    np.testing.assert_allclose(aug(state, rates, p)[0], proj(state, rates, p)[0], rtol=1e-13)
+
+
+def test_velocity_constraint_must_be_linear():
+    a, ad, b, bd = sp.symbols("a ad b bd")
+    jac = velocity_constraint_jacobian([sp.cos(a) * ad + b * bd], [ad, bd])
+    assert jac == sp.Matrix([[sp.cos(a), b]])
+    with pytest.raises(ValueError, match="linear"):
+        velocity_constraint_jacobian([ad**2], [ad, bd])
+
+
+def test_simulation_code_does_not_import_sympy():
+    """Only tests and tools use hopsim.mechanics: importing hopsim (engines and
+    models) must not pull in sympy."""
+    code = "import sys, hopsim, hopsim.models.slip; sys.exit('sympy' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
