@@ -82,7 +82,7 @@ def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     return min(100.0 * h0, h1, interval, h_max)
 
 
-@njit
+@njit(inline="always")
 def _combine(start, col, val, row, K, y, h, out):
     """out = y + h Σ_j M[row, j] K[j] over the nonzero coefficients of row."""
     n = y.shape[0]
@@ -90,9 +90,9 @@ def _combine(start, col, val, row, K, y, h, out):
         out[i] = 0.0
     for jj in range(start[row], start[row + 1]):
         a = val[jj]
-        kj = K[col[jj]]
+        j = col[jj]
         for i in range(n):
-            out[i] += a * kj[i]
+            out[i] += a * K[j, i]
     for i in range(n):
         out[i] = y[i] + h * out[i]
 

@@ -42,7 +42,7 @@ FLIGHT, STANCE = 0, 1
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def stance_accelerations(y, p):
     """(α̈, r̈) in stance: S eq. (49); with J_c = 0 and no preload, eq. (24)/(31).
     Also returns sin α and cos α, which every caller needs next."""
@@ -55,7 +55,7 @@ def stance_accelerations(y, p):
     return ddal, ddr, s, c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def com_acceleration(y, ddal, ddr, s, c):
     """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
     dal, r, dr = y[DAL], y[R], y[DR]
@@ -151,7 +151,7 @@ def flow(mode, tau, y0, p, out):
     out[AL] = y0[AL] + y0[DAL] * tau
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _foot_height(tau, y0, p):
     """Foot height h(τ) = z0 + ż0 τ − g τ²/2 − r0 cos(α0 + α̇ τ) and h'(τ)."""
     g, r0 = p[P_G], p[P_R0]
