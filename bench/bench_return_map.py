@@ -36,8 +36,12 @@ def machine() -> dict[str, str | int]:
                 break
     except OSError:
         pass
-    return {"cpu": cpu, "cores": os.cpu_count() or 0, "python": platform.python_version(),
-            "platform": platform.platform()}  # fmt: skip
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count() or 0,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
 
 
 def time_each(fn, states: np.ndarray) -> tuple[float, list[np.ndarray]]:
@@ -59,10 +63,14 @@ def main() -> None:
     model = SLIP()
     p = model.pack()
     rng = np.random.default_rng(0)
-    states = np.array([
-        model.state(xd_c=3.0 + 0.05 * rng.standard_normal(), z_c=0.26 + 0.005 * rng.standard_normal())
-        for _ in range(args.maps)
-    ])  # fmt: skip
+    states = np.array(
+        [
+            model.state(
+                xd_c=3.0 + 0.05 * rng.standard_normal(), z_c=0.26 + 0.005 * rng.standard_normal()
+            )
+            for _ in range(args.maps)
+        ]
+    )
     section_map = build_section_map(model.system, "apex", disable=("bottom",))
     section_map(states[0], 0, p, 60.0, RTOL, ATOL)  # compile outside the timing
 
@@ -70,8 +78,17 @@ def main() -> None:
         return section_map(y, 0, p, 60.0, RTOL, ATOL)[2]
 
     def via_simulate(y, backend):
-        tr = simulate(model, y, stop_at="apex", dt_sample=0.0, disable=("bottom",), t_end=60.0,
-                      backend=backend, rtol=RTOL, atol=ATOL)  # fmt: skip
+        tr = simulate(
+            model,
+            y,
+            stop_at="apex",
+            dt_sample=0.0,
+            disable=("bottom",),
+            t_end=60.0,
+            backend=backend,
+            rtol=RTOL,
+            atol=ATOL,
+        )
         return tr.events[-1].y_before
 
     via_simulate(states[0], "compiled")

@@ -48,8 +48,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)
     s = rep.summary
     print(f"  outcome: {s['outcome']['reason']}")
-    print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']}"
-          f" ({'as in the thesis' if s['outcome_as_thesis'] else 'DIFFERS from the thesis'})")  # fmt: skip
+    verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"
+    print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']} ({verdict})")
     for row in s["comparison"]:
         print(_format_row(row))
     print(f"report: {out.resolve()}")
@@ -64,8 +64,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("name", help="scenario name (see 'hopsim list')")
     run.add_argument("--out", help="report folder (default: reports/NAME)")
     run.add_argument("--backend", choices=BACKENDS, default="compiled")
-    run.add_argument("--set", action="append", metavar="NAME=VALUE",
-                     help="override a parameter, an initial coordinate or a run option")  # fmt: skip
+    run.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="override a parameter, an initial coordinate or a run option",
+    )
     run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
     run.set_defaults(func=cmd_run)
     return ap

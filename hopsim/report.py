@@ -36,8 +36,16 @@ def comparison_rows(scenario: Scenario, traj: Trajectory) -> list[dict[str, Any]
         ours = _finite_or_none(metrics.evaluate(traj, c.ours))
         diff = None if ours is None else abs(ours - c.thesis)
         rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
-        rows.append({"quantity": c.quantity, "thesis": c.thesis, "ours": ours,
-                     "abs_diff": diff, "rel_diff": rel, "note": c.note})  # fmt: skip
+        rows.append(
+            {
+                "quantity": c.quantity,
+                "thesis": c.thesis,
+                "ours": ours,
+                "abs_diff": diff,
+                "rel_diff": rel,
+                "note": c.note,
+            }
+        )
     return rows
 
 
@@ -46,10 +54,15 @@ def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
 
     def states(kind: str, after: bool) -> list[dict[str, float]]:
         return [
-            {"t": e.t, **{n: float(v) for n, v in zip(names, e.y_after if after else e.y_before,
-                                                       strict=True)}}
+            {
+                "t": e.t,
+                **{
+                    n: float(v)
+                    for n, v in zip(names, e.y_after if after else e.y_before, strict=True)
+                },
+            }
             for e in traj.events_of(kind)
-        ]  # fmt: skip
+        ]
 
     status = traj.outcome.status.name.lower()
     expected = scenario.expect_status in ("any", status)
@@ -76,8 +89,13 @@ def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
     }
 
 
-def run_scenario(scenario: Scenario, out: Path, backend: str = "compiled",
-                 figures: bool = True, animation: bool = True) -> Report:  # fmt: skip
+def run_scenario(
+    scenario: Scenario,
+    out: Path,
+    backend: str = "compiled",
+    figures: bool = True,
+    animation: bool = True,
+) -> Report:
     """Simulate ``scenario`` and write its report folder ``out``."""
     model = scenario.build_model()
     y0 = model.state(**scenario.initial)

@@ -15,9 +15,12 @@ from hopsim.params import ParameterError
 from hopsim.report import run_scenario
 
 EXPECTED = {
-    "slip-stable", "slip-unstable", "pitching-slip-passive", "pitching-slip-open-loop",
+    "slip-stable",
+    "slip-unstable",
+    "pitching-slip-passive",
+    "pitching-slip-open-loop",
     "body-slip-passive",
-}  # fmt: skip
+}
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +33,7 @@ def reports(tmp_path_factory):
 
 
 def test_every_scenario_is_listed():
-    assert EXPECTED <= set(scenarios.names())
+    assert set(scenarios.names()) >= EXPECTED
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -41,8 +44,18 @@ def test_outcome_as_in_thesis(reports, name):
 
 def test_summary_contents(reports):
     s = json.loads((reports["slip-stable"].folder / "summary.json").read_text())
-    for key in ("scenario", "model", "parameters", "outcome", "steps", "apex", "touchdown",
-                "liftoff", "step_durations", "comparison"):  # fmt: skip
+    for key in (
+        "scenario",
+        "model",
+        "parameters",
+        "outcome",
+        "steps",
+        "apex",
+        "touchdown",
+        "liftoff",
+        "step_durations",
+        "comparison",
+    ):
         assert key in s
     assert s["parameters"]["alpha_TD"] == 0.35
     assert s["initial_state"]["xd_c"] == 3.0
@@ -68,9 +81,12 @@ def test_exports_match_the_trajectory(reports):
     ("name", "tolerance"),
     # The scenario starts are the thesis's rounded apex states (3–4 digits), so the
     # first stride matches the tables to the rounding: 0.5 %.
-    [("pitching-slip-passive", 5e-3), ("pitching-slip-open-loop", 5e-3),
-     ("body-slip-passive", 5e-3)],
-)  # fmt: skip
+    [
+        ("pitching-slip-passive", 5e-3),
+        ("pitching-slip-open-loop", 5e-3),
+        ("body-slip-passive", 5e-3),
+    ],
+)
 def test_first_stride_matches_thesis_tables(reports, name, tolerance):
     for row in reports[name].summary["comparison"]:
         if row["quantity"].startswith("steps"):
@@ -88,8 +104,21 @@ def test_cli_list(capsys):
 
 
 def test_cli_run_with_settings(tmp_path, capsys):
-    code = main(["run", "slip-stable", "--out", str(tmp_path), "--no-animation",
-                 "--set", "t_end=1.5", "--set", "xd_c=3.1", "--set", "K_r=2100"])  # fmt: skip
+    code = main(
+        [
+            "run",
+            "slip-stable",
+            "--out",
+            str(tmp_path),
+            "--no-animation",
+            "--set",
+            "t_end=1.5",
+            "--set",
+            "xd_c=3.1",
+            "--set",
+            "K_r=2100",
+        ]
+    )
     assert code == 0
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["parameters"]["K_r"] == 2100.0 and s["initial_state"]["xd_c"] == 3.1
@@ -124,7 +153,8 @@ def test_malformed_scenario_names_the_key():
 
 
 def test_console_script_exit_code():
-    proc = subprocess.run([sys.executable, "-m", "hopsim.cli", "run", "nope"],
-                          capture_output=True, text=True)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "hopsim.cli", "run", "nope"], capture_output=True, text=True
+    )
     assert proc.returncode == 2
     assert "unknown scenario 'nope'" in proc.stderr

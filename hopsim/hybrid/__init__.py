@@ -5,5 +5,14 @@ from .simulate import BACKENDS, simulate
 from .system import Guard, HybridSystem, Phase
 from .trajectory import Event, Trajectory
 
-__all__ = ["BACKENDS", "Event", "Guard", "HybridSystem", "Outcome", "Phase", "Status",
-           "Trajectory", "simulate"]  # fmt: skip
+__all__ = [
+    "BACKENDS",
+    "Event",
+    "Guard",
+    "HybridSystem",
+    "Outcome",
+    "Phase",
+    "Status",
+    "Trajectory",
+    "simulate",
+]

@@ -112,10 +112,30 @@ def build_kernel(system: HybridSystem):
 
     @njit
     def kernel(
-        t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled, rtol, atol,
-        max_steps, dt_sample, chatter_n, chatter_window,
-        s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y_final,
-    ):  # fmt: skip
+        t0,
+        y0,
+        mode0,
+        p,
+        t_end,
+        max_events,
+        stop_guard,
+        stop_count,
+        enabled,
+        rtol,
+        atol,
+        max_steps,
+        dt_sample,
+        chatter_n,
+        chatter_window,
+        s_t,
+        s_y,
+        s_mode,
+        e_t,
+        e_k,
+        e_yb,
+        e_ya,
+        y_final,
+    ):
         n = y0.shape[0]
         sampling = dt_sample > 0.0
         cap_s = s_t.shape[0]
@@ -341,8 +361,10 @@ def build_kernel(system: HybridSystem):
 
 def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ...] = ()):
     """A jitted first-return map to the guard ``section``:
-    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y1)``. No samples, no event log: the lean path for
-    fixed-point searches, Jacobians and sweeps (one call ≈ one kernel run)."""
+    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y1)``.
+
+    No samples, no event log: the lean path for fixed-point searches, Jacobians
+    and sweeps (one call costs one kernel run)."""
     key = ("section", section, tuple(sorted(disable)))
     if key in system._kernel_cache:
         return system._kernel_cache[key]
@@ -359,10 +381,31 @@ def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ..
         s_t, s_y, s_mode = np.empty(1), np.empty((1, n)), np.empty(1, np.int64)
         e_t, e_k = np.empty(cap), np.empty(cap, np.int64)
         e_yb, e_ya, y1 = np.empty((cap, n)), np.empty((cap, n)), np.empty(n)
-        status, k_end, n_s, n_e, t, mode = kernel(
-            0.0, y0, mode0, p, t_max, cap - 2, stop, 1, enabled, rtol, atol, 100000, 0.0,
-            10, 1e-4, s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y1,
-        )  # fmt: skip
+        status, k_end, _, _, t, _ = kernel(
+            0.0,
+            y0,
+            mode0,
+            p,
+            t_max,
+            cap - 2,
+            stop,
+            1,
+            enabled,
+            rtol,
+            atol,
+            100000,
+            0.0,
+            10,
+            1e-4,
+            s_t,
+            s_y,
+            s_mode,
+            e_t,
+            e_k,
+            e_yb,
+            e_ya,
+            y1,
+        )
         if status == 0 and k_end != stop:
             status = _NO_RETURN
         return status, t, y1

@@ -30,7 +30,6 @@ C_EXTRA = np.ascontiguousarray(_c.C[N_STAGES + 1 :])
 D = np.ascontiguousarray(_c.D)
 
 
-
 def _sparse_rows(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """CSR form (row start, column, value) of a tableau: DOP853's coefficient
     matrices are a quarter zeros, and skipping them is what the stage loops

@@ -40,8 +40,9 @@ class RawRun:
             self.s_y.append(np.array(y, dtype=float))
             self.s_mode.append(int(mode))
 
-    def event(self, t: float, k: int, yb: np.ndarray, ya: np.ndarray, mode_b: int,
-              mode_a: int) -> None:  # fmt: skip
+    def event(
+        self, t: float, k: int, yb: np.ndarray, ya: np.ndarray, mode_b: int, mode_a: int
+    ) -> None:
         self.e_t.append(float(t))
         self.e_k.append(int(k))
         self.e_yb.append(np.array(yb, dtype=float))

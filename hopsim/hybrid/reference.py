@@ -95,16 +95,26 @@ def run_reference(
 
         events = [
             _armed_event(
-                system, k, p, t,
+                system,
+                k,
+                p,
+                t,
                 k != just_fired and system.guards[k].direction * system.guard(k, t, y, p) < 0.0,
             )
             for k in ks
-        ]  # fmt: skip
+        ]
         max_step = np.inf if system.max_step is None else system.max_step(mode, y, p)
         sol = solve_ivp(
-            fun, (t, t_phase_end), y, method="DOP853", rtol=rtol, atol=atol,
-            events=events, dense_output=True, max_step=max_step,
-        )  # fmt: skip
+            fun,
+            (t, t_phase_end),
+            y,
+            method="DOP853",
+            rtol=rtol,
+            atol=atol,
+            events=events,
+            dense_output=True,
+            max_step=max_step,
+        )
         if sol.status == -1:
             return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
         fired = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]

@@ -20,9 +20,23 @@ BACKENDS = ("compiled", "reference")
 
 
 def _run_compiled(
-    system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled, rtol, atol,
-    max_steps, dt_sample, chatter_n, chatter_window,
-) -> RawRun:  # fmt: skip
+    system,
+    t0,
+    y0,
+    mode0,
+    p,
+    t_end,
+    max_events,
+    stop_guard,
+    stop_count,
+    enabled,
+    rtol,
+    atol,
+    max_steps,
+    dt_sample,
+    chatter_n,
+    chatter_window,
+) -> RawRun:
     kernel = build_kernel(system)
     n = y0.shape[0]
     cap_e = min(max_events, 4096) + 2
@@ -34,10 +48,30 @@ def _run_compiled(
         e_yb, e_ya, y_final = np.empty((cap_e, n)), np.empty((cap_e, n)), np.empty(n)
         p_run = p.copy()  # resets may update parameters: every attempt starts afresh
         status, k_end, n_s, n_e, t, mode = kernel(
-            t0, y0, mode0, p_run, t_end, max_events, stop_guard, stop_count, enabled, rtol,
-            atol, max_steps, dt_sample, chatter_n, chatter_window,
-            s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y_final,
-        )  # fmt: skip
+            t0,
+            y0,
+            mode0,
+            p_run,
+            t_end,
+            max_events,
+            stop_guard,
+            stop_count,
+            enabled,
+            rtol,
+            atol,
+            max_steps,
+            dt_sample,
+            chatter_n,
+            chatter_window,
+            s_t,
+            s_y,
+            s_mode,
+            e_t,
+            e_k,
+            e_yb,
+            e_ya,
+            y_final,
+        )
         if status != Status.BUFFER_FULL:
             break
         cap_e, cap_s = 2 * cap_e, 2 * cap_s
@@ -112,26 +146,47 @@ def simulate(
     for name in disable:
         enabled[system.guard_index(name)] = False
     p = model.pack()
-    args = (system, t0, y0, mode0, p, t_end, max_events, stop_guard, stop_count, enabled, rtol,
-            atol)  # fmt: skip
+    args = (
+        system,
+        t0,
+        y0,
+        mode0,
+        p,
+        t_end,
+        max_events,
+        stop_guard,
+        stop_count,
+        enabled,
+        rtol,
+        atol,
+    )
     if backend == "compiled":
         run = _run_compiled(*args, max_steps, dt_sample, chatter_n, chatter_window)
     else:
         run = run_reference(*args, dt_sample, chatter_n, chatter_window)
     events = [
         Event(
-            t=float(t), guard=system.guards[k].name, kind=system.guards[k].kind,
+            t=float(t),
+            guard=system.guards[k].name,
+            kind=system.guards[k].kind,
             phase_before=system.guards[k].phase,
             phase_after=system.guards[k].target or system.guards[k].phase,
-            y_before=np.asarray(yb), y_after=np.asarray(ya),
+            y_before=np.asarray(yb),
+            y_after=np.asarray(ya),
         )
         for t, k, yb, ya in zip(run.e_t, run.e_k, run.e_yb, run.e_ya, strict=True)
-    ]  # fmt: skip
+    ]
     y = np.array(run.s_y) if run.s_y else np.zeros((0, system.n))
     traj = Trajectory(
-        model=model, t=np.array(run.s_t), y=y, mode=np.array(run.s_mode, dtype=np.int64),
-        events=events, outcome=_outcome(system, run), backend=backend, params=p,
-    )  # fmt: skip
+        model=model,
+        t=np.array(run.s_t),
+        y=y,
+        mode=np.array(run.s_mode, dtype=np.int64),
+        events=events,
+        outcome=_outcome(system, run),
+        backend=backend,
+        params=p,
+    )
     _check_finite(traj)
     return traj
 

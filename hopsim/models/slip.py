@@ -37,8 +37,9 @@ P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD, P_FIXED, P_ALPHA_TD = range(8)
 N_P = 8
 
 FLIGHT, STANCE = 0, 1
-(TOUCHDOWN, APEX, COM_GROUND, LIFTOFF, BOTTOM, LEG_HORIZONTAL, LEG_COLLAPSED,
- CONTACT_LOST) = range(8)  # fmt: skip
+(TOUCHDOWN, APEX, COM_GROUND, LIFTOFF, BOTTOM, LEG_HORIZONTAL, LEG_COLLAPSED, CONTACT_LOST) = range(
+    8
+)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 
 
@@ -103,8 +104,8 @@ def guard(k, t, y, p):
         return y[R] - p[P_R0]
     if k == BOTTOM:
         return y[DR]
-    if k == LEG_HORIZONTAL:
-        return abs(y[AL]) - 0.5 * math.pi
+    if k == LEG_HORIZONTAL:  # cos α = 0: the leg passes ±π/2 (mod 2π after somersaults)
+        return -math.cos(y[AL])
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
@@ -243,20 +244,48 @@ PHASES = (
 )
 
 GUARDS = (
-    Guard("touchdown", "flight", -1, "stance",
-          description="foot height z_c − r0 cos α reaches 0"),
+    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
     Guard("apex", "flight", -1, "flight", description="ż_c = 0 (S eq. (28))"),
-    Guard("com_ground", "flight", -1, None, kind="fall", outcome=Status.FELL,
-          start_violation=Status.FELL, description="COM below ground"),
+    Guard(
+        "com_ground",
+        "flight",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        start_violation=Status.FELL,
+        description="COM below ground",
+    ),
     Guard("liftoff", "stance", +1, "flight", description="r = r0"),
     Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
-    Guard("leg_horizontal", "stance", +1, None, kind="fall", outcome=Status.FELL,
-          description="leg beyond ±π/2 in stance"),
-    Guard("leg_collapsed", "stance", -1, None, kind="fall", outcome=Status.FELL,
-          description="leg compressed below 1 % of r0"),
-    Guard("contact_lost", "stance", -1, None, kind="contact_lost",
-          outcome=Status.CONTACT_LOST, description="normal ground force below 0"),
-)  # fmt: skip
+    Guard(
+        "leg_horizontal",
+        "stance",
+        +1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        description="leg beyond ±π/2 in stance",
+    ),
+    Guard(
+        "leg_collapsed",
+        "stance",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        description="leg compressed below 1 % of r0",
+    ),
+    Guard(
+        "contact_lost",
+        "stance",
+        -1,
+        None,
+        kind="contact_lost",
+        outcome=Status.CONTACT_LOST,
+        description="normal ground force below 0",
+    ),
+)
 
 SYSTEM = HybridSystem(
     name="slip-family",
@@ -298,8 +327,9 @@ class PitchingSLIPParams(Params):
 class SLIPParams(PitchingSLIPParams):
     """S Table 3 plus the touchdown angle α_TD,des of eq. (23)."""
 
-    alpha_TD: float = param(0.35, "rad", "leg angle held in flight", min=-1.5707963,
-                            max=1.5707963, strict=False)  # fmt: skip
+    alpha_TD: float = param(
+        0.35, "rad", "leg angle held in flight", min=-1.5707963, max=1.5707963, strict=False
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -327,9 +357,16 @@ class _SLIPFamily(Model):
 
     def default_state(self) -> dict[str, float]:
         pr = self.params
-        return {"x_c": 0.0, "xd_c": 0.0, "z_c": 1.2 * pr.r0, "zd_c": 0.0,
-                "alpha": getattr(pr, "alpha_TD", math.pi), "alphad": 0.0,
-                "r": pr.r0, "rd": 0.0}  # fmt: skip
+        return {
+            "x_c": 0.0,
+            "xd_c": 0.0,
+            "z_c": 1.2 * pr.r0,
+            "zd_c": 0.0,
+            "alpha": getattr(pr, "alpha_TD", math.pi),
+            "alphad": 0.0,
+            "r": pr.r0,
+            "rd": 0.0,
+        }
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         pr = self.params

@@ -18,8 +18,7 @@ from ..models import get_model
 from ..models.base import Model
 from ..params import ParameterError
 
-RUN_OPTIONS = {"t_end": float, "dt_sample": float, "max_events": int, "rtol": float,
-               "atol": float}  # fmt: skip
+RUN_OPTIONS = {"t_end": float, "dt_sample": float, "max_events": int, "rtol": float, "atol": float}
 DEFAULT_RUN = {"t_end": 10.0, "dt_sample": 1e-3}
 STATUSES = {"completed", "fell", "no_touchdown", "chattering", "contact_lost", "any"}
 
@@ -68,7 +67,9 @@ class Scenario:
                 run[name] = RUN_OPTIONS[name](value)
             else:
                 known = ", ".join([*cls.ParamsType.names(), *state_names, *RUN_OPTIONS])
-                raise ParameterError(f"--set: unknown name {name!r} for {self.name}; known: {known}")
+                raise ParameterError(
+                    f"--set: unknown name {name!r} for {self.name}; known: {known}"
+                )
         return dataclasses.replace(self, params=params, initial=initial, run=run)
 
 
@@ -119,12 +120,26 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         missing = {"quantity", "thesis", "ours"} - set(row)
         if missing:
             raise ParameterError(f"{source}: [[compare]] row {i + 1} lacks {sorted(missing)}")
-        rows.append(Compare(str(row["quantity"]), float(row["thesis"]), str(row["ours"]),
-                            str(row.get("note", ""))))  # fmt: skip
+        rows.append(
+            Compare(
+                str(row["quantity"]),
+                float(row["thesis"]),
+                str(row["ours"]),
+                str(row.get("note", "")),
+            )
+        )
     scenario = Scenario(
-        name=name, title=str(data.get("title", name)), source=str(data.get("source", "")),
-        model=model, description=str(data.get("description", "")).strip(), params=params,
-        initial=initial, phase=phase, run=run, expect_status=expect, compare=tuple(rows),
-    )  # fmt: skip
+        name=name,
+        title=str(data.get("title", name)),
+        source=str(data.get("source", "")),
+        model=model,
+        description=str(data.get("description", "")).strip(),
+        params=params,
+        initial=initial,
+        phase=phase,
+        run=run,
+        expect_status=expect,
+        compare=tuple(rows),
+    )
     scenario.build_model().state(**initial)  # unknown names and bad values fail here
     return scenario
