@@ -33,8 +33,9 @@ def is_zero(expr) -> bool:
 def test_damped_pendulum():
     """θ measured from the downward vertical: m l² θ̈ = −m g l sin θ − c θ̇."""
     th = dynamicsymbols("theta")
-    form = euler_lagrange([th], T=m * ell**2 * th.diff() ** 2 / 2, V=-m * g * ell * sp.cos(th),
-                          Q=[-c * th.diff()])  # fmt: skip
+    form = euler_lagrange(
+        [th], T=m * ell**2 * th.diff() ** 2 / 2, V=-m * g * ell * sp.cos(th), Q=[-c * th.diff()]
+    )
     (q,), (qd,) = form.q, form.qd
     assert is_zero(form.mass_matrix - sp.Matrix([[m * ell**2]]))
     assert is_zero(form.forcing - sp.Matrix([-m * g * ell * sp.sin(q) - c * qd]))
@@ -51,8 +52,9 @@ def test_damped_pendulum():
 def test_forced_mass_spring_with_plain_symbols_and_time():
     """m ẍ = −k x + F0 cos(ω t), given as plain symbols with an explicit time."""
     x, xd, t = sp.symbols("x xd t")
-    form = euler_lagrange([x], T=m * xd**2 / 2, V=k * x**2 / 2, Q=[F0 * sp.cos(w * t)], qd=[xd],
-                          t=t)  # fmt: skip
+    form = euler_lagrange(
+        [x], T=m * xd**2 / 2, V=k * x**2 / 2, Q=[F0 * sp.cos(w * t)], qd=[xd], t=t
+    )
     assert form.q == (x,) and form.qd == (xd,)
     assert is_zero(form.mass_matrix - sp.Matrix([[m]]))
     assert is_zero(form.forcing - sp.Matrix([-k * x + F0 * sp.cos(w * t)]))

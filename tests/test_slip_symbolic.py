@@ -59,8 +59,16 @@ def is_zero(expr) -> bool:
 
 
 def test_flat_layout():
-    layout = (slip.P_M, slip.P_KR, slip.P_R0, slip.P_G, slip.P_JC, slip.P_PRELOAD, slip.P_FIXED,
-              slip.P_ALPHA_TD)  # fmt: skip
+    layout = (
+        slip.P_M,
+        slip.P_KR,
+        slip.P_R0,
+        slip.P_G,
+        slip.P_JC,
+        slip.P_PRELOAD,
+        slip.P_FIXED,
+        slip.P_ALPHA_TD,
+    )
     assert layout == tuple(range(8))
     assert slip.STATE_NAMES == ("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "r", "rd")
     assert (slip.TOUCHDOWN, slip.LIFTOFF, slip.CONTACT_LOST) == (0, 3, 7)
@@ -87,12 +95,25 @@ def stance():
     com = [form.time_derivative(e, order=k, accelerations=acc) for e in (xc, zc) for k in (1, 2)]
     dxc, ddxc, dzc, ddzc = com
     return SimpleNamespace(
-        form=form, al=al, r=r, dal=dal, dr=dr, T=T.subs(plain), V=V.subs(plain), acc=acc,
-        acc_forced=acc_forced, xc=xc, zc=zc, dxc=dxc, ddxc=ddxc, dzc=dzc, ddzc=ddzc,
+        form=form,
+        al=al,
+        r=r,
+        dal=dal,
+        dr=dr,
+        T=T.subs(plain),
+        V=V.subs(plain),
+        acc=acc,
+        acc_forced=acc_forced,
+        xc=xc,
+        zc=zc,
+        dxc=dxc,
+        ddxc=ddxc,
+        dzc=dzc,
+        ddzc=ddzc,
         rhs=lambdify_rhs(free, PARAMS),
         kinematics=lambdify_expr(sp.Matrix([dxc, ddxc, dzc, ddzc]), free, PARAMS),
         com_velocity=lambdify_expr(sp.Matrix([dxc, dzc]), free, PARAMS),
-    )  # fmt: skip
+    )
 
 
 def stance_states(rng, p, n=N_STATES, r_range=(0.3, 1.0), extending=False):
@@ -112,16 +133,21 @@ def test_stance_equations_are_the_thesis_equations(stance):
     """The Lagrangian gives S eq. (49) (preload 1), and with J_c = 0, no preload,
     eq. (24)/(31) and, with the actuation, eq. (36)."""
     al, r, dal, dr = stance.al, stance.r, stance.dal, stance.dr
-    eq49 = sp.Matrix([
-        -2 * m * r * dr / (J_c + m * r**2) * dal + m * g * r * sp.sin(al) / (J_c + m * r**2)
-        + tau / (J_c + m * r**2),
-        r * dal**2 + g * (1 - sp.cos(al)) - K_r / m * (r - r0) + f / m,
-    ])  # fmt: skip
+    eq49 = sp.Matrix(
+        [
+            -2 * m * r * dr / (J_c + m * r**2) * dal
+            + m * g * r * sp.sin(al) / (J_c + m * r**2)
+            + tau / (J_c + m * r**2),
+            r * dal**2 + g * (1 - sp.cos(al)) - K_r / m * (r - r0) + f / m,
+        ]
+    )
     assert is_zero(stance.acc_forced.subs(pre, 1) - eq49)
-    eq36 = sp.Matrix([
-        -2 * dr / r * dal + g / r * sp.sin(al) + tau / (m * r**2),
-        r * dal**2 - g * sp.cos(al) - K_r / m * (r - r0) + f / m,
-    ])  # fmt: skip
+    eq36 = sp.Matrix(
+        [
+            -2 * dr / r * dal + g / r * sp.sin(al) + tau / (m * r**2),
+            r * dal**2 - g * sp.cos(al) - K_r / m * (r - r0) + f / m,
+        ]
+    )
     assert is_zero(stance.acc_forced.subs({pre: 0, J_c: 0}) - eq36)
     assert is_zero(stance.form.mass_matrix - sp.diag(J_c + m * r**2, m))
 
@@ -209,8 +235,12 @@ def test_observable_energy_is_conserved_by_the_vector_field(name):
     p = model.pack()
     ys = sp.symbols("x xd z zd a ad r rd")
     _, xd, z, zd, _, ad, r, _ = ys
-    E = (m * (xd**2 + zd**2) / 2 + J_c * ad**2 / 2 + m * g * z
-         + K_r * (r - r0 - pre * m * g / K_r) ** 2 / 2)  # fmt: skip
+    E = (
+        m * (xd**2 + zd**2) / 2
+        + J_c * ad**2 / 2
+        + m * g * z
+        + K_r * (r - r0 - pre * m * g / K_r) ** 2 / 2
+    )
     grad = sp.lambdify([ys, PARAMS], sp.Matrix([E]).jacobian(ys), modules="numpy")
     E_num = sp.lambdify([ys, PARAMS], E, modules="numpy")
     Y = stance_states(np.random.default_rng(4), p)
@@ -251,14 +281,20 @@ def touchdown():
     stance_q = sp.Matrix([x_f - r * sp.sin(al), r * sp.cos(al), al, r])
     G = stance_q.jacobian([al, r])
     return SimpleNamespace(
-        flight=flight, ext=ext,
+        flight=flight,
+        ext=ext,
         flight_map=impact_map(flight.mass_matrix, normal.T * J_foot, flight.q, PARAMS),
         radial=sp.lambdify([flight.q, PARAMS], leg.T * J_foot, modules="numpy"),
         ext_map=impact_map(ext.mass_matrix, contact_jacobian(foot_ext, ext.q), ext.q, PARAMS),
         proj_map=projection_impact_map(ext.mass_matrix, G, ext.q, PARAMS),
-        T_flight=lambdify_expr(T_flight.subs({x_t.diff(): flight.qd[0], z_t.diff(): flight.qd[1],
-                                              al_t.diff(): flight.qd[2]}), flight, PARAMS),
-    )  # fmt: skip
+        T_flight=lambdify_expr(
+            T_flight.subs(
+                {x_t.diff(): flight.qd[0], z_t.diff(): flight.qd[1], al_t.diff(): flight.qd[2]}
+            ),
+            flight,
+            PARAMS,
+        ),
+    )
 
 
 def touchdown_states(rng, model, n=N_STATES, mu_zero=False):
@@ -366,8 +402,9 @@ def test_touchdown_momentum_and_energy(touchdown, name):
             if mu_zero or J == 0.0:
                 assert abs(T_minus - T_plus_flight) <= floor
                 if mu_zero:
-                    assert_close(yp[[slip.DXC, slip.DZC, slip.DAL]],
-                                 y[[slip.DXC, slip.DZC, slip.DAL]])  # fmt: skip
+                    assert_close(
+                        yp[[slip.DXC, slip.DZC, slip.DAL]], y[[slip.DXC, slip.DZC, slip.DAL]]
+                    )
 
 
 # ------------------------------------------------------------------ lift-off
