@@ -128,6 +128,16 @@ def simulate(
     Physics outcomes are reported in ``Trajectory.outcome``; misuse raises.
     """
     system = model.system
+    # plain Python/NumPy scalars: an int where a float is expected would make
+    # numba compile the kernel a second time
+    t0, t_end, rtol, atol = float(t0), float(t_end), float(rtol), float(atol)
+    dt_sample, chatter_window = float(dt_sample), float(chatter_window)
+    max_events, stop_count, chatter_n, max_steps = (
+        int(max_events),
+        int(stop_count),
+        int(chatter_n),
+        int(max_steps),
+    )
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     mode0 = system.phase_index(phase or model.initial_phase)
@@ -185,6 +195,9 @@ def simulate(
         events=events,
         outcome=_outcome(system, run),
         backend=backend,
+        t_start=t0,
+        phase_start=mode0,
+        t_final=run.t,
         params=p,
     )
     _check_finite(traj)

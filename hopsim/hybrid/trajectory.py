@@ -34,7 +34,9 @@ class Trajectory:
     """Everything a run produced.
 
     ``t``, ``y``, ``mode`` are the samples (a uniform grid plus the states just
-    before and after every event, so jumps show in plots); ``events`` is the log.
+    before and after every event, so jumps show in plots; empty when the run was
+    made with ``dt_sample=0``); ``events`` is the log. ``t_start``,
+    ``phase_start`` and ``t_final`` bound the run whether or not it was sampled.
     """
 
     model: Model
@@ -44,6 +46,9 @@ class Trajectory:
     events: list[Event]
     outcome: Outcome
     backend: str
+    t_start: float
+    phase_start: int
+    t_final: float
     params: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
     @property
@@ -74,7 +79,7 @@ class Trajectory:
     def phase_intervals(self, phase: str) -> list[tuple[float, float]]:
         """(start, end) times of every occurrence of ``phase``."""
         out: list[tuple[float, float]] = []
-        start = self.t[0] if self.phase_names[int(self.mode[0])] == phase else None
+        start = self.t_start if self.phase_names[self.phase_start] == phase else None
         for e in self.events:
             if e.phase_before == phase and e.phase_after != phase and start is not None:
                 out.append((start, e.t))
@@ -82,12 +87,14 @@ class Trajectory:
             elif e.phase_after == phase and e.phase_before != phase:
                 start = e.t
         if start is not None:
-            out.append((start, float(self.t[-1])))
+            out.append((start, self.t_final))
         return out
 
     def step_durations(self) -> list[dict[str, float]]:
-        """Flight time T_f and stance time T_s of each step (S Fig. 15): a step
-        is a flight phase followed by a stance phase."""
+        """Flight time T_f and stance time T_s of each step (S Fig. 15): step i
+        is the i-th stance phase with the flight before it. A run started at an
+        apex therefore has a first T_f of half a flight, and a run that ends in
+        stance a last T_s cut short."""
         flights = self.phase_intervals("flight")
         stances = self.phase_intervals("stance")
         rows = []
@@ -95,7 +102,9 @@ class Trajectory:
             before = [f for f in flights if abs(f[1] - s0) < 1e-12]
             if not before or s1 <= s0:
                 continue
-            rows.append({"step": i + 1, "T_f": before[0][1] - before[0][0], "T_s": s1 - s0})
+            rows.append(
+                {"step": i + 1, "T_f": float(before[0][1] - before[0][0]), "T_s": float(s1 - s0)}
+            )
         return rows
 
     # --- export ---------------------------------------------------------------

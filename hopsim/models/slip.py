@@ -382,8 +382,24 @@ class _SLIPFamily(Model):
                 raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
             if self.fixed_angle and y[DAL] != 0.0:
                 raise ParameterError("the SLIP holds its leg in flight: alphad must be 0")
-        elif not 0.0 < y[R] <= pr.r0:
-            raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
+        else:
+            if not 0.0 < y[R] <= pr.r0:
+                raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
+            # the COM slots must be the stance kinematics of (alpha, r) with the foot on the ground
+            s, c = math.sin(y[AL]), math.cos(y[AL])
+            want = {
+                "z_c": y[R] * c,
+                "xd_c": -y[DR] * s - y[R] * y[DAL] * c,
+                "zd_c": y[DR] * c - y[R] * y[DAL] * s,
+            }
+            for name, value in want.items():
+                if abs(y[STATE_NAMES.index(name)] - value) > 1e-9 * (1.0 + abs(value)):
+                    raise ParameterError(
+                        f"stance start: {name} = {y[STATE_NAMES.index(name)]:.6g} does not put "
+                        f"the foot on the ground; with alpha, alphad, r, rd as given it must be "
+                        f"{value:.12g} (z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, "
+                        f"ż_c = ṙ cos α − r α̇ sin α)"
+                    )
 
     def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
         """COM and foot, energy parts (S eq. (37), with the preload of §4.3.1 and
