@@ -75,40 +75,62 @@ def build_kernel(system: HybridSystem):
     def locate(k, F, t_a, h, y_a, ga, t_b, gb, p, buf):
         """Root of guard k in (t_a, t_b] with ga < 0 <= gb (direction applied).
 
-        Illinois false position, falling back to bisection when the bracket does
-        not halve; returns the post-trigger end of the final bracket."""
-        a, b = t_a, t_b
+        Brent's method (inverse quadratic interpolation, secant, bisection) on
+        the step's interpolant, with the tightest bracket lo < root <= hi kept
+        alongside; returns hi, the post-trigger end (half-open rule)."""
         if gb == 0.0:
-            return b
-        side = 0
-        width = b - a
-        bisect = False
-        for _ in range(200):
-            tol = 4.0 * 2.220446049250313e-16 * max(abs(a), abs(b), 1.0)
-            if b - a <= tol:
+            return t_b
+        a, fa, b, fb = t_a, ga, t_b, gb
+        lo, hi = t_a, t_b
+        c, fc = a, fa
+        d = b - a
+        e = d
+        for _ in range(100):
+            if (fb >= 0.0) == (fc >= 0.0):
+                c, fc = a, fa
+                d = b - a
+                e = d
+            if abs(fc) < abs(fb):
+                a, b, c = b, c, b
+                fa, fb, fc = fb, fc, fb
+            tol = 2.0 * 2.220446049250313e-16 * max(abs(b), 1.0)
+            m = 0.5 * (c - b)
+            if abs(m) <= tol or fb == 0.0 or hi - lo <= 2.0 * tol:
                 break
-            if bisect:
-                c = 0.5 * (a + b)
+            if abs(e) >= tol and abs(fa) > abs(fb):
+                s = fb / fa
+                if a == c:
+                    pp = 2.0 * m * s
+                    q = 1.0 - s
+                else:
+                    q = fa / fc
+                    r = fb / fc
+                    pp = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0))
+                    q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+                if pp > 0.0:
+                    q = -q
+                else:
+                    pp = -pp
+                if 2.0 * pp < min(3.0 * m * q - abs(tol * q), abs(e * q)):
+                    e = d
+                    d = pp / q
+                else:
+                    d = m
+                    e = m
             else:
-                c = b - gb * (b - a) / (gb - ga)
-                if not (a < c < b):
-                    c = 0.5 * (a + b)
-            gc = guard_on_interpolant(k, F, t_a, h, y_a, c, p, buf)
-            if gc >= 0.0:
-                b, gb = c, gc
-                if side == 1:
-                    ga *= 0.5
-                side = 1
-                if gc == 0.0:
-                    break
+                d = m
+                e = m
+            a, fa = b, fb
+            if abs(d) > tol:
+                b += d
             else:
-                a, ga = c, gc
-                if side == -1:
-                    gb *= 0.5
-                side = -1
-            bisect = (b - a) > 0.5 * width
-            width = b - a
-        return b
+                b += tol if m > 0.0 else -tol
+            fb = guard_on_interpolant(k, F, t_a, h, y_a, b, p, buf)
+            if fb >= 0.0:
+                hi = min(hi, b)
+            else:
+                lo = max(lo, b)
+        return hi
 
     @njit
     def kernel(
@@ -154,7 +176,7 @@ def build_kernel(system: HybridSystem):
         y_new = np.empty(n)
         y_ev = np.empty(n)
         buf = np.empty(n)
-        work = np.empty(n)
+        work = np.empty(2 * n)
         armed = np.zeros(n_guards, dtype=np.bool_)
         status = _COMPLETED
         k_end = -1

@@ -100,18 +100,25 @@ def _combine(start, col, val, row, K, y, h, out):
 def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
     """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
     last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;
-    ``dy`` is work space."""
+    ``dy`` is work space of length 2n."""
     n = y.shape[0]
-    K[0, :] = f_old
+    y_s = dy[:n]  # stage state
+    k_s = dy[n:]  # stage derivative, copied into K: no array views inside the loop
+    for i in range(n):
+        K[0, i] = f_old[i]
     for s in range(1, N_STAGES):
-        _combine(A_START, A_COL, A_VAL, s, K, y, h, dy)
-        f(mode, t + C[s] * h, dy, p, K[s])
+        _combine(A_START, A_COL, A_VAL, s, K, y, h, y_s)
+        f(mode, t + C[s] * h, y_s, p, k_s)
+        for i in range(n):
+            K[s, i] = k_s[i]
     for i in range(n):
         acc = 0.0
         for jj in range(B_COL.shape[0]):
             acc += B_VAL[jj] * K[B_COL[jj], i]
         y_new[i] = y[i] + h * acc
-    f(mode, t + h, y_new, p, K[N_STAGES])
+    f(mode, t + h, y_new, p, k_s)
+    for i in range(n):
+        K[N_STAGES, i] = k_s[i]
 
 
 @njit
@@ -156,7 +163,7 @@ def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
             F[3 + r, i] = h * acc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dense_eval(F, t_old, h, y_old, t, out):
     """Evaluate the DOP853 interpolant of one step at time ``t`` into ``out``."""
     x = (t - t_old) / h
