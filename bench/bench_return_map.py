@@ -75,7 +75,7 @@ def main() -> None:
     section_map(states[0], 0, p, 60.0, RTOL, ATOL)  # compile outside the timing
 
     def compiled(y):
-        return section_map(y, 0, p, 60.0, RTOL, ATOL)[2]
+        return section_map(y, 0, p, 60.0, RTOL, ATOL)[3]
 
     def via_simulate(y, backend):
         tr = simulate(

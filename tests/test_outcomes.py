@@ -42,14 +42,15 @@ def test_section_map_reports_no_return():
     model = SLIP()
     section_map = build_section_map(model.system, "apex", disable=("bottom",))
     y0 = model.state(xd_c=3.0, z_c=0.26)
-    status, t, _ = section_map(y0, 0, model.pack(), 0.1, 1e-11, 1e-12)
+    status, t, _, _ = section_map(y0, 0, model.pack(), 0.1, 1e-11, 1e-12)
     assert Status(status) == Status.NO_RETURN and t == pytest.approx(0.1)
-    status, t, y1 = section_map(y0, 0, model.pack(), 10.0, 1e-11, 1e-12)
+    status, t, yb, y1 = section_map(y0, 0, model.pack(), 10.0, 1e-11, 1e-12)
     assert Status(status) == Status.COMPLETED and y1[3] == pytest.approx(0.0, abs=1e-12)
     # the same map through simulate()
     tr = simulate(model, y0, stop_at="apex", disable=("bottom",), dt_sample=0.0)
     assert t == pytest.approx(tr.events[-1].t, abs=1e-14)
     np.testing.assert_allclose(y1, tr.events[-1].y_after, atol=1e-14)
+    np.testing.assert_allclose(yb, tr.events[-1].y_before, atol=1e-14)
 
 
 def test_stop_at_unknown_guard_lists_known():

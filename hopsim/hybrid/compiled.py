@@ -383,7 +383,8 @@ def build_kernel(system: HybridSystem):
 
 def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ...] = ()):
     """A jitted first-return map to the guard ``section``:
-    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y1)``.
+    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y_before, y_after)``
+    with the state just before and just after the section event's reset.
 
     No samples, no event log: the lean path for fixed-point searches, Jacobians
     and sweeps (one call costs one kernel run)."""
@@ -403,7 +404,7 @@ def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ..
         s_t, s_y, s_mode = np.empty(1), np.empty((1, n)), np.empty(1, np.int64)
         e_t, e_k = np.empty(cap), np.empty(cap, np.int64)
         e_yb, e_ya, y1 = np.empty((cap, n)), np.empty((cap, n)), np.empty(n)
-        status, k_end, _, _, t, _ = kernel(
+        status, k_end, _, n_e, t, _ = kernel(
             0.0,
             y0,
             mode0,
@@ -430,7 +431,8 @@ def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ..
         )
         if status == 0 and k_end != stop:
             status = _NO_RETURN
-        return status, t, y1
+        y_before = e_yb[n_e - 1].copy() if n_e > 0 else y1.copy()
+        return status, t, y_before, y1
 
     system._kernel_cache[key] = section_map
     return section_map

@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
 from ..params import ParameterError, Params
 
@@ -24,6 +25,7 @@ class Model:
     ParamsType: ClassVar[type[Params]]
     system: ClassVar[HybridSystem]
     initial_phase: ClassVar[str] = "flight"
+    conservative: ClassVar[bool] = False  # energy conserved: gaits come in families
 
     def __init__(self, params: Params | None = None, **changes: float) -> None:
         base = params if params is not None else self.ParamsType()
@@ -50,6 +52,10 @@ class Model:
     def default_state(self) -> dict[str, float]:
         """Named initial coordinates used where a scenario gives none."""
         raise NotImplementedError
+
+    def sections(self) -> dict[str, Section]:
+        """The model's standard Poincaré sections by name."""
+        return {}
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         """Raise :class:`ParameterError` if ``y`` is no admissible start."""

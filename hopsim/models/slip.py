@@ -24,6 +24,7 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
+from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
 from ..params import ParameterError, Params, param
 from .base import Model
@@ -368,6 +369,34 @@ class _SLIPFamily(Model):
             "rd": 0.0,
         }
 
+    def sections(self) -> dict[str, Section]:
+        """``apex``: S eq. (28) with the reduced state (29) (SLIP) or (35);
+        ``touchdown``: just after the impact (TD⁺), reduced to the stance
+        coordinates (α, α̇, ṙ) with r = r0 and the COM from the stance
+        kinematics (α held at α_TD for the SLIP)."""
+        r0 = self.params.r0
+        leg = {"r": r0, "rd": 0.0}
+        if self.fixed_angle:
+            apex = Section("apex", "apex", "flight", ("xd_c", "z_c"),
+                           {"x_c": 0.0, "zd_c": 0.0, "alpha": self.params.alpha_TD,
+                            "alphad": 0.0, **leg})  # fmt: skip
+            td_coords: tuple[str, ...] = ("alphad", "rd")
+            td_fixed = {"x_c": 0.0, "alpha": self.params.alpha_TD, "r": r0}
+        else:
+            apex = Section("apex", "apex", "flight", ("xd_c", "z_c", "alpha", "alphad"),
+                           {"x_c": 0.0, "zd_c": 0.0, **leg})  # fmt: skip
+            td_coords = ("alpha", "alphad", "rd")
+            td_fixed = {"x_c": 0.0, "r": r0}
+
+        def stance_com(v: dict[str, float]) -> dict[str, float]:
+            s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
+            return {"z_c": r0 * c, "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
+                    "zd_c": v["rd"] * c - r0 * v["alphad"] * s}  # fmt: skip
+
+        touchdown = Section("touchdown", "touchdown", "stance", td_coords, td_fixed,
+                            after=True, complete=stance_com)  # fmt: skip
+        return {"apex": apex, "touchdown": touchdown}
+
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         pr = self.params
         if mode == FLIGHT:
@@ -439,6 +468,7 @@ class SLIP(_SLIPFamily):
     source = "Stivala (2023) §4.1, eq. (23)–(26), Table 3"
     ParamsType = SLIPParams
     fixed_angle = 1.0
+    conservative = True
 
 
 class PitchingSLIP(_SLIPFamily):
@@ -446,6 +476,7 @@ class PitchingSLIP(_SLIPFamily):
     title = "pitching-SLIP, leg keeps its rate in flight"
     source = "Stivala (2023) §4.2, eq. (30)–(33), Table 4"
     ParamsType = PitchingSLIPParams
+    conservative = True
 
 
 class BodySLIP(_SLIPFamily):

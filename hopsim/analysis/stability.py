@@ -1,0 +1,76 @@
+"""Linearised return map and Floquet multipliers, S §2.3, eq. (4).
+
+The Jacobian is taken by central differences with a step chosen from the
+integrator tolerance: the map is accurate to about ε = rtol, so the error of a
+central difference, ε/h + h², is smallest at h ≈ ε^(1/3) (relative to each
+coordinate's size). The multipliers are its eigenvalues. A conservative model
+has one multiplier exactly 1 (its family of gaits); it is identified, reported
+apart, and left out of max |λ| (CONVENTIONS.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .return_map import ReturnMap
+
+
+def jacobian(rmap: ReturnMap, x: np.ndarray, step: float | None = None) -> np.ndarray:
+    """∂P/∂x at ``x`` by central differences (NaN columns where a stride fails)."""
+    x = np.asarray(x, dtype=float)
+    h_rel = step if step is not None else max(rmap.rtol, 1e-15) ** (1.0 / 3.0)
+    n = len(x)
+    J = np.empty((n, n))
+    for j in range(n):
+        h = h_rel * max(1.0, abs(x[j]))
+        e = np.zeros(n)
+        e[j] = h
+        plus, minus = rmap(x + e), rmap(x - e)
+        if plus.ok and minus.ok:
+            J[:, j] = (plus.x - minus.x) / (2.0 * h)
+        else:
+            J[:, j] = np.nan
+    return J
+
+
+@dataclass(frozen=True)
+class Stability:
+    """Multipliers of a periodic gait and the verdict."""
+
+    multipliers: np.ndarray
+    trivial: int | None
+    max_abs: float
+    stable: bool
+    jacobian: np.ndarray
+
+    def summary(self) -> dict:
+        lam = self.multipliers
+        return {
+            "multipliers": [[float(v.real), float(v.imag)] for v in lam],
+            "abs": [float(abs(v)) for v in lam],
+            "trivial_multiplier": None
+            if self.trivial is None
+            else [float(lam[self.trivial].real), float(lam[self.trivial].imag)],
+            "max_abs_without_trivial": self.max_abs,
+            "stable": self.stable,
+        }
+
+
+def stability(
+    rmap: ReturnMap, x: np.ndarray, conservative: bool, step: float | None = None
+) -> Stability:
+    """Multipliers at the fixed point ``x``; for a conservative model the one
+    nearest 1 is the trivial multiplier of the family and is set apart."""
+    J = jacobian(rmap, x, step)
+    if not np.all(np.isfinite(J)):
+        lam = np.full(len(x), np.nan + 0j)
+        return Stability(lam, None, np.nan, False, J)
+    lam = np.linalg.eigvals(J)
+    order = np.argsort(-np.abs(lam))
+    lam = lam[order]
+    trivial = int(np.argmin(np.abs(lam - 1.0))) if conservative else None
+    rest = [abs(v) for i, v in enumerate(lam) if i != trivial]
+    max_abs = float(max(rest)) if rest else 0.0
+    return Stability(lam, trivial, max_abs, max_abs < 1.0, J)
