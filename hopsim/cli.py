@@ -39,6 +39,19 @@ def _format_row(row: dict) -> str:
     return f"  {row['quantity']:<58} thesis {row['thesis']:>10.6g}  ours {ours:>10}  {diff}"
 
 
+def _print_gaits(summary: dict) -> None:
+    for g in summary["gaits"]:
+        state = ", ".join(f"{k} = {v:.6g}" for k, v in g["reduced_state"].items())
+        verdict = {None: "", True: " (as in the thesis)", False: " (DIFFERS from the thesis)"}
+        kind = "stable" if g["stable"] else "unstable"
+        print(f"  {g['label']}: {g['message']}")
+        print(f"    {state}; held {', '.join(g['held']) or 'nothing'}")
+        print(f"    max |λ| without the trivial one = {g['max_abs_without_trivial']:.5g}: "
+              f"{kind}{verdict[g['stability_as_thesis']]}")  # fmt: skip
+        for row in g["comparison"]:
+            print("  " + _format_row(row))
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from .report import run_scenario
 
@@ -47,11 +60,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
     rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)
     s = rep.summary
-    print(f"  outcome: {s['outcome']['reason']}")
-    verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"
-    print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']} ({verdict})")
-    for row in s["comparison"]:
-        print(_format_row(row))
+    if s.get("kind") == "gaits":
+        _print_gaits(s)
+    else:
+        print(f"  outcome: {s['outcome']['reason']}")
+        verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"
+        print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']} ({verdict})")
+        for row in s["comparison"]:
+            print(_format_row(row))
     print(f"report: {out.resolve()}")
     return 0
 

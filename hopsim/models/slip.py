@@ -452,6 +452,9 @@ class _SLIPFamily(Model):
             "F_x": np.where(stance, m * acc[:, DXC], 0.0),
             "F_z": np.where(stance, m * (acc[:, DZC] + g), 0.0),
             "l_f": np.where(stance, (J_c + m * r**2) * dal, l_f_flight),
+            # touchdown dissipation coefficient, eq. (52): the foot's velocity across
+            # the leg; 0 in stance, and at touchdown 0 means no loss
+            "mu_TD": r * dal + c * y[:, DXC] + s * y[:, DZC],
         }
         obs["E_total"] = obs["E_kin_trans"] + obs["E_kin_rot"] + obs["E_grav"] + obs["E_spring"]
         return obs

@@ -4,6 +4,12 @@ A scenario is a TOML file beside this module: the model and its parameters, the
 initial state, run options, the outcome the thesis reports, and ``[[compare]]``
 rows that put each number the thesis quotes beside ours (see
 :mod:`hopsim.metrics` for the ``ours`` expressions).
+
+A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
+Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
+reports and ``[[gait.compare]]`` rows (metrics read on one stride of the gait,
+plus ``gait:NAME`` for a reduced coordinate and ``max_multiplier`` for max |λ|
+without the trivial multiplier).
 """
 
 from __future__ import annotations
@@ -32,6 +38,15 @@ class Compare:
 
 
 @dataclasses.dataclass(frozen=True)
+class GaitSpec:
+    label: str
+    guess: dict[str, float]
+    hold: tuple[str, ...]
+    expect_stable: bool | None
+    compare: tuple[Compare, ...]
+
+
+@dataclasses.dataclass(frozen=True)
 class Scenario:
     name: str
     title: str
@@ -44,6 +59,9 @@ class Scenario:
     run: dict[str, float]
     expect_status: str
     compare: tuple[Compare, ...]
+    kind: str = "simulate"
+    section: str = "apex"
+    gaits: tuple[GaitSpec, ...] = ()
 
     def build_model(self) -> Model:
         return get_model(self.model)(**self.params)
@@ -89,6 +107,17 @@ def load(name: str) -> Scenario:
     return parse(tomllib.loads(_path(name).read_text()), source=f"{name}.toml")
 
 
+def _compare_rows(rows: list[dict[str, Any]], where: str) -> tuple[Compare, ...]:
+    out = []
+    for i, row in enumerate(rows):
+        missing = {"quantity", "thesis", "ours"} - set(row)
+        if missing:
+            raise ParameterError(f"{where}: [[compare]] row {i + 1} lacks {sorted(missing)}")
+        out.append(Compare(str(row["quantity"]), float(row["thesis"]), str(row["ours"]),
+                           str(row.get("note", ""))))  # fmt: skip
+    return tuple(out)
+
+
 def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
     """Validate a scenario table; errors say which key to fix."""
 
@@ -115,19 +144,35 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
     expect = str(data.get("expect", {}).get("status", "any"))
     if expect not in STATUSES:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
-    rows = []
-    for i, row in enumerate(data.get("compare", [])):
-        missing = {"quantity", "thesis", "ours"} - set(row)
-        if missing:
-            raise ParameterError(f"{source}: [[compare]] row {i + 1} lacks {sorted(missing)}")
-        rows.append(
-            Compare(
-                str(row["quantity"]),
-                float(row["thesis"]),
-                str(row["ours"]),
-                str(row.get("note", "")),
+    rows = _compare_rows(data.get("compare", []), source)
+    kind = str(data.get("kind", "simulate"))
+    if kind not in ("simulate", "gaits"):
+        raise ParameterError(f"{source}: kind must be 'simulate' or 'gaits', got {kind!r}")
+    section = str(data.get("section", "apex"))
+    gaits = []
+    if kind == "gaits":
+        sections = cls(**params).sections()
+        if section not in sections:
+            raise ParameterError(
+                f"{source}: unknown section {section!r}; known: {sorted(sections)}"
             )
-        )
+        coords = sections[section].coords
+        for i, g in enumerate(data.get("gait", [])):
+            where = f"{source}: [[gait]] {i + 1}"
+            guess = {str(k): float(v) for k, v in g.get("guess", {}).items()}
+            if set(guess) != set(coords):
+                raise ParameterError(
+                    f"{where}: guess must give exactly {coords}, got {sorted(guess)}"
+                )
+            hold = tuple(str(h) for h in g.get("hold", ()))
+            if not set(hold) <= set(coords):
+                raise ParameterError(f"{where}: hold names must be among {coords}")
+            stable = g.get("expect_stable")
+            gaits.append(GaitSpec(str(g.get("label", f"gait {i + 1}")), guess, hold,
+                                  None if stable is None else bool(stable),
+                                  _compare_rows(g.get("compare", []), where)))  # fmt: skip
+        if not gaits:
+            raise ParameterError(f"{source}: a gaits scenario needs at least one [[gait]]")
     scenario = Scenario(
         name=name,
         title=str(data.get("title", name)),
@@ -139,7 +184,10 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         phase=phase,
         run=run,
         expect_status=expect,
-        compare=tuple(rows),
+        compare=rows,
+        kind=kind,
+        section=section,
+        gaits=tuple(gaits),
     )
     scenario.build_model().state(**initial)  # unknown names and bad values fail here
     return scenario
