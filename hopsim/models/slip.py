@@ -45,15 +45,16 @@ MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 
 
 @njit(cache=True, inline="always")
-def stance_accelerations(y, p):
-    """(α̈, r̈) in stance: S eq. (49); with J_c = 0 and no preload, eq. (24)/(31).
-    Also returns sin α and cos α, which every caller needs next."""
+def stance_accelerations(y, p, f=0.0, tau=0.0):
+    """(α̈, r̈) in stance with leg force ``f`` and leg torque ``tau``: S eq. (49)
+    (body-SLIP), which is eq. (36) with J_c = 0 and no preload, and eq. (24)/(31)
+    with f = τ = 0. Also returns sin α and cos α, which every caller needs next."""
     m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
     al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
     s, c = math.sin(al), math.cos(al)
     inertia = J_c + m * r * r
-    ddal = (-2.0 * m * r * dr * dal + m * g * r * s) / inertia
-    ddr = r * dal * dal - g * c + pre * g - K_r / m * (r - r0)
+    ddal = (-2.0 * m * r * dr * dal + m * g * r * s + tau) / inertia
+    ddr = r * dal * dal - g * c + pre * g - K_r / m * (r - r0) + f / m
     return ddal, ddr, s, c
 
 
@@ -66,11 +67,12 @@ def com_acceleration(y, ddal, ddr, s, c):
     return xdd, zdd
 
 
-@njit(cache=True)
-def vector_field(mode, t, y, p, dy):
-    """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate.
-    Stance: eq. (24)/(31)/(49) plus the COM kinematics x_c = x_f − r sin α,
-    z_c = r cos α differentiated twice."""
+@njit(cache=True, inline="always")
+def dynamics(mode, t, y, p, f, tau, dy):
+    """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate (inputs
+    have no effect in flight). Stance: eq. (36)/(49) with leg force f and torque
+    τ, plus the COM kinematics x_c = x_f − r sin α, z_c = r cos α differentiated
+    twice."""
     if mode == FLIGHT:
         dy[XC] = y[DXC]
         dy[DXC] = 0.0
@@ -82,7 +84,7 @@ def vector_field(mode, t, y, p, dy):
         dy[DR] = 0.0
         return
     dal, r, dr = y[DAL], y[R], y[DR]
-    ddal, ddr, s, c = stance_accelerations(y, p)
+    ddal, ddr, s, c = stance_accelerations(y, p, f, tau)
     dy[XC] = -dr * s - r * dal * c
     dy[ZC] = dr * c - r * dal * s
     dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
@@ -93,8 +95,15 @@ def vector_field(mode, t, y, p, dy):
 
 
 @njit(cache=True)
-def guard(k, t, y, p):
-    """Guard values; see :data:`GUARDS` for their meaning and direction."""
+def vector_field(mode, t, y, p, dy):
+    """The passive model: :func:`dynamics` with f = τ = 0 (S eq. (24), (31), (49))."""
+    dynamics(mode, t, y, p, 0.0, 0.0, dy)
+
+
+@njit(cache=True, inline="always")
+def actuated_guard(k, t, y, p, f, tau):
+    """Guard values with stance inputs f, τ (they move the ground force); see
+    :data:`GUARDS` for their meaning and direction."""
     if k == TOUCHDOWN:  # foot height z_c − r0 cos α reaches the ground
         return y[ZC] - p[P_R0] * math.cos(y[AL])
     if k == APEX:
@@ -110,8 +119,14 @@ def guard(k, t, y, p):
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
-    ddal, ddr, s, c = stance_accelerations(y, p)
+    ddal, ddr, s, c = stance_accelerations(y, p, f, tau)
     return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
+
+
+@njit(cache=True)
+def guard(k, t, y, p):
+    """Guard values of the passive model."""
+    return actuated_guard(k, t, y, p, 0.0, 0.0)
 
 
 @njit(cache=True)
@@ -305,13 +320,54 @@ SYSTEM = HybridSystem(
 # --------------------------------------------------------------------------- models
 
 
+@njit(cache=True, inline="always")
+def energy_parts(mode, y, p):
+    """(translational kinetic, rotational kinetic, gravitational, spring) energy:
+    S eq. (37) (with ½ m r² α̇², CONVENTIONS.md erratum), the leg inertia J_c of
+    the body-SLIP and its spring preload, ½ K_r (r − r0 − m g/K_r)² (§4.3.1)."""
+    m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
+    if mode == STANCE:
+        r = y[R]
+        trans = 0.5 * m * (y[DR] * y[DR] + r * r * y[DAL] * y[DAL])
+        height = r * math.cos(y[AL])
+    else:
+        trans = 0.5 * m * (y[DXC] * y[DXC] + y[DZC] * y[DZC])
+        height = y[ZC]
+    deflection = y[R] - r0 - pre * m * g / K_r
+    return trans, 0.5 * J_c * y[DAL] * y[DAL], m * g * height, 0.5 * K_r * deflection**2
+
+
+@njit(cache=True, inline="always")
+def energy(mode, y, p):
+    """Total energy E (the sum of :func:`energy_parts`)."""
+    a, b, c, d = energy_parts(mode, y, p)
+    return a + b + c + d
+
+
+@njit(cache=True, inline="always")
+def foot_momentum(mode, y, p):
+    """Angular momentum about the foot: (J_c + m r²) α̇ in stance (S eq. (39),
+    with J_c, CONVENTIONS.md); in flight about the point where the foot would
+    land, J_c α̇ − m r0 (sin α ż_c + cos α ẋ_c), which touchdown conserves."""
+    m, r0, J_c = p[P_M], p[P_R0], p[P_JC]
+    if mode == STANCE:
+        return (J_c + m * y[R] * y[R]) * y[DAL]
+    s, c = math.sin(y[AL]), math.cos(y[AL])
+    return J_c * y[DAL] - m * r0 * (s * y[DZC] + c * y[DXC])
+
+
 @njit(cache=True)
-def _accelerations(y, mode, p):
-    """Time derivatives of all samples (for ground forces): rows of f(y)."""
-    out = np.empty_like(y)
-    for i in range(y.shape[0]):
-        vector_field(mode[i], 0.0, y[i], p, out[i])
-    return out
+def _observe(y, mode, p, u):
+    """Per sample: derivative rows (for ground forces), the four energy parts and
+    l_f, with stance inputs ``u`` = (f, τ) per sample."""
+    n = y.shape[0]
+    acc = np.empty_like(y)
+    parts = np.empty((n, 5))
+    for i in range(n):
+        dynamics(mode[i], 0.0, y[i], p, u[i, 0], u[i, 1], acc[i])
+        parts[i, 0], parts[i, 1], parts[i, 2], parts[i, 3] = energy_parts(mode[i], y[i], p)
+        parts[i, 4] = foot_momentum(mode[i], y[i], p)
+    return acc, parts
 
 
 @dataclasses.dataclass(frozen=True)
@@ -430,33 +486,33 @@ class _SLIPFamily(Model):
                         f"ż_c = ṙ cos α − r α̇ sin α)"
                     )
 
-    def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
-        """COM and foot, energy parts (S eq. (37), with the preload of §4.3.1 and
-        the J_c term of the body-SLIP), ground reaction force, and the angular
-        momentum about the foot l_f = (J_c + m r²) α̇ in stance (eq. (39))."""
+    def observables(self, y: np.ndarray, mode: np.ndarray,
+                    u: np.ndarray | None = None) -> dict[str, np.ndarray]:  # fmt: skip
+        """COM and foot, energy parts (:func:`energy_parts`), ground reaction force
+        m (ẍ_c, z̈_c + g) in stance, l_f (:func:`foot_momentum`) and μ_TD (eq. (52));
+        ``u`` holds the stance inputs (f, τ) per sample when a controller acts."""
         p = self.pack()
-        m, K_r, r0, g, J_c, pre = (p[i] for i in (P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD))
+        m, g = p[P_M], p[P_G]
+        mode = np.asarray(mode, dtype=np.int64)
+        u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
+        acc, parts = _observe(np.ascontiguousarray(y), mode, p, u)
         stance = mode == STANCE
-        al, dal, r = y[:, AL], y[:, DAL], y[:, R]
-        s, c = np.sin(al), np.cos(al)
-        acc = _accelerations(y, mode.astype(np.int64), p)
-        deflection = r - r0 - pre * m * g / K_r
-        l_f_flight = J_c * dal - m * r0 * (s * y[:, DZC] + c * y[:, DXC])
+        s, c, r, dal = np.sin(y[:, AL]), np.cos(y[:, AL]), y[:, R], y[:, DAL]
         obs = {
             "x_foot": y[:, XC] + r * s,
             "z_foot": y[:, ZC] - r * c,
-            "E_kin_trans": 0.5 * m * (y[:, DXC] ** 2 + y[:, DZC] ** 2),
-            "E_kin_rot": 0.5 * J_c * dal**2,
-            "E_grav": m * g * y[:, ZC],
-            "E_spring": 0.5 * K_r * deflection**2,
+            "E_kin_trans": parts[:, 0],
+            "E_kin_rot": parts[:, 1],
+            "E_grav": parts[:, 2],
+            "E_spring": parts[:, 3],
+            "E_total": parts[:, :4].sum(axis=1),
             "F_x": np.where(stance, m * acc[:, DXC], 0.0),
             "F_z": np.where(stance, m * (acc[:, DZC] + g), 0.0),
-            "l_f": np.where(stance, (J_c + m * r**2) * dal, l_f_flight),
+            "l_f": parts[:, 4],
             # touchdown dissipation coefficient, eq. (52): the foot's velocity across
             # the leg; 0 in stance, and at touchdown 0 means no loss
             "mu_TD": r * dal + c * y[:, DXC] + s * y[:, DZC],
         }
-        obs["E_total"] = obs["E_kin_trans"] + obs["E_kin_rot"] + obs["E_grav"] + obs["E_spring"]
         return obs
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
