@@ -136,7 +136,7 @@ def gait_summary(scenario: Scenario, spec: GaitSpec) -> tuple[dict[str, Any], Tr
     model = scenario.build_model()
     rmap = ReturnMap(model, scenario.section)
     fp = find_fixed_point(rmap, spec.guess, hold=spec.hold)
-    st = stability(rmap, fp.x, conservative=model.conservative)
+    st = stability(rmap, fp.x, conservative=model.gait_families)
     section = rmap.section
     traj = simulate(model, rmap.lift(fp.x), phase=section.phase, stop_at=section.guard,
                     t_end=60.0, dt_sample=1e-3)  # fmt: skip

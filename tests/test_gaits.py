@@ -55,13 +55,12 @@ def test_pitching_multipliers_fig_28(summaries):
     """Fig. 28 (the §4.2.2 gait = Table 14): one multiplier at 1, one at 0, two
     real outside the unit circle. Table 13: a complex pair inside it."""
     _, t13, t14 = summaries["pitching-slip-gaits"]["gaits"]
-    # central differences on a map that stretches by 5.6 per stride: the
-    # multipliers at 1 and 0 come out to within ~4e-6
+    # exact Jacobian (variational equations): the multipliers at 1 and 0 to 1e-7
     lam = np.array([complex(*v) for v in t14["multipliers"]])
-    assert np.sum(np.abs(lam - 1.0) < 1e-5) == 1
-    assert np.sum(np.abs(lam) < 1e-5) == 1
-    outside = lam[np.abs(lam) > 1.0 + 1e-5]
-    outside = outside[np.abs(outside - 1.0) > 1e-5]
+    assert np.sum(np.abs(lam - 1.0) < 1e-7) == 1
+    assert np.sum(np.abs(lam) < 1e-7) == 1
+    outside = lam[np.abs(lam) > 1.0 + 1e-7]
+    outside = outside[np.abs(outside - 1.0) > 1e-7]
     assert len(outside) == 2 and np.all(np.abs(outside.imag) < 1e-9)
     lam13 = np.array([complex(*v) for v in t13["multipliers"]])
     pair = lam13[np.abs(lam13.imag) > 1e-3]
@@ -106,18 +105,22 @@ def test_touchdown_section_gives_the_same_multipliers():
     assert np.max(np.abs(td(x_td).x - x_td)) < 1e-9  # the gait is periodic at TD⁺ too
     lam_td = stability(td, x_td, conservative=True).multipliers
     big = lambda lam: np.sort(lam[np.abs(lam) > 1e-4].real)  # noqa: E731
-    # both by central differences (error ~4e-5 here)
-    np.testing.assert_allclose(big(lam_td), big(lam_apex), atol=1e-4)
+    # both from the exact Jacobians
+    np.testing.assert_allclose(big(lam_td), big(lam_apex), atol=1e-7)
 
 
-def test_body_slip_multiplier_one_is_not_trivial():
-    """The body-SLIP is not conservative: nothing is set apart as trivial."""
+def test_body_slip_gaits_form_a_family():
+    """The body-SLIP loses m J_c μ_TD²/(2(J_c + m r0²)) at touchdown: quadratic in
+    μ_TD, which is 0 on a passive gait, so its gaits also come in a family with a
+    multiplier 1 (found to 1e-9 by the exact Jacobian), set apart as trivial."""
     m = BodySLIP()
     rm = ReturnMap(m, "apex")
     fp = find_fixed_point(rm, {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi,
                                "alphad": -28.9829}, hold=("xd_c",))  # fmt: skip
-    st = stability(rm, fp.x, conservative=m.conservative)
-    assert st.trivial is None and st.max_abs > 5.0
+    st = stability(rm, fp.x, conservative=m.gait_families)
+    assert not m.conservative and m.gait_families
+    assert abs(st.multipliers[st.trivial] - 1.0) < 1e-9
+    assert st.max_abs == pytest.approx(5.4829, abs=1e-4)
 
 
 def test_slip_stable_gait_is_stable():

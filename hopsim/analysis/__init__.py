@@ -3,7 +3,10 @@
 from ..hybrid.sections import Section
 from .fixed_points import FixedPoint, find_fixed_point
 from .return_map import MapResult, ReturnMap
-from .stability import Stability, jacobian, stability
+from .stability import Stability, jacobian, multipliers, stability
+from .variational import exact_jacobian, stride_sensitivity
 
-__all__ = ["FixedPoint", "MapResult", "ReturnMap", "Section", "Stability", "find_fixed_point",
-           "jacobian", "stability"]  # fmt: skip
+__all__ = [
+    "FixedPoint", "MapResult", "ReturnMap", "Section", "Stability", "exact_jacobian",
+    "find_fixed_point", "jacobian", "multipliers", "stability", "stride_sensitivity",
+]  # fmt: skip

@@ -58,19 +58,41 @@ class Stability:
         }
 
 
-def stability(
-    rmap: ReturnMap, x: np.ndarray, conservative: bool, step: float | None = None
-) -> Stability:
-    """Multipliers at the fixed point ``x``; for a conservative model the one
-    nearest 1 is the trivial multiplier of the family and is set apart."""
-    J = jacobian(rmap, x, step)
+def multipliers(J: np.ndarray, conservative: bool) -> Stability:
+    """Eigenvalues of the linearised map ``J`` (S eq. (4)), largest first; with
+    ``conservative`` the one nearest 1 is set apart as trivial."""
     if not np.all(np.isfinite(J)):
-        lam = np.full(len(x), np.nan + 0j)
-        return Stability(lam, None, np.nan, False, J)
+        return Stability(np.full(len(J), np.nan + 0j), None, np.nan, False, J)
     lam = np.linalg.eigvals(J)
-    order = np.argsort(-np.abs(lam))
-    lam = lam[order]
+    lam = lam[np.argsort(-np.abs(lam))]
     trivial = int(np.argmin(np.abs(lam - 1.0))) if conservative else None
     rest = [abs(v) for i, v in enumerate(lam) if i != trivial]
     max_abs = float(max(rest)) if rest else 0.0
     return Stability(lam, trivial, max_abs, max_abs < 1.0, J)
+
+
+def stability(
+    rmap: ReturnMap,
+    x: np.ndarray,
+    conservative: bool,
+    method: str = "auto",
+    step: float | None = None,
+) -> Stability:
+    """Multipliers at the fixed point ``x``.
+
+    ``conservative``: the gaits form a family, so one multiplier is exactly 1
+    and is set apart (energy conservation; for the body-SLIP the touchdown loss,
+    quadratic in μ_TD, which vanishes on passive gaits). ``method``: "exact"
+    (variational equations, :mod:`.variational`), "fd" (central differences) or
+    "auto" (exact where the model declares its derivatives)."""
+    if method == "auto":
+        method = "exact" if getattr(rmap.model, "derivatives", None) is not None else "fd"
+    if method == "exact":
+        from .variational import exact_jacobian
+
+        J = exact_jacobian(rmap, x)
+    elif method == "fd":
+        J = jacobian(rmap, x, step)
+    else:
+        raise ValueError(f"method must be 'auto', 'exact' or 'fd', got {method!r}")
+    return multipliers(J, conservative)

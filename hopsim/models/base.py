@@ -25,7 +25,13 @@ class Model:
     ParamsType: ClassVar[type[Params]]
     system: ClassVar[HybridSystem]
     initial_phase: ClassVar[str] = "flight"
-    conservative: ClassVar[bool] = False  # energy conserved: gaits come in families
+    conservative: ClassVar[bool] = False  # energy is conserved
+    gait_families: ClassVar[bool] = False  # periodic gaits form families (a multiplier 1)
+    input_names: ClassVar[tuple[str, ...]] = ()  # what a controller can drive
+    # with inputs: dynamics(mode, t, y, p, u, dy) and actuated_guard(k, t, y, p, u),
+    # u a tuple with one entry per input (jitted; the passive system uses u = 0)
+    dynamics: ClassVar = None
+    actuated_guard: ClassVar = None
 
     def __init__(self, params: Params | None = None, **changes: float) -> None:
         base = params if params is not None else self.ParamsType()

@@ -42,6 +42,8 @@ FLIGHT, STANCE = 0, 1
     8
 )
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
+INPUT_NAMES = ("f", "tau")  # leg force along r [N], torque on the leg [N m] (S eq. (36))
+NO_INPUT = (0.0, 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -68,7 +70,7 @@ def com_acceleration(y, ddal, ddr, s, c):
 
 
 @njit(cache=True, inline="always")
-def dynamics(mode, t, y, p, f, tau, dy):
+def dynamics(mode, t, y, p, u, dy):
     """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate (inputs
     have no effect in flight). Stance: eq. (36)/(49) with leg force f and torque
     τ, plus the COM kinematics x_c = x_f − r sin α, z_c = r cos α differentiated
@@ -84,7 +86,7 @@ def dynamics(mode, t, y, p, f, tau, dy):
         dy[DR] = 0.0
         return
     dal, r, dr = y[DAL], y[R], y[DR]
-    ddal, ddr, s, c = stance_accelerations(y, p, f, tau)
+    ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
     dy[XC] = -dr * s - r * dal * c
     dy[ZC] = dr * c - r * dal * s
     dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
@@ -97,12 +99,12 @@ def dynamics(mode, t, y, p, f, tau, dy):
 @njit(cache=True)
 def vector_field(mode, t, y, p, dy):
     """The passive model: :func:`dynamics` with f = τ = 0 (S eq. (24), (31), (49))."""
-    dynamics(mode, t, y, p, 0.0, 0.0, dy)
+    dynamics(mode, t, y, p, NO_INPUT, dy)
 
 
 @njit(cache=True, inline="always")
-def actuated_guard(k, t, y, p, f, tau):
-    """Guard values with stance inputs f, τ (they move the ground force); see
+def actuated_guard(k, t, y, p, u):
+    """Guard values with stance inputs u = (f, τ) (they move the ground force); see
     :data:`GUARDS` for their meaning and direction."""
     if k == TOUCHDOWN:  # foot height z_c − r0 cos α reaches the ground
         return y[ZC] - p[P_R0] * math.cos(y[AL])
@@ -119,14 +121,14 @@ def actuated_guard(k, t, y, p, f, tau):
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
-    ddal, ddr, s, c = stance_accelerations(y, p, f, tau)
+    ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
     return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
 
 
 @njit(cache=True)
 def guard(k, t, y, p):
     """Guard values of the passive model."""
-    return actuated_guard(k, t, y, p, 0.0, 0.0)
+    return actuated_guard(k, t, y, p, NO_INPUT)
 
 
 @njit(cache=True)
@@ -364,7 +366,7 @@ def _observe(y, mode, p, u):
     acc = np.empty_like(y)
     parts = np.empty((n, 5))
     for i in range(n):
-        dynamics(mode[i], 0.0, y[i], p, u[i, 0], u[i, 1], acc[i])
+        dynamics(mode[i], 0.0, y[i], p, (u[i, 0], u[i, 1]), acc[i])
         parts[i, 0], parts[i, 1], parts[i, 2], parts[i, 3] = energy_parts(mode[i], y[i], p)
         parts[i, 4] = foot_momentum(mode[i], y[i], p)
     return acc, parts
@@ -398,6 +400,18 @@ class BodySLIPParams(PitchingSLIPParams):
 
 class _SLIPFamily(Model):
     system = SYSTEM
+    gait_families = True  # (body-SLIP too: its touchdown loss is quadratic in μ_TD)
+    input_names = INPUT_NAMES
+    dynamics = staticmethod(dynamics)
+    actuated_guard = staticmethod(actuated_guard)
+
+    @property
+    def derivatives(self):
+        """∂f/∂y, ∂g/∂y, ∂R/∂y for exact Jacobians (:mod:`.slip_derivatives`)."""
+        from .slip_derivatives import DERIVATIVES
+
+        return DERIVATIVES
+
     J_c_default = 0.0
     preload = 0.0
     fixed_angle = 0.0

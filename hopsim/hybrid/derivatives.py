@@ -1,0 +1,25 @@
+"""First derivatives a model may declare beside its hybrid system, for exact
+Jacobians of return maps (:mod:`hopsim.analysis.variational`)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Derivatives:
+    """First derivatives of a hybrid system's functions, with the signatures of
+    :mod:`hopsim.hybrid.system` (numba-jitted or plain Python):
+
+    ``dfdy(mode, t, y, p) -> (n, n)``: ∂f/∂y of ``vector_field``;
+    ``dgdy(k, t, y, p) -> (n,)``: ∂g/∂y of ``guard`` k (∂g/∂t must be 0);
+    ``dRdy(k, t, y, p) -> (n, n)``: ∂R/∂y of ``reset`` k;
+    ``dflow(mode, tau, y0, p) -> (n, n)``: optional ∂flow/∂y0 of a closed-form
+    phase (otherwise that phase's Φ is integrated like any other).
+    """
+
+    dfdy: Callable
+    dgdy: Callable
+    dRdy: Callable
+    dflow: Callable | None = None
