@@ -46,8 +46,10 @@ def _print_gaits(summary: dict) -> None:
         kind = "stable" if g["stable"] else "unstable"
         print(f"  {g['label']}: {g['message']}")
         print(f"    {state}; held {', '.join(g['held']) or 'nothing'}")
-        print(f"    max |λ| without the trivial one = {g['max_abs_without_trivial']:.5g}: "
-              f"{kind}{verdict[g['stability_as_thesis']]}")  # fmt: skip
+        print(
+            f"    max |λ| without the trivial one = {g['max_abs_without_trivial']:.5g}: "
+            f"{kind}{verdict[g['stability_as_thesis']]}"
+        )
         for row in g["comparison"]:
             print("  " + _format_row(row))
 
@@ -66,6 +68,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  outcome: {s['outcome']['reason']}")
         verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"
         print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']} ({verdict})")
+        if s.get("kind") == "control":
+            m = s["metrics"]
+            print(f"  open loop: {s['open_loop_outcome']['reason']}")
+            print(f"  smallest normal ground force in stance: {m['min_normal_force']:.4g} N")
         for row in s["comparison"]:
             print(_format_row(row))
     print(f"report: {out.resolve()}")

@@ -12,10 +12,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from . import metrics
 from .analysis import ReturnMap, find_fixed_point, stability
 from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
+from .params import ParameterError
 from .scenarios import Compare, GaitSpec, Scenario
 
 
@@ -42,8 +45,16 @@ def comparison_rows(
         ours = _finite_or_none(value)
         diff = None if ours is None else abs(ours - c.thesis)
         rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
-        out.append({"quantity": c.quantity, "thesis": c.thesis, "ours": ours,
-                    "abs_diff": diff, "rel_diff": rel, "note": c.note})  # fmt: skip
+        out.append(
+            {
+                "quantity": c.quantity,
+                "thesis": c.thesis,
+                "ours": ours,
+                "abs_diff": diff,
+                "rel_diff": rel,
+                "note": c.note,
+            }
+        )
     return out
 
 
@@ -100,12 +111,19 @@ def _animation(traj: Trajectory, root: Path) -> list[str]:
     return [str(p.relative_to(root)) for p in animate(traj, root / "animation.gif")]
 
 
-def run_scenario(scenario: Scenario, out: Path, backend: str = "compiled",
-                 figures: bool = True, animation: bool = True) -> Report:  # fmt: skip
+def run_scenario(
+    scenario: Scenario,
+    out: Path,
+    backend: str = "compiled",
+    figures: bool = True,
+    animation: bool = True,
+) -> Report:
     """Run ``scenario`` (a simulation or a gait search) and write its report
     folder ``out``."""
     if scenario.kind == "gaits":
         return run_gait_scenario(scenario, out, figures=figures)
+    if scenario.kind == "control":
+        return run_control_scenario(scenario, out, backend, figures, animation)
     model = scenario.build_model()
     y0 = model.state(**scenario.initial)
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
@@ -138,8 +156,14 @@ def gait_summary(scenario: Scenario, spec: GaitSpec) -> tuple[dict[str, Any], Tr
     fp = find_fixed_point(rmap, spec.guess, hold=spec.hold)
     st = stability(rmap, fp.x, conservative=model.gait_families)
     section = rmap.section
-    traj = simulate(model, rmap.lift(fp.x), phase=section.phase, stop_at=section.guard,
-                    t_end=60.0, dt_sample=1e-3)  # fmt: skip
+    traj = simulate(
+        model,
+        rmap.lift(fp.x),
+        phase=section.phase,
+        stop_at=section.guard,
+        t_end=60.0,
+        dt_sample=1e-3,
+    )
     extra = {f"gait:{c}": float(v) for c, v in fp.named().items()}
     extra["max_multiplier"] = st.max_abs
     extra["period"] = fp.T
@@ -198,3 +222,114 @@ def run_gait_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Re
     }
     _write_summary(out, summary)
     return Report(scenario, first, summary, out)
+
+
+def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
+    """Per stance phase of a controlled run: peak |input|, control work
+    ∫ (f ṙ + τ α̇) dt (S eq. (38)) and the smallest normal ground force."""
+    obs, names = traj.observables, traj.model.controller.input_names
+    rates = {"f": traj.x("rd"), "tau": traj.x("alphad")}
+    power = sum(obs[u] * rates[u] for u in names)
+    rows = []
+    for i, (a, b) in enumerate(traj.phase_intervals("stance")):
+        m = (traj.t >= a) & (traj.t <= b) & (traj.mode == 1)
+        if m.sum() < 2:
+            continue
+        row = {"step": i + 1, "t_touchdown": float(a)}
+        for u in names:
+            row[f"peak_abs_{u}"] = float(np.max(np.abs(obs[u][m])))
+        row["work"] = float(np.trapezoid(power[m], traj.t[m]))
+        row["min_normal_force"] = float(np.min(obs["F_z"][m]))
+        rows.append(row)
+    return rows
+
+
+def run_control_scenario(
+    scenario: Scenario,
+    out: Path,
+    backend: str = "compiled",
+    figures: bool = True,
+    animation: bool = True,
+) -> Report:
+    """Nominal gait → set points → closed loop from the disturbed gait, beside
+    the open loop from the same start."""
+    from .control import CONTROLLERS, close_loop
+
+    out.mkdir(parents=True, exist_ok=True)
+    (spec,) = scenario.gaits
+    gait, stride = gait_summary(scenario, spec)
+    model = scenario.build_model()
+    cfg = {k: float(v) if isinstance(v, bool) else v for k, v in scenario.controller.items()}
+    kind = cfg.pop("type")
+    if kind not in CONTROLLERS:
+        raise ParameterError(f"unknown controller {kind!r}; known: {', '.join(CONTROLLERS)}")
+    controller = CONTROLLERS[kind].for_gait(model, stride, **cfg)
+    loop = close_loop(model, controller)
+    # the thesis's start (its printed digits) if the scenario gives one, else the gait
+    y_plant = model.state(**scenario.initial) if scenario.initial else stride.y[0].copy()
+    for name, delta in scenario.disturbance.items():
+        y_plant[model.state_names.index(name)] += delta
+    run = dict(scenario.run)
+    traj = simulate(loop, loop.state(**model.named(y_plant)), backend=backend, **run)
+    open_loop = simulate(
+        model,
+        y_plant,
+        backend=backend,
+        dt_sample=0.0,
+        **{k: v for k, v in run.items() if k != "dt_sample"},
+    )
+    steps = step_metrics(traj)
+    names = controller.input_names
+    first = {u: steps[0][f"peak_abs_{u}"] for u in names} if steps else {}
+    last = {u: steps[-1][f"peak_abs_{u}"] for u in names} if steps else {}
+    apexes = traj.events_of("apex")
+    nominal = np.array(list(gait["reduced_state"].values()))
+    sec = model.sections()[scenario.section]
+    n = len(model.state_names)
+    distance = []  # max |x − x_nom| over the reduced coordinates, at every apex
+    for e in apexes:
+        x = sec.reduce(model.state_names, e.y_before[:n], nominal)
+        distance.append(float(np.max(np.abs(x - nominal))))
+    extra = {
+        "steps": float(len(traj.events_of("liftoff"))),
+        "open_loop_steps": float(len(open_loop.events_of("liftoff"))),
+        "min_normal_force": min((r["min_normal_force"] for r in steps), default=float("nan")),
+        "distance_to_gait_at_last_apex": distance[-1] if distance else float("nan"),
+        **{f"last_step_peak_{u}": last[u] for u in names},
+        **{
+            f"effort_ratio_{u}": last[u] / first[u] if first.get(u) else float("nan") for u in names
+        },
+    }
+    status = traj.outcome.status.name.lower()
+    summary = {
+        "scenario": scenario.name,
+        "title": scenario.title,
+        "source": scenario.source,
+        "kind": "control",
+        "model": loop.name,
+        "model_source": loop.source,
+        "parameters": model.params.to_dict(),
+        "controller": controller.describe(),
+        "nominal_gait": gait,
+        "disturbance": scenario.disturbance,
+        "run": {k: list(v) if isinstance(v, tuple) else v for k, v in run.items()},
+        "outcome": traj.outcome.to_dict(),
+        "expected_status": scenario.expect_status,
+        "outcome_as_thesis": scenario.expect_status in ("any", status),
+        "steps": len(traj.events_of("liftoff")),
+        "open_loop_outcome": open_loop.outcome.to_dict(),
+        "metrics": {k: _finite_or_none(v) for k, v in extra.items()},
+        "distance_to_gait_per_apex": distance,
+        "per_step": steps,
+        "comparison": comparison_rows(scenario.compare, traj, extra),
+    }
+    traj.to_parquet(out / "trajectory.parquet")
+    traj.events_to_csv(out / "events.csv")
+    written = ["summary.json", "trajectory.parquet", "events.csv"]
+    if figures:
+        written += _figures(traj, out / "figures", out)
+    if animation:
+        written += _animation(traj, out)
+    summary["files"] = written
+    _write_summary(out, summary)
+    return Report(scenario, traj, summary, out)

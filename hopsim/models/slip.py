@@ -447,24 +447,37 @@ class _SLIPFamily(Model):
         r0 = self.params.r0
         leg = {"r": r0, "rd": 0.0}
         if self.fixed_angle:
-            apex = Section("apex", "apex", "flight", ("xd_c", "z_c"),
-                           {"x_c": 0.0, "zd_c": 0.0, "alpha": self.params.alpha_TD,
-                            "alphad": 0.0, **leg})  # fmt: skip
+            apex = Section(
+                "apex",
+                "apex",
+                "flight",
+                ("xd_c", "z_c"),
+                {"x_c": 0.0, "zd_c": 0.0, "alpha": self.params.alpha_TD, "alphad": 0.0, **leg},
+            )
             td_coords: tuple[str, ...] = ("alphad", "rd")
             td_fixed = {"x_c": 0.0, "alpha": self.params.alpha_TD, "r": r0}
         else:
-            apex = Section("apex", "apex", "flight", ("xd_c", "z_c", "alpha", "alphad"),
-                           {"x_c": 0.0, "zd_c": 0.0, **leg})  # fmt: skip
+            apex = Section(
+                "apex",
+                "apex",
+                "flight",
+                ("xd_c", "z_c", "alpha", "alphad"),
+                {"x_c": 0.0, "zd_c": 0.0, **leg},
+            )
             td_coords = ("alpha", "alphad", "rd")
             td_fixed = {"x_c": 0.0, "r": r0}
 
         def stance_com(v: dict[str, float]) -> dict[str, float]:
             s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
-            return {"z_c": r0 * c, "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
-                    "zd_c": v["rd"] * c - r0 * v["alphad"] * s}  # fmt: skip
+            return {
+                "z_c": r0 * c,
+                "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
+                "zd_c": v["rd"] * c - r0 * v["alphad"] * s,
+            }
 
-        touchdown = Section("touchdown", "touchdown", "stance", td_coords, td_fixed,
-                            after=True, complete=stance_com)  # fmt: skip
+        touchdown = Section(
+            "touchdown", "touchdown", "stance", td_coords, td_fixed, after=True, complete=stance_com
+        )
         return {"apex": apex, "touchdown": touchdown}
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
@@ -500,8 +513,9 @@ class _SLIPFamily(Model):
                         f"ż_c = ṙ cos α − r α̇ sin α)"
                     )
 
-    def observables(self, y: np.ndarray, mode: np.ndarray,
-                    u: np.ndarray | None = None) -> dict[str, np.ndarray]:  # fmt: skip
+    def observables(
+        self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
         """COM and foot, energy parts (:func:`energy_parts`), ground reaction force
         m (ẍ_c, z̈_c + g) in stance, l_f (:func:`foot_momentum`) and μ_TD (eq. (52));
         ``u`` holds the stance inputs (f, τ) per sample when a controller acts."""

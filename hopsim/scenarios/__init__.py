@@ -5,6 +5,11 @@ initial state, run options, the outcome the thesis reports, and ``[[compare]]``
 rows that put each number the thesis quotes beside ours (see
 :mod:`hopsim.metrics` for the ``ours`` expressions).
 
+A scenario of ``kind = "control"`` finds the nominal passive ``[gait]`` first,
+takes its energy and angular momentum as set points of the ``[controller]``
+(``type`` and gains) and runs the closed loop from the gait's apex plus the
+``[disturbance]`` (added to the named coordinates).
+
 A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
 Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
 reports and ``[[gait.compare]]`` rows (metrics read on one stride of the gait,
@@ -24,7 +29,14 @@ from ..models import get_model
 from ..models.base import Model
 from ..params import ParameterError
 
-RUN_OPTIONS = {"t_end": float, "dt_sample": float, "max_events": int, "rtol": float, "atol": float}
+RUN_OPTIONS = {
+    "t_end": float,
+    "dt_sample": float,
+    "max_events": int,
+    "rtol": float,
+    "atol": float,
+    "disable": tuple,
+}
 DEFAULT_RUN = {"t_end": 10.0, "dt_sample": 1e-3}
 STATUSES = {"completed", "fell", "no_touchdown", "chattering", "contact_lost", "any"}
 
@@ -62,16 +74,25 @@ class Scenario:
     kind: str = "simulate"
     section: str = "apex"
     gaits: tuple[GaitSpec, ...] = ()
+    controller: dict[str, Any] = dataclasses.field(default_factory=dict)
+    disturbance: dict[str, float] = dataclasses.field(default_factory=dict)
 
     def build_model(self) -> Model:
         return get_model(self.model)(**self.params)
 
     def with_settings(self, settings: dict[str, str]) -> Scenario:
-        """Apply ``--set name=value`` overrides to parameters, initial state or
-        run options; an unknown name raises and lists the known ones."""
+        """Apply ``--set name=value`` overrides to parameters, initial state, run
+        options or controller gains; an unknown name raises and lists the known."""
         cls = get_model(self.model)
         params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
+        controller = dict(self.controller)
         state_names = cls.system.state_names
+        settable_run = [k for k in RUN_OPTIONS if k != "disable"]
+        gains = []
+        if controller:
+            from ..control import CONTROLLERS
+
+            gains = list(CONTROLLERS[controller["type"]].param_names)
         for name, text in settings.items():
             try:
                 value = float(text)
@@ -81,14 +102,18 @@ class Scenario:
                 params[name] = value
             elif name in state_names:
                 initial[name] = value
-            elif name in RUN_OPTIONS:
+            elif name in settable_run:
                 run[name] = RUN_OPTIONS[name](value)
+            elif name in gains:
+                controller[name] = value
             else:
-                known = ", ".join([*cls.ParamsType.names(), *state_names, *RUN_OPTIONS])
+                known = ", ".join([*cls.ParamsType.names(), *state_names, *RUN_OPTIONS, *gains])
                 raise ParameterError(
                     f"--set: unknown name {name!r} for {self.name}; known: {known}"
                 )
-        return dataclasses.replace(self, params=params, initial=initial, run=run)
+        return dataclasses.replace(
+            self, params=params, initial=initial, run=run, controller=controller
+        )
 
 
 def _path(name: str) -> Path:
@@ -113,8 +138,14 @@ def _compare_rows(rows: list[dict[str, Any]], where: str) -> tuple[Compare, ...]
         missing = {"quantity", "thesis", "ours"} - set(row)
         if missing:
             raise ParameterError(f"{where}: [[compare]] row {i + 1} lacks {sorted(missing)}")
-        out.append(Compare(str(row["quantity"]), float(row["thesis"]), str(row["ours"]),
-                           str(row.get("note", ""))))  # fmt: skip
+        out.append(
+            Compare(
+                str(row["quantity"]),
+                float(row["thesis"]),
+                str(row["ours"]),
+                str(row.get("note", "")),
+            )
+        )
     return tuple(out)
 
 
@@ -135,6 +166,14 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
     initial = dict(data.get("initial", {}))
     phase = str(initial.pop("phase", cls.initial_phase))
     run = {**DEFAULT_RUN, **data.get("run", {})}
+    if "disable" in run:
+        guards = [g.name for g in cls.system.guards]
+        bad = sorted(set(run["disable"]) - set(guards))
+        if bad:
+            raise ParameterError(
+                f"{source}: [run] disable names unknown guards {bad}; known: {guards}"
+            )
+        run["disable"] = tuple(run["disable"])
     unknown_run = sorted(set(run) - set(RUN_OPTIONS))
     if unknown_run:
         raise ParameterError(
@@ -146,11 +185,17 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
     kind = str(data.get("kind", "simulate"))
-    if kind not in ("simulate", "gaits"):
-        raise ParameterError(f"{source}: kind must be 'simulate' or 'gaits', got {kind!r}")
+    if kind not in ("simulate", "gaits", "control"):
+        raise ParameterError(
+            f"{source}: kind must be 'simulate', 'gaits' or 'control', got {kind!r}"
+        )
+    if kind == "control":  # one nominal gait, found like a gaits scenario's
+        if "gait" not in data or "controller" not in data:
+            raise ParameterError(f"{source}: a control scenario needs [gait] and [controller]")
+        data = {**data, "gait": [{"label": "nominal gait", **data["gait"]}]}
     section = str(data.get("section", "apex"))
     gaits = []
-    if kind == "gaits":
+    if kind in ("gaits", "control"):
         sections = cls(**params).sections()
         if section not in sections:
             raise ParameterError(
@@ -168,11 +213,22 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
             if not set(hold) <= set(coords):
                 raise ParameterError(f"{where}: hold names must be among {coords}")
             stable = g.get("expect_stable")
-            gaits.append(GaitSpec(str(g.get("label", f"gait {i + 1}")), guess, hold,
-                                  None if stable is None else bool(stable),
-                                  _compare_rows(g.get("compare", []), where)))  # fmt: skip
+            gaits.append(
+                GaitSpec(
+                    str(g.get("label", f"gait {i + 1}")),
+                    guess,
+                    hold,
+                    None if stable is None else bool(stable),
+                    _compare_rows(g.get("compare", []), where),
+                )
+            )
         if not gaits:
             raise ParameterError(f"{source}: a gaits scenario needs at least one [[gait]]")
+    controller = dict(data.get("controller", {}))
+    disturbance = {str(k): float(v) for k, v in data.get("disturbance", {}).items()}
+    unknown = sorted(set(disturbance) - set(cls.system.state_names))
+    if unknown:
+        raise ParameterError(f"{source}: [disturbance] names unknown coordinates {unknown}")
     scenario = Scenario(
         name=name,
         title=str(data.get("title", name)),
@@ -188,6 +244,8 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         kind=kind,
         section=section,
         gaits=tuple(gaits),
+        controller=controller,
+        disturbance=disturbance,
     )
     scenario.build_model().state(**initial)  # unknown names and bad values fail here
     return scenario

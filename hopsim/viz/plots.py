@@ -57,6 +57,8 @@ _OBS_LABELS = {
     "F_x": r"$F_x$ [N]",
     "F_z": r"$F_z$ [N]",
     "l_f": r"$l_f$ [kg m$^2$/s]",
+    "f": r"$f$ [N]",
+    "tau": r"$\tau$ [N m]",
 }
 ENERGY_PARTS = ("E_kin_trans", "E_kin_rot", "E_grav", "E_spring")
 ENERGY_COLORS = {
@@ -395,10 +397,9 @@ def plot_phase_planes(traj: Trajectory) -> Figure:
 # --------------------------------------------------------------------------- 3. ground forces
 
 
-def plot_ground_forces(traj: Trajectory) -> Figure:
-    """Ground reaction forces F_x and F_z against time, stance shaded (S Fig. 14)."""
+def _plot_observables(traj: Trajectory, keys: list[str], what: str) -> Figure:
+    """Observables ``keys`` against time, one panel each, stance shaded."""
     d = _data(traj)
-    keys = [k for k in ("F_x", "F_z") if k in d.obs] or ["F_x", "F_z"]
     fig = _figure((9.0, 1.3 + 2.3 * len(keys)))
     axes = fig.subplots(len(keys), 1, sharex=True, squeeze=False).ravel()
     for ax, key in zip(axes, keys, strict=True):
@@ -413,8 +414,19 @@ def plot_ground_forces(traj: Trajectory) -> Figure:
         _time_xlim(ax, d)
     axes[-1].set_xlabel("$t$ [s]")
     _fig_legend(fig, [_stance_handle()])
-    _title(fig, traj, "ground reaction forces", d)
+    _title(fig, traj, what, d)
     return fig
+
+
+def plot_ground_forces(traj: Trajectory) -> Figure:
+    """Ground reaction forces F_x and F_z against time, stance shaded (S Fig. 14)."""
+    return _plot_observables(traj, ["F_x", "F_z"], "ground reaction forces")
+
+
+def plot_inputs(traj: Trajectory) -> Figure:
+    """Control inputs against time, stance shaded (S Fig. 34, 36, 38, 41)."""
+    keys = list(traj.model.controller.input_names)
+    return _plot_observables(traj, keys, "actuation effort")
 
 
 # --------------------------------------------------------------------------- 4. energy
@@ -690,7 +702,10 @@ def save_all(traj: Trajectory, folder: str | Path, dpi: int = DPI) -> list[Path]
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     out = []
-    for name, make in FIGURES.items():
+    figures = dict(FIGURES)
+    if getattr(traj.model, "controller", None) is not None:
+        figures["inputs"] = plot_inputs
+    for name, make in figures.items():
         fig = make(traj)
         path = folder / f"{name}.png"
         fig.savefig(path, dpi=dpi)

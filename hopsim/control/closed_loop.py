@@ -1,0 +1,159 @@
+"""A model with a controller is again a model: :func:`close_loop`.
+
+The closed-loop state is the model state followed by the controller's states;
+the parameter array is the model's followed by the controller's. The vector
+field, the guards (the ground force depends on the inputs) and the resets are
+composed once, as jitted closures, so the engine runs a controlled robot exactly
+like a passive one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numba import njit
+
+from ..hybrid.system import HybridSystem
+from ..models.base import Model
+from ..params import ParameterError
+from .base import Controller
+
+# Compiled closed loops by (plant system, controller type): the jitted closures read
+# every value from the parameter array, so one compilation serves all gains and
+# all plant parameters (numba compiles a closed loop in a few seconds).
+_COMPILED: dict[tuple, tuple] = {}
+
+
+def _closed_system(plant: Model, ctrl: Controller) -> HybridSystem:
+    sysm = plant.system
+    n = sysm.n
+    c = ctrl.compile(n, len(plant.pack()))
+    law, rates, update = c.law, c.memory_rates, c.update
+    dyn, aguard, mreset = plant.dynamics, plant.actuated_guard, sysm.reset
+    guard_mode = sysm.tables()["g_phase"]
+
+    @njit
+    def vector_field(mode, t, y, p, dy):
+        u = law(mode, t, y, p)
+        dyn(mode, t, y, p, u, dy)
+        rates(mode, t, y, p, u, dy)
+
+    @njit
+    def guard(k, t, y, p):
+        return aguard(k, t, y, p, law(guard_mode[k], t, y, p))
+
+    @njit
+    def reset(k, t, y, p, out):
+        mreset(k, t, y, p, out)  # copies every slot, then jumps the model's
+
+    @njit
+    def on_event(k, t, y, p):
+        update(k, t, y, p)
+
+    phases = sysm.phases
+    if c.acts_in_flight:  # inputs in flight: the closed-form flight no longer holds
+        phases = tuple(dataclasses.replace(ph, closed_form=False) for ph in phases)
+    return HybridSystem(
+        name=f"{sysm.name}+{ctrl.name}",
+        state_names=sysm.state_names + ctrl.state_names,
+        phases=phases,
+        guards=sysm.guards,
+        vector_field=vector_field,
+        guard=guard,
+        reset=reset,
+        on_event=on_event,
+        flow=None if c.acts_in_flight else sysm.flow,
+        event_time=None if c.acts_in_flight else sysm.event_time,
+        max_step=sysm.max_step,
+    )
+
+
+class ClosedLoop(Model):
+    """``plant`` driven by ``controller``; behaves as a :class:`Model`."""
+
+    def __init__(self, plant: Model, controller: Controller) -> None:
+        if tuple(controller.input_names) != tuple(plant.input_names):
+            raise ParameterError(
+                f"{controller.name} drives inputs {controller.input_names}, but {plant.name} "
+                f"takes {plant.input_names}"
+            )
+        self.plant = plant
+        self.controller = controller
+        self.params = plant.params
+        self.name = f"{plant.name}+{controller.name}"
+        self.title = f"{plant.title}, {controller.title}"
+        self.source = f"{plant.source}; {controller.source}"
+        self.conservative = False
+        self.initial_phase = plant.initial_phase
+        key = (plant.system.name, type(controller))
+        if key not in _COMPILED:
+            n, n_p = len(plant.state_names), len(plant.pack())
+            _COMPILED[key] = (_closed_system(plant, controller), _input_sampler(controller, n, n_p))
+        self.system, self._observe_inputs = _COMPILED[key]
+        self._p = np.concatenate([plant.pack(), controller.pack()])
+
+    def pack(self) -> np.ndarray:
+        return self._p.copy()
+
+    def default_state(self) -> dict[str, float]:
+        base = self.plant.default_state()
+        y = np.array([base[s] for s in self.plant.state_names])
+        return {**base, **self.controller.initial_memory(y)}
+
+    def state(self, **named: float) -> np.ndarray:
+        plant_names = set(self.plant.state_names)
+        y_plant = self.plant.state(**{k: v for k, v in named.items() if k in plant_names})
+        memory = {
+            **self.controller.initial_memory(y_plant),
+            **{k: v for k, v in named.items() if k not in plant_names},
+        }
+        unknown = sorted(set(memory) - set(self.controller.state_names))
+        if unknown:
+            raise ParameterError(
+                f"unknown state coordinate(s) {', '.join(unknown)} for {self.name}; known: "
+                f"{', '.join(self.state_names)}"
+            )
+        return np.concatenate([y_plant, [memory[s] for s in self.controller.state_names]])
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        self.plant.validate_state(y[: len(self.plant.state_names)], mode)
+
+    def inputs(self, y: np.ndarray, mode: np.ndarray) -> np.ndarray:
+        """The control inputs at every sample (N × number of inputs)."""
+        return self._observe_inputs(np.ascontiguousarray(y), np.asarray(mode, np.int64), self._p)
+
+    def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
+        n = len(self.plant.state_names)
+        u = self.inputs(y, mode)
+        obs = self.plant.observables(y[:, :n], mode, u)
+        for i, name in enumerate(self.controller.input_names):
+            obs[name] = u[:, i]
+        return obs
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        return self.plant.drawing(y[: len(self.plant.state_names)], mode)
+
+    def sections(self):  # the plant's sections do not fix the controller's states
+        return {}
+
+
+def _input_sampler(ctrl: Controller, n_plant: int, p_offset: int):
+    law = ctrl.compile(n_plant, p_offset).law
+    n_u = len(ctrl.input_names)
+
+    @njit
+    def sample(y, mode, p):
+        out = np.empty((y.shape[0], n_u))
+        for i in range(y.shape[0]):
+            u = law(mode[i], 0.0, y[i], p)
+            for j in range(n_u):
+                out[i, j] = u[j]
+        return out
+
+    return sample
+
+
+def close_loop(plant: Model, controller: Controller) -> ClosedLoop:
+    """The closed-loop model of ``plant`` under ``controller``."""
+    return ClosedLoop(plant, controller)

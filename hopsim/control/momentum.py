@@ -1,0 +1,102 @@
+"""Energy and angular-momentum regulation of the pitching-SLIP and body-SLIP,
+Stivala (2023) §4.2.4 and §4.3.3, eq. (41)–(47).
+
+In stance a leg force f and a leg torque τ act (eq. (36), (49)):
+
+    f = −γ_E (E − E_des) ṙ                       eq. (42)
+    τ = −D_l (l_f − l_f,des)                     eq. (41), sign corrected
+
+with E the total energy and l_f the angular momentum about the foot. The set
+points come from a passive gait (eq. (43)–(44)): E_des = E_nom and l_f,des the
+flight value l_f,nom; with ``tracking`` the set point follows the passive stance
+trajectory, l_f,des(t̃) = l_f,nom^TD+ + ∫ m g r sin α dt̃ (eq. (45)–(47)), the
+integral being a controller state reset to 0 at every touchdown.
+
+Sign of eq. (41): with l̇_f = m g r sin α + τ (eq. (40)), the printed
+τ = +D_l (l_f − l_f,des) would make the momentum error grow as e^{D_l t};
+only τ = −D_l (l_f − l_f,des) regulates it (tests/test_control.py shows both).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..models.slip import AL, DR, P_G, P_M, STANCE, TOUCHDOWN, R, energy, foot_momentum
+from ..params import ParameterError
+from .base import Compiled, Controller
+
+
+class EnergyMomentumController(Controller):
+    name = "energy-momentum"
+    title = "energy and angular-momentum regulation"
+    source = "Stivala (2023) §4.2.4, eq. (41)–(47)"
+    input_names = ("f", "tau")
+    state_names = ("l_int",)
+    param_names = ("gamma_E", "D_l", "E_des", "l_f_des", "tracking", "sign")
+
+    def __init__(
+        self,
+        gamma_E: float,
+        D_l: float,
+        E_des: float,
+        l_f_des: float,
+        tracking: bool = False,
+        sign: float = -1.0,
+    ) -> None:
+        super().__init__(
+            gamma_E=gamma_E,
+            D_l=D_l,
+            E_des=E_des,
+            l_f_des=l_f_des,
+            tracking=float(tracking),
+            sign=sign,
+        )
+
+    @classmethod
+    def for_gait(cls, plant, stride, **gains: float) -> EnergyMomentumController:
+        """Set points from one simulated stride of a passive gait (eq. (43)–(44)):
+        E_des its energy, l_f,des its angular momentum about the foot at TD⁺
+        (= LO⁻ on a passive gait). ``gains``: gamma_E, D_l and optionally tracking,
+        sign, or E_des / l_f_des to override the gait's values."""
+        td = stride.events_of("touchdown")
+        if not td:
+            raise ParameterError("the nominal stride has no touchdown to read l_f from")
+        p = plant.pack()
+        set_points = {
+            "E_des": float(energy(0, stride.y[0], p)) if stride.y.size else float("nan"),
+            "l_f_des": float(foot_momentum(STANCE, td[0].y_after, p)),
+        }
+        return cls(**{**set_points, **gains})
+
+    def validate(self) -> None:
+        if self.params["gamma_E"] < 0 or self.params["D_l"] < 0:
+            raise ParameterError("gamma_E and D_l must be >= 0 (S eq. (41)–(42): positive gains)")
+        if self.params["sign"] not in (-1.0, 1.0):
+            raise ParameterError("sign must be -1 (regulating) or +1 (eq. (41) as printed)")
+
+    def compile(self, n_plant: int, p_offset: int) -> Compiled:
+        i_int = n_plant
+        g_e, d_l, e_des, l_des, track, sgn = (p_offset + i for i in range(6))
+
+        @njit
+        def law(mode, t, y, p):
+            if mode != STANCE:
+                return (0.0, 0.0)
+            target = p[l_des] + y[i_int] if p[track] != 0.0 else p[l_des]
+            tau = p[sgn] * p[d_l] * (foot_momentum(mode, y, p) - target)
+            f = -p[g_e] * (energy(mode, y, p) - p[e_des]) * y[DR]
+            return (f, tau)
+
+        @njit
+        def memory_rates(mode, t, y, p, u, dy):
+            # eq. (45): the passive rate of l_f, m g r sin α, integrated over stance
+            dy[i_int] = p[P_M] * p[P_G] * y[R] * math.sin(y[AL]) if mode == STANCE else 0.0
+
+        @njit
+        def update(k, t, y, p):
+            if k == TOUCHDOWN:
+                y[i_int] = 0.0  # t̃ = 0 at the start of every stance, eq. (46)
+
+        return Compiled(law, memory_rates, update)
