@@ -129,6 +129,18 @@ def run_scenario(
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
     out.mkdir(parents=True, exist_ok=True)
     summary = summarize(scenario, traj)
+    return _write_run(scenario, traj, summary, out, figures, animation)
+
+
+def _write_run(
+    scenario: Scenario,
+    traj: Trajectory,
+    summary: dict[str, Any],
+    out: Path,
+    figures: bool,
+    animation: bool,
+) -> Report:
+    """The report folder of one run: data, figures, animation, summary."""
     traj.to_parquet(out / "trajectory.parquet")
     traj.events_to_csv(out / "events.csv")
     written = ["summary.json", "trajectory.parquet", "events.csv"]
@@ -323,13 +335,4 @@ def run_control_scenario(
         "per_step": steps,
         "comparison": comparison_rows(scenario.compare, traj, extra),
     }
-    traj.to_parquet(out / "trajectory.parquet")
-    traj.events_to_csv(out / "events.csv")
-    written = ["summary.json", "trajectory.parquet", "events.csv"]
-    if figures:
-        written += _figures(traj, out / "figures", out)
-    if animation:
-        written += _animation(traj, out)
-    summary["files"] = written
-    _write_summary(out, summary)
-    return Report(scenario, traj, summary, out)
+    return _write_run(scenario, traj, summary, out, figures, animation)
