@@ -66,12 +66,12 @@ def build_kernel(system: HybridSystem):
     n_stages = rk.N_STAGES_EXTENDED
     n_interp = rk.INTERPOLATOR_POWER
 
-    @njit
+    @njit(error_model="numpy")
     def guard_on_interpolant(k, F, t_a, h, y_a, t, p, buf):
         rk.dense_eval(F, t_a, h, y_a, t, buf)
         return g_dir[k] * gfun(k, t, buf, p)
 
-    @njit
+    @njit(error_model="numpy")
     def locate(k, F, t_a, h, y_a, ga, t_b, gb, p, buf):
         """Root of guard k in (t_a, t_b] with ga < 0 <= gb (direction applied).
 
@@ -132,7 +132,7 @@ def build_kernel(system: HybridSystem):
                 lo = max(lo, b)
         return hi
 
-    @njit
+    @njit(error_model="numpy")
     def kernel(
         t0,
         y0,
@@ -399,7 +399,7 @@ def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ..
     cap = 4 * len(system.guards) + 64  # events before the section comes back
     n = system.n
 
-    @njit
+    @njit(error_model="numpy")
     def section_map(y0, mode0, p, t_max, rtol, atol):
         s_t, s_y, s_mode = np.empty(1), np.empty((1, n)), np.empty(1, np.int64)
         e_t, e_k = np.empty(cap), np.empty(cap, np.int64)

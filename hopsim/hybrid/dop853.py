@@ -53,12 +53,12 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rms(v: np.ndarray) -> float:
     return np.sqrt(np.mean(v * v))
 
 
-@njit
+@njit(error_model="numpy")
 def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     """Starting step size of Hairer, Nørsett & Wanner §II.4 (as scipy's
     ``select_initial_step``); called after every reset so that step-size
@@ -81,7 +81,7 @@ def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     return min(100.0 * h0, h1, interval, h_max)
 
 
-@njit(inline="always")
+@njit(inline="always", error_model="numpy")
 def _combine(start, col, val, row, K, y, h, out):
     """out = y + h Σ_j M[row, j] K[j] over the nonzero coefficients of row."""
     n = y.shape[0]
@@ -96,7 +96,7 @@ def _combine(start, col, val, row, K, y, h, out):
         out[i] = y[i] + h * out[i]
 
 
-@njit
+@njit(error_model="numpy")
 def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
     """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
     last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;
@@ -121,7 +121,7 @@ def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
         K[N_STAGES, i] = k_s[i]
 
 
-@njit
+@njit(error_model="numpy")
 def error_norm(K, h, y, y_new, rtol, atol):
     """Scaled error norm of the DOP853 embedded estimate (scipy's
     ``_estimate_error_norm``)."""
@@ -142,7 +142,7 @@ def error_norm(K, h, y, y_new, rtol, atol):
     return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
 
 
-@njit
+@njit(error_model="numpy")
 def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
     """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of
     the step just taken (three extra stages, as scipy's ``_dense_output_impl``);
@@ -163,7 +163,7 @@ def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
             F[3 + r, i] = h * acc
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def dense_eval(F, t_old, h, y_old, t, out):
     """Evaluate the DOP853 interpolant of one step at time ``t`` into ``out``."""
     x = (t - t_old) / h

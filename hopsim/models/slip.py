@@ -46,7 +46,7 @@ INPUT_NAMES = ("f", "tau")  # leg force along r [N], torque on the leg [N m] (S 
 NO_INPUT = (0.0, 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def stance_accelerations(y, p, f=0.0, tau=0.0):
     """(α̈, r̈) in stance with leg force ``f`` and leg torque ``tau``: S eq. (49)
     (body-SLIP), which is eq. (36) with J_c = 0 and no preload, and eq. (24)/(31)
@@ -60,7 +60,7 @@ def stance_accelerations(y, p, f=0.0, tau=0.0):
     return ddal, ddr, s, c
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def com_acceleration(y, ddal, ddr, s, c):
     """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
     dal, r, dr = y[DAL], y[R], y[DR]
@@ -69,7 +69,7 @@ def com_acceleration(y, ddal, ddr, s, c):
     return xdd, zdd
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate (inputs
     have no effect in flight). Stance: eq. (36)/(49) with leg force f and torque
@@ -96,13 +96,13 @@ def dynamics(mode, t, y, p, u, dy):
     dy[DR] = ddr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vector_field(mode, t, y, p, dy):
     """The passive model: :func:`dynamics` with f = τ = 0 (S eq. (24), (31), (49))."""
     dynamics(mode, t, y, p, NO_INPUT, dy)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def actuated_guard(k, t, y, p, u):
     """Guard values with stance inputs u = (f, τ) (they move the ground force); see
     :data:`GUARDS` for their meaning and direction."""
@@ -125,13 +125,13 @@ def actuated_guard(k, t, y, p, u):
     return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def guard(k, t, y, p):
     """Guard values of the passive model."""
     return actuated_guard(k, t, y, p, NO_INPUT)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reset(k, t, y, p, out):
     """Jump maps. Touchdown: S eq. (51)–(52) (with J_c = 0 it is eq. (26)/(33)).
     Lift-off: eq. (25) (SLIP) or (32)/(50) (ṙ⁺ = 0, see CONVENTIONS.md errata).
@@ -160,7 +160,7 @@ def reset(k, t, y, p, out):
             out[DAL] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def flow(mode, tau, y0, p, out):
     """Closed-form flight (S eq. (23)/(30)/(48)): ballistic COM, α = α0 + α̇ τ."""
     out[:] = y0
@@ -170,7 +170,7 @@ def flow(mode, tau, y0, p, out):
     out[AL] = y0[AL] + y0[DAL] * tau
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _foot_height(tau, y0, p):
     """Foot height h(τ) = z0 + ż0 τ − g τ²/2 − r0 cos(α0 + α̇ τ) and h'(τ)."""
     g, r0 = p[P_G], p[P_R0]
@@ -179,7 +179,7 @@ def _foot_height(tau, y0, p):
     return h, y0[DZC] - g * tau + r0 * y0[DAL] * math.sin(a)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_touchdown(y0, p):
     """Earliest τ > 0 at which the foot height h(τ) crosses zero downwards, by the
     half-open rule (a foot below or at the ground at τ = 0 must rise first).
@@ -232,7 +232,7 @@ def _first_touchdown(y0, p):
     return tau
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def event_time(k, y0, p):
     """Exact firing times of the flight guards from the closed-form flight."""
     g = p[P_G]
@@ -247,7 +247,7 @@ def event_time(k, y0, p):
     return np.inf
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def max_step(mode, y, p):
     """In flight the leg may rotate at most 0.1 rad per step, so that no pair of
     foot-height roots hides inside one step of an integrated flight."""
@@ -322,7 +322,7 @@ SYSTEM = HybridSystem(
 # --------------------------------------------------------------------------- models
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def energy_parts(mode, y, p):
     """(translational kinetic, rotational kinetic, gravitational, spring) energy:
     S eq. (37) (with ½ m r² α̇², CONVENTIONS.md erratum), the leg inertia J_c of
@@ -339,14 +339,14 @@ def energy_parts(mode, y, p):
     return trans, 0.5 * J_c * y[DAL] * y[DAL], m * g * height, 0.5 * K_r * deflection**2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def energy(mode, y, p):
     """Total energy E (the sum of :func:`energy_parts`)."""
     a, b, c, d = energy_parts(mode, y, p)
     return a + b + c + d
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def foot_momentum(mode, y, p):
     """Angular momentum about the foot: (J_c + m r²) α̇ in stance (S eq. (39),
     with J_c, CONVENTIONS.md); in flight about the point where the foot would
@@ -358,7 +358,7 @@ def foot_momentum(mode, y, p):
     return J_c * y[DAL] - m * r0 * (s * y[DZC] + c * y[DXC])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _observe(y, mode, p, u):
     """Per sample: derivative rows (for ground forces), the four energy parts and
     l_f, with stance inputs ``u`` = (f, τ) per sample."""
