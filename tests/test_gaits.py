@@ -87,8 +87,7 @@ def test_fixed_point_outcomes():
     with pytest.raises(ParameterError, match="exactly the reduced coordinates"):
         find_fixed_point(rm, {"xd_c": 1.0})
     with pytest.raises(ParameterError, match="not a reduced coordinate"):
-        find_fixed_point(rm, rm.section.lift(rm.model.state_names, [1, 1, 1, 1])[:4],
-                         hold=("r",))  # fmt: skip
+        find_fixed_point(rm, rm.section.lift(rm.model.state_names, [1, 1, 1, 1])[:4], hold=("r",))
 
 
 def test_touchdown_section_gives_the_same_multipliers():
@@ -96,8 +95,9 @@ def test_touchdown_section_gives_the_same_multipliers():
     the TD⁺ map (reduced (α, α̇, ṙ)) of the Table 12 gait share the non-zero ones."""
     m = PitchingSLIP()
     apex = ReturnMap(m, "apex")
-    fp = find_fixed_point(apex, {"xd_c": 13.1966, "z_c": 0.2003, "alpha": math.pi,
-                                 "alphad": -44.1199}, hold=("xd_c",))  # fmt: skip
+    fp = find_fixed_point(
+        apex, {"xd_c": 13.1966, "z_c": 0.2003, "alpha": math.pi, "alphad": -44.1199}, hold=("xd_c",)
+    )
     lam_apex = stability(apex, fp.x, conservative=True).multipliers
     td = ReturnMap(m, "touchdown")
     tr = simulate(m, apex.lift(fp.x), stop_at="touchdown", dt_sample=0.0)
@@ -115,8 +115,9 @@ def test_body_slip_gaits_form_a_family():
     multiplier 1 (found to 1e-9 by the exact Jacobian), set apart as trivial."""
     m = BodySLIP()
     rm = ReturnMap(m, "apex")
-    fp = find_fixed_point(rm, {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi,
-                               "alphad": -28.9829}, hold=("xd_c",))  # fmt: skip
+    fp = find_fixed_point(
+        rm, {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi, "alphad": -28.9829}, hold=("xd_c",)
+    )
     st = stability(rm, fp.x, conservative=m.gait_families)
     assert not m.conservative and m.gait_families
     assert abs(st.multipliers[st.trivial] - 1.0) < 1e-9

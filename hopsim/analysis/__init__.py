@@ -7,6 +7,15 @@ from .stability import Stability, jacobian, multipliers, stability
 from .variational import exact_jacobian, stride_sensitivity
 
 __all__ = [
-    "FixedPoint", "MapResult", "ReturnMap", "Section", "Stability", "exact_jacobian",
-    "find_fixed_point", "jacobian", "multipliers", "stability", "stride_sensitivity",
-]  # fmt: skip
+    "FixedPoint",
+    "MapResult",
+    "ReturnMap",
+    "Section",
+    "Stability",
+    "exact_jacobian",
+    "find_fixed_point",
+    "jacobian",
+    "multipliers",
+    "stability",
+    "stride_sensitivity",
+]

@@ -77,11 +77,26 @@ def find_fixed_point(
 
     if not np.all(np.isfinite(rmap.residual(x0))):
         first = rmap(x0)
-        return FixedPoint(x0, coords, first.T, np.inf, False,
-                          f"the guess does not return to the section: {first.outcome.reason}; "
-                          "start from a state nearer a gait", held)  # fmt: skip
-    sol = least_squares(fun, x0[free], method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                        max_nfev=max_nfev, x_scale="jac")  # fmt: skip
+        return FixedPoint(
+            x0,
+            coords,
+            first.T,
+            np.inf,
+            False,
+            f"the guess does not return to the section: {first.outcome.reason}; "
+            "start from a state nearer a gait",
+            held,
+        )
+    sol = least_squares(
+        fun,
+        x0[free],
+        method="lm",
+        xtol=1e-15,
+        ftol=1e-15,
+        gtol=1e-15,
+        max_nfev=max_nfev,
+        x_scale="jac",
+    )
     x = full(sol.x)
     res = rmap(x)
     resid = float(np.max(np.abs(res.x - x))) if res.ok else np.inf
@@ -91,6 +106,8 @@ def find_fixed_point(
     elif not res.ok:
         msg = f"the search ended on a state that does not return: {res.outcome.reason}"
     else:
-        msg = (f"no fixed point from this guess: max |P(x) − x| = {resid:.2e} after "
-               f"{sol.nfev} maps; try another guess or hold a different coordinate")  # fmt: skip
+        msg = (
+            f"no fixed point from this guess: max |P(x) − x| = {resid:.2e} after "
+            f"{sol.nfev} maps; try another guess or hold a different coordinate"
+        )
     return FixedPoint(x, coords, res.T, resid, converged, msg, held, int(sol.nfev), res.y)
