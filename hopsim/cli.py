@@ -1,4 +1,4 @@
-"""Command line: ``hopsim list`` and ``hopsim run NAME``."""
+"""Command line: ``hopsim list``, ``hopsim run NAME``, ``hopsim gaits ...``."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import scenarios
+from . import cli_gaits, scenarios
 from .hybrid.simulate import BACKENDS
 from .params import ParameterError
 
@@ -94,6 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
     run.set_defaults(func=cmd_run)
+    cli_gaits.register(sub)
     return ap
 
 
