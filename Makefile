@@ -22,6 +22,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_return_map.py
+	$(BIN)/python bench/bench_family.py
 
 lint: $(STAMP)
 	$(BIN)/ruff format --check hopsim tests bench
