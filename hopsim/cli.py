@@ -1,4 +1,5 @@
-"""Command line: ``hopsim list``, ``hopsim run NAME``, ``hopsim gaits ...``."""
+"""Command line: ``hopsim list``, ``hopsim run NAME``, ``hopsim gaits ...``,
+``hopsim sweep ...``."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import cli_gaits, scenarios
+from . import cli_gaits, cli_sweep, scenarios
 from .hybrid.simulate import BACKENDS
 from .params import ParameterError
 
@@ -95,6 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
     run.set_defaults(func=cmd_run)
     cli_gaits.register(sub)
+    cli_sweep.register(sub)
     return ap
 
 

@@ -1,0 +1,119 @@
+"""Command line: ``hopsim sweep basin ...`` (parallel sweeps with resume).
+
+Wired into ``hopsim`` by :func:`register`; also runs on its own as
+``python -m hopsim.cli_sweep basin ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .params import ParameterError
+
+
+def _settings(pairs: list[str]) -> dict[str, float]:
+    out = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise ParameterError(f"--set expects name=value, got {pair!r}")
+        name, value = (s.strip() for s in pair.split("=", 1))
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise ParameterError(f"--set {name}: {value!r} is not a number") from None
+    return out
+
+
+def cmd_basin(args: argparse.Namespace) -> int:
+    from .analysis.basin import run_basin, summarize
+    from .analysis.sweep import parse_values
+
+    alphas = parse_values(args.alpha, "--alpha")
+    xd0 = parse_values(args.xd, "--xd")
+    z0 = parse_values(args.z, "--z")
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    if args.chunk < 1:
+        raise ParameterError(f"--chunk must be >= 1, got {args.chunk}")
+    out = Path(args.out)
+    res = run_basin(
+        alphas,
+        xd0,
+        z0,
+        out,
+        strides=args.strides,
+        tol=args.tol,
+        rtol=args.rtol,
+        atol=args.atol,
+        params=_settings(args.set or []),
+        chunk_size=args.chunk,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        restart=args.restart,
+        progress=not args.quiet,
+    )
+    summary = {"sweep": "slip-basin", **res.summary(), **summarize(res.table)}
+    summary["results"] = str(out / "results.parquet")
+    if not args.no_figures:
+        from .viz.basin import save_basin_figures
+
+        summary["figures"] = [str(p) for p in save_basin_figures(res.table, out / "figures")]
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``sweep`` subcommand (with its kinds) to ``hopsim``'s subparsers."""
+    sweep = subparsers.add_parser(
+        "sweep",
+        help="parameter sweeps on local processes or a Dask cluster, resumable",
+        description="Parameter sweeps in chunks, in parallel, resumable: run the same "
+        "command again to finish an interrupted sweep.",
+    )
+    kinds = sweep.add_subparsers(dest="sweep_kind", required=True, metavar="KIND")
+    b = kinds.add_parser(
+        "basin",
+        help="SLIP auto-stabilisation map (Stivala 2023 §4.1.3, Fig. 17-18)",
+        description="Iterate the SLIP apex return map from every initial apex (xd0, z0) "
+        "and touchdown angle alpha_TD; record whether it converges to a stable gait, "
+        "falls or neither, and the final apex. Values: a,b,c or START:STOP:COUNT.",
+    )
+    b.add_argument("--alpha", default="0.3,0.35,0.4", help="alpha_TD [rad] (default %(default)s)")
+    b.add_argument("--xd", default="2:4:100", help="initial apex speed [m/s] (%(default)s)")
+    b.add_argument("--z", default="0.22:0.4:100", help="initial apex height [m] (%(default)s)")
+    b.add_argument("--strides", type=int, default=30, help="strides at most (%(default)s)")
+    b.add_argument(
+        "--tol", type=float, default=1e-8, help="converged: successive apexes within (%(default)s)"
+    )
+    b.add_argument("--rtol", type=float, default=1e-12, help="integrator rtol (%(default)s)")
+    b.add_argument("--atol", type=float, default=1e-13, help="integrator atol (%(default)s)")
+    b.add_argument(
+        "--set", action="append", metavar="NAME=VALUE", help="SLIP parameter m, K_r, r0 or g"
+    )
+    b.add_argument("--chunk", type=int, default=250, help="points per chunk (%(default)s)")
+    b.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    b.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786")
+    b.add_argument("--out", default="sweeps/basin", help="results folder (%(default)s)")
+    b.add_argument("--restart", action="store_true", help="discard the results already in --out")
+    b.add_argument("--no-figures", action="store_true", help="write no figures")
+    b.add_argument("--quiet", action="store_true", help="no progress bar")
+    b.set_defaults(func=cmd_basin)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="hopsim")
+    register(ap.add_subparsers(dest="command", required=True))
+    args = ap.parse_args(["sweep", *(sys.argv[1:] if argv is None else argv)])
+    try:
+        return args.func(args)
+    except ParameterError as exc:
+        print(f"hopsim: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
