@@ -65,6 +65,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     s = rep.summary
     if s.get("kind") == "gaits":
         _print_gaits(s)
+    elif s.get("kind") == "family":
+        f = s["family"]
+        print(f"  {f['n_points']} gaits, {f.get('n_stable', '?')} stable")
+        for row in s["comparison"]:
+            print(_format_row(row))
+    elif s.get("kind") == "basin":
+        for row in s["basin"]["per_alpha"]:
+            print("  " + ", ".join(f"{k} = {v}" for k, v in row.items() if not isinstance(v, dict)))
     else:
         print(f"  outcome: {s['outcome']['reason']}")
         verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"

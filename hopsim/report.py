@@ -25,7 +25,7 @@ from .scenarios import Compare, GaitSpec, Scenario
 @dataclass
 class Report:
     scenario: Scenario
-    trajectory: Trajectory
+    trajectory: Trajectory | None  # None for family and basin scenarios
     summary: dict[str, Any]
     folder: Path
 
@@ -34,28 +34,31 @@ def _finite_or_none(x: float | None) -> float | None:
     return None if x is None or not math.isfinite(x) else x
 
 
+def _compare_row(c: Compare, value: float | None) -> dict[str, Any]:
+    ours = _finite_or_none(value)
+    diff = None if ours is None else abs(ours - c.thesis)
+    rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
+    return {
+        "quantity": c.quantity,
+        "thesis": c.thesis,
+        "ours": ours,
+        "abs_diff": diff,
+        "rel_diff": rel,
+        "note": c.note,
+    }
+
+
 def comparison_rows(
     rows: tuple[Compare, ...], traj: Trajectory, extra: dict[str, float] | None = None
 ) -> list[dict[str, Any]]:
     """Each thesis number beside ours; ``extra`` resolves names a trajectory does
     not know (a gait's reduced coordinates, its multipliers)."""
-    out = []
-    for c in rows:
-        value = extra[c.ours] if extra and c.ours in extra else metrics.evaluate(traj, c.ours)
-        ours = _finite_or_none(value)
-        diff = None if ours is None else abs(ours - c.thesis)
-        rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
-        out.append(
-            {
-                "quantity": c.quantity,
-                "thesis": c.thesis,
-                "ours": ours,
-                "abs_diff": diff,
-                "rel_diff": rel,
-                "note": c.note,
-            }
+    return [
+        _compare_row(
+            c, extra[c.ours] if extra and c.ours in extra else metrics.evaluate(traj, c.ours)
         )
-    return out
+        for c in rows
+    ]
 
 
 def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
@@ -124,6 +127,10 @@ def run_scenario(
         return run_gait_scenario(scenario, out, figures=figures)
     if scenario.kind == "control":
         return run_control_scenario(scenario, out, backend, figures, animation)
+    if scenario.kind == "family":
+        return run_family_scenario(scenario, out, figures)
+    if scenario.kind == "basin":
+        return run_basin_scenario(scenario, out, figures)
     model = scenario.build_model()
     y0 = model.state(**scenario.initial)
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
@@ -238,9 +245,12 @@ def run_gait_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Re
 
 def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     """Per stance phase of a controlled run: peak |input|, control work
-    ∫ (f ṙ + τ α̇) dt (S eq. (38)) and the smallest normal ground force."""
+    ∫ (f ṙ + τ α̇) dt (S eq. (38); f q̇ for the hopper, eq. (14)) and the
+    smallest normal ground force."""
     obs, names = traj.observables, traj.model.controller.input_names
-    rates = {"f": traj.x("rd"), "tau": traj.x("alphad")}
+    # the rate each input does work on (the SLIP family: f on r, τ on α)
+    rates = getattr(traj.model.plant, "input_rates", {"f": "rd", "tau": "alphad"})
+    rates = {u: traj.x(rates[u]) for u in names}
     power = sum(obs[u] * rates[u] for u in names)
     rows = []
     for i, (a, b) in enumerate(traj.phase_intervals("stance")):
@@ -256,6 +266,21 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     return rows
 
 
+def apex_targets(traj: Trajectory) -> list[dict[str, float]]:
+    """Each apex height z_c beside the target z_des the controller held for that
+    jump (its state just before the apex update); empty without a ``z_des``."""
+    if "z_des" not in traj.state_names:
+        return []
+    i = traj.state_names.index("z_des")
+    rows = []
+    for k, e in enumerate(traj.events_of("apex")):
+        z, target = metrics.event_value(traj, e, "z_c", after=False), float(e.y_before[i])
+        rows.append(
+            {"jump": k + 1, "t": e.t, "z_c": z, "z_des": target, "rel_error": z / target - 1.0}
+        )
+    return rows
+
+
 def run_control_scenario(
     scenario: Scenario,
     out: Path,
@@ -264,21 +289,34 @@ def run_control_scenario(
     animation: bool = True,
 ) -> Report:
     """Nominal gait → set points → closed loop from the disturbed gait, beside
-    the open loop from the same start."""
+    the open loop from the same start. Without a ``[gait]`` the controller takes
+    its set points from the plant and its own table (``for_plant``, e.g. the
+    hopper's apex targets) and starts from the scenario's initial state."""
     from .control import CONTROLLERS, close_loop
 
     out.mkdir(parents=True, exist_ok=True)
-    (spec,) = scenario.gaits
-    gait, stride = gait_summary(scenario, spec)
     model = scenario.build_model()
     cfg = {k: float(v) if isinstance(v, bool) else v for k, v in scenario.controller.items()}
     kind = cfg.pop("type")
     if kind not in CONTROLLERS:
         raise ParameterError(f"unknown controller {kind!r}; known: {', '.join(CONTROLLERS)}")
-    controller = CONTROLLERS[kind].for_gait(model, stride, **cfg)
+    gait, stride = None, None
+    if scenario.gaits:
+        (spec,) = scenario.gaits
+        gait, stride = gait_summary(scenario, spec)
+        controller = CONTROLLERS[kind].for_gait(model, stride, **cfg)
+    else:
+        make = getattr(CONTROLLERS[kind], "for_plant", None)
+        if make is None:
+            raise ParameterError(f"controller {kind!r} takes its set points from a [gait]")
+        controller = make(model, **cfg)
     loop = close_loop(model, controller)
+    loop.state_units = getattr(controller, "state_units", {})  # axis labels of its states
     # the thesis's start (its printed digits) if the scenario gives one, else the gait
-    y_plant = model.state(**scenario.initial) if scenario.initial else stride.y[0].copy()
+    if scenario.initial or stride is None:
+        y_plant = model.state(**scenario.initial)
+    else:
+        y_plant = stride.y[0].copy()
     for name, delta in scenario.disturbance.items():
         y_plant[model.state_names.index(name)] += delta
     run = dict(scenario.run)
@@ -295,23 +333,29 @@ def run_control_scenario(
     first = {u: steps[0][f"peak_abs_{u}"] for u in names} if steps else {}
     last = {u: steps[-1][f"peak_abs_{u}"] for u in names} if steps else {}
     apexes = traj.events_of("apex")
-    nominal = np.array(list(gait["reduced_state"].values()))
-    sec = model.sections()[scenario.section]
     n = len(model.state_names)
     distance = []  # max |x − x_nom| over the reduced coordinates, at every apex
-    for e in apexes:
-        x = sec.reduce(model.state_names, e.y_before[:n], nominal)
-        distance.append(float(np.max(np.abs(x - nominal))))
+    if gait is not None:
+        nominal = np.array(list(gait["reduced_state"].values()))
+        sec = model.sections()[scenario.section]
+        for e in apexes:
+            x = sec.reduce(model.state_names, e.y_before[:n], nominal)
+            distance.append(float(np.max(np.abs(x - nominal))))
+    targets = apex_targets(traj)
+    in_stance = traj.mode == 1  # a run cut short in its first stance (a false landing)
+    stance_force = float(np.min(traj.observables["F_z"][in_stance])) if in_stance.any() else np.nan
     extra = {
         "steps": float(len(traj.events_of("liftoff"))),
         "open_loop_steps": float(len(open_loop.events_of("liftoff"))),
-        "min_normal_force": min((r["min_normal_force"] for r in steps), default=float("nan")),
+        "min_normal_force": min((r["min_normal_force"] for r in steps), default=stance_force),
         "distance_to_gait_at_last_apex": distance[-1] if distance else float("nan"),
-        **{f"last_step_peak_{u}": last[u] for u in names},
+        **{f"last_step_peak_{u}": last.get(u, float("nan")) for u in names},
         **{
             f"effort_ratio_{u}": last[u] / first[u] if first.get(u) else float("nan") for u in names
         },
     }
+    if targets:
+        extra["max_rel_apex_error_last_3"] = max(abs(r["rel_error"]) for r in targets[-3:])
     status = traj.outcome.status.name.lower()
     summary = {
         "scenario": scenario.name,
@@ -332,7 +376,104 @@ def run_control_scenario(
         "open_loop_outcome": open_loop.outcome.to_dict(),
         "metrics": {k: _finite_or_none(v) for k, v in extra.items()},
         "distance_to_gait_per_apex": distance,
+        "apex_targets": targets,
         "per_step": steps,
         "comparison": comparison_rows(scenario.compare, traj, extra),
     }
     return _write_run(scenario, traj, summary, out, figures, animation)
+
+
+def _summary_head(scenario: Scenario, model) -> dict[str, Any]:
+    return {
+        "scenario": scenario.name,
+        "title": scenario.title,
+        "source": scenario.source,
+        "kind": scenario.kind,
+        "model": model.name,
+        "model_source": model.source,
+        "parameters": model.params.to_dict(),
+    }
+
+
+def run_family_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Report:
+    """Continue a gait into its family; store it in an atlas inside ``out``."""
+    from .analysis.continuation import continue_family
+    from .store import Atlas
+
+    out.mkdir(parents=True, exist_ok=True)
+    model = scenario.build_model()
+    opt = scenario.options
+    bounds = {k: tuple(v) for k, v in opt.get("box", {}).items()}
+    fam = continue_family(
+        model,
+        dict(opt["start"]),
+        along=str(opt["along"]),
+        section=scenario.section,
+        hold=tuple(opt.get("hold", ())),
+        max_points=int(opt.get("max_points", 200)),
+        bounds=bounds or None,
+    )
+    stored = Atlas(out / "atlas").save(
+        fam, name=scenario.name, source_command=f"hopsim run {scenario.name}"
+    )
+    # the two branches of S Fig. 29 meet at the highest apex: split at turning points of z_c
+    branches = fam.branches("z_c") if "z_c" in fam.coords else fam.branch
+    extra = {
+        "family:max:z_c": float(fam.extremum("z_c").x[fam.coords.index("z_c")])
+        if "z_c" in fam.coords
+        else float("nan"),
+        "family:points": float(len(fam.points)),
+        "family:stable": float(np.sum(fam.stable)),
+        "family:stable_branches": float(len(set(branches[fam.stable].tolist()))),
+    }
+    for row in scenario.compare:
+        if row.ours.startswith("family:count_at:"):
+            _, _, name, value = row.ours.split(":")
+            extra[row.ours] = float(len(fam.at(name, float(value))))
+    written = ["summary.json", str(stored.relative_to(out))]
+    if figures:
+        from .viz.gaits import save_family_figures
+
+        written += [str(p.relative_to(out)) for p in save_family_figures(fam, out / "figures")]
+    summary = {
+        **_summary_head(scenario, model),
+        "family": fam.summary(),
+        "metrics": extra,
+        "comparison": [_compare_row(c, extra[c.ours]) for c in scenario.compare],
+        "files": written,
+    }
+    _write_summary(out, summary)
+    return Report(scenario, None, summary, out)
+
+
+def run_basin_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Report:
+    """Iterate the apex map from a grid of starts (S Fig. 17–18), resumable."""
+    from .analysis.basin import run_basin
+    from .analysis.basin import summarize as summarize_basin
+    from .analysis.sweep import parse_values
+
+    opt = scenario.options
+    model = scenario.build_model()
+    result = run_basin(
+        [float(a) for a in opt["alphas"]],
+        parse_values(str(opt["xd"]), "xd"),
+        parse_values(str(opt["z"]), "z"),
+        out / "sweep",
+        strides=int(opt.get("strides", 30)),
+        params=scenario.params,
+        progress=False,
+    )
+    written = ["summary.json", "sweep/results.parquet"]
+    if figures:
+        from .viz.basin import save_basin_figures
+
+        written += [
+            str(p.relative_to(out)) for p in save_basin_figures(result.table, out / "figures")
+        ]
+    summary = {
+        **_summary_head(scenario, model),
+        "basin": summarize_basin(result.table),
+        "files": written,
+    }
+    _write_summary(out, summary)
+    return Report(scenario, None, summary, out)

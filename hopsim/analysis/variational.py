@@ -29,8 +29,9 @@ the reduced coordinates),
 
 The model supplies ∂f/∂y, ∂g/∂y and ∂R/∂y as a :class:`Derivatives` object
 (and, for closed-form phases, the exact ∂flow/∂y0), declared as the model's
-``derivatives`` attribute. Guards and vector fields must be autonomous (∂g/∂t = 0, as for every model so far) and parameters must
-not change at events (no event-based controller updates).
+``derivatives`` attribute. Guards and vector fields must be autonomous
+(∂g/∂t = 0, as for every model so far) and parameters must not change at
+events (no event-based controller updates).
 
 The event sequence, times and states come from :func:`hopsim.simulate` at the
 map's tolerances; Φ is then integrated phase by phase between the logged events

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from ..params import ParameterError
 from .base import Model
+from .hopper1d import Hopper1D
 from .slip import SLIP, BodySLIP, PitchingSLIP
 
-MODELS: dict[str, type[Model]] = {m.name: m for m in (SLIP, PitchingSLIP, BodySLIP)}
+MODELS: dict[str, type[Model]] = {m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D)}
 
 
 def get_model(name: str) -> type[Model]:

@@ -8,7 +8,13 @@ rows that put each number the thesis quotes beside ours (see
 A scenario of ``kind = "control"`` finds the nominal passive ``[gait]`` first,
 takes its energy and angular momentum as set points of the ``[controller]``
 (``type`` and gains) and runs the closed loop from the gait's apex plus the
-``[disturbance]`` (added to the named coordinates).
+``[disturbance]`` (added to the named coordinates). Without a ``[gait]`` the
+``[controller]`` table alone sets it up (its ``for_plant``, e.g. the hopper's
+apex-height targets) and the run starts from ``[initial]``.
+
+``kind = "family"`` continues a gait into its family (``[family]``: start,
+along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
+of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17.
 
 A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
 Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
@@ -76,6 +82,7 @@ class Scenario:
     gaits: tuple[GaitSpec, ...] = ()
     controller: dict[str, Any] = dataclasses.field(default_factory=dict)
     disturbance: dict[str, float] = dataclasses.field(default_factory=dict)
+    options: dict[str, Any] = dataclasses.field(default_factory=dict)  # [family] / [basin]
 
     def build_model(self) -> Model:
         return get_model(self.model)(**self.params)
@@ -185,17 +192,20 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
     kind = str(data.get("kind", "simulate"))
-    if kind not in ("simulate", "gaits", "control"):
-        raise ParameterError(
-            f"{source}: kind must be 'simulate', 'gaits' or 'control', got {kind!r}"
-        )
-    if kind == "control":  # one nominal gait, found like a gaits scenario's
-        if "gait" not in data or "controller" not in data:
-            raise ParameterError(f"{source}: a control scenario needs [gait] and [controller]")
-        data = {**data, "gait": [{"label": "nominal gait", **data["gait"]}]}
+    kinds = ("simulate", "gaits", "control", "family", "basin")
+    if kind not in kinds:
+        raise ParameterError(f"{source}: kind must be one of {kinds}, got {kind!r}")
+    options = dict(data.get(kind, {})) if kind in ("family", "basin") else {}
+    if kind in ("family", "basin") and not options:
+        raise ParameterError(f"{source}: a {kind} scenario needs a [{kind}] table")
+    if kind == "control":
+        if "controller" not in data:
+            raise ParameterError(f"{source}: a control scenario needs [controller]")
+        if "gait" in data:  # one nominal gait, found like a gaits scenario's
+            data = {**data, "gait": [{"label": "nominal gait", **data["gait"]}]}
     section = str(data.get("section", "apex"))
     gaits = []
-    if kind in ("gaits", "control"):
+    if kind == "gaits" or (kind == "control" and "gait" in data):
         sections = cls(**params).sections()
         if section not in sections:
             raise ParameterError(
@@ -246,6 +256,7 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         gaits=tuple(gaits),
         controller=controller,
         disturbance=disturbance,
+        options=options,
     )
     scenario.build_model().state(**initial)  # unknown names and bad values fail here
     return scenario

@@ -398,8 +398,10 @@ def plot_phase_planes(traj: Trajectory) -> Figure:
 
 
 def _plot_observables(traj: Trajectory, keys: list[str], what: str) -> Figure:
-    """Observables ``keys`` against time, one panel each, stance shaded."""
+    """Observables ``keys`` against time, one panel each, stance shaded; keys
+    the model does not provide are left out (all kept if it provides none)."""
     d = _data(traj)
+    keys = [k for k in keys if k in d.obs] or keys
     fig = _figure((9.0, 1.3 + 2.3 * len(keys)))
     axes = fig.subplots(len(keys), 1, sharex=True, squeeze=False).ravel()
     for ax, key in zip(axes, keys, strict=True):

@@ -1,0 +1,155 @@
+"""Energy regulation of the 1D hopper, Stivala (2023) §3.2, eq. (13)–(22).
+
+In stance the joint force is
+
+    f = −γ_E (E − E_des) q̇                                   eq. (13), "plain"
+
+so that, with Ė = f q̇ in stance (eq. (14), no damping there),
+
+    Ė + γ_E q̇² (E − E_des) = 0                                eq. (15).
+
+Two variants avoid the false landings of S §3.2 (N_z⁺ < 0, eq. (19)):
+
+* "saturated", eq. (20)–(21): f = sat(−γ_E (E − E_des) q̇), sat(x) = max(x, 0),
+  so the leg only pushes;
+* "force-margin", eq. (22): f = max(−γ_E (E − E_des) q̇, −β (m2 g − F_el)) with
+  β ∈ [0, 1) and F_el the spring force, so N_z = m2 g − F_el + f stays at least
+  (1 − β)(m2 g − F_el); β = 0 is the saturated law.
+
+In flight f = 0. The set point comes from a desired apex height z_des by
+eq. (16)–(18) (:func:`hopsim.models.hopper1d.desired_energy`). The schedule of
+apex targets (one per jump, the last one held) is an event-based update: at
+every apex the jump index advances and (z_des, E_des) take the next target, so
+the stance after apex k aims at target k + 1 and every sample carries the E_des
+it is regulated to (S Fig. 9–10). The controller's states are
+(z_des, E_des, jump); at the k-th apex the state before the event holds the
+target of the jump that just ended.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from numba import njit
+
+from ..models.hopper1d import APEX, DQ, P_G, P_M2, STANCE, energy, spring_force
+from ..params import ParameterError
+from .base import Compiled, Controller
+
+VARIANTS = ("plain", "saturated", "force-margin")  # eq. (13), (20), (22)
+
+
+class EnergyRegulator(Controller):
+    name = "energy"
+    title = "energy regulation"
+    source = "Stivala (2023) §3.2, eq. (13)–(22)"
+    input_names = ("f",)
+    state_names = ("z_des", "E_des", "jump")
+    param_names = ("gamma_E", "variant", "beta")
+    state_units: ClassVar[dict[str, str]] = {"z_des": "m", "E_des": "J", "jump": "-"}
+
+    def __init__(
+        self,
+        gamma_E: float,
+        targets: Sequence[float],
+        E_targets: Sequence[float],
+        variant: str | float = "saturated",
+        beta: float = 0.0,
+    ) -> None:
+        if isinstance(variant, str):
+            if variant not in VARIANTS:
+                raise ParameterError(
+                    f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}"
+                )
+            code = float(VARIANTS.index(variant))
+        else:
+            code = float(variant)
+            if code not in (0.0, 1.0, 2.0):
+                raise ParameterError(f"variant code must be 0, 1 or 2 ({', '.join(VARIANTS)})")
+        self.targets = np.array(targets, dtype=float).ravel()
+        self.E_targets = np.array(E_targets, dtype=float).ravel()
+        super().__init__(gamma_E=gamma_E, variant=code, beta=beta)
+
+    @classmethod
+    def for_plant(
+        cls,
+        plant,
+        gamma_E: float,
+        targets: Sequence[float],
+        variant: str | float = "saturated",
+        beta: float = 0.0,
+    ) -> EnergyRegulator:
+        """Apex targets z_des per jump (the last one held) with E_des from the
+        plant's parameters by eq. (16)–(18)."""
+        z = [float(v) for v in np.atleast_1d(np.asarray(targets, dtype=float))]
+        return cls(gamma_E, z, [plant.desired_energy(v) for v in z], variant, beta)
+
+    @property
+    def variant(self) -> str:
+        return VARIANTS[int(self.params["variant"])]
+
+    def validate(self) -> None:
+        if self.params["gamma_E"] < 0:
+            raise ParameterError("gamma_E must be >= 0 (S eq. (13): a positive gain)")
+        if not 0.0 <= self.params["beta"] < 1.0:
+            raise ParameterError(f"beta must lie in [0, 1) (S eq. (22)), got {self.params['beta']}")
+        n = self.targets.size
+        if n == 0 or self.E_targets.size != n:
+            raise ParameterError(
+                f"need at least one apex target and one E_des per target; got {n} targets "
+                f"and {self.E_targets.size} energies"
+            )
+        if not (np.all(np.isfinite(self.targets)) and np.all(np.isfinite(self.E_targets))):
+            raise ParameterError("apex targets and their energies must be finite")
+
+    def pack(self) -> np.ndarray:
+        n = self.targets.size
+        return np.concatenate([super().pack(), [float(n)], self.targets, self.E_targets])
+
+    def initial_memory(self, plant_state: np.ndarray) -> dict[str, float]:
+        return {"z_des": float(self.targets[0]), "E_des": float(self.E_targets[0]), "jump": 0.0}
+
+    def describe(self) -> dict[str, Any]:
+        return {
+            "controller": self.name,
+            "gamma_E": self.params["gamma_E"],
+            "variant": self.variant,
+            "beta": self.params["beta"],
+            "targets": self.targets.tolist(),
+            "E_targets": self.E_targets.tolist(),
+        }
+
+    def compile(self, n_plant: int, p_offset: int) -> Compiled:
+        i_z, i_e, i_jump = n_plant, n_plant + 1, n_plant + 2
+        g_e, var, beta, n_t = p_offset, p_offset + 1, p_offset + 2, p_offset + 3
+        z0 = p_offset + 4
+
+        @njit
+        def law(mode, t, y, p):
+            if mode != STANCE:
+                return (0.0,)
+            f = -p[g_e] * (energy(y, p) - y[i_e]) * y[DQ]  # eq. (13)
+            if p[var] == 1.0:  # eq. (20)–(21)
+                f = max(f, 0.0)
+            elif p[var] == 2.0:  # eq. (22)
+                f = max(f, -p[beta] * (p[P_M2] * p[P_G] - spring_force(y, p)))
+            return (f,)
+
+        @njit
+        def memory_rates(mode, t, y, p, u, dy):
+            dy[i_z] = 0.0
+            dy[i_e] = 0.0
+            dy[i_jump] = 0.0
+
+        @njit
+        def update(k, t, y, p):
+            if k == APEX:  # the next jump's target, the last one held
+                y[i_jump] += 1.0
+                n = int(p[n_t])
+                j = min(int(y[i_jump]), n - 1)
+                y[i_z] = p[z0 + j]
+                y[i_e] = p[z0 + n + j]
+
+        return Compiled(law, memory_rates, update)
