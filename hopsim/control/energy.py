@@ -49,6 +49,8 @@ class EnergyRegulator(Controller):
     state_names = ("z_des", "E_des", "jump")
     param_names = ("gamma_E", "variant", "beta")
     state_units: ClassVar[dict[str, str]] = {"z_des": "m", "E_des": "J", "jump": "-"}
+    # controller state -> the quantity it is the target of (S Fig. 9, 10)
+    target_of: ClassVar[dict[str, str]] = {"z_des": "z_c", "E_des": "E_total"}
 
     def __init__(
         self,

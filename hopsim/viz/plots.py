@@ -425,6 +425,33 @@ def plot_ground_forces(traj: Trajectory) -> Figure:
     return _plot_observables(traj, ["F_x", "F_z"], "ground reaction forces")
 
 
+def plot_targets(traj: Trajectory) -> Figure:
+    """Each controlled quantity beside its target (S Fig. 9: apex height vs z_des,
+    Fig. 10: energy vs E_des), from the controller's ``target_of`` map."""
+    d = _data(traj)
+    pairs = list(traj.model.controller.target_of.items())
+    fig = _figure((9.0, 1.3 + 2.3 * len(pairs)))
+    axes = fig.subplots(len(pairs), 1, sharex=True, squeeze=False).ravel()
+    for ax, (target, quantity) in zip(axes, pairs, strict=True):
+        _shade(ax, d)
+        if d.empty:
+            _message(ax, "no samples")
+            continue
+        if quantity in d.obs:
+            value, label = d.obs[quantity], _OBS_LABELS.get(quantity, quantity)
+        else:
+            value, label = traj.x(quantity), state_label(quantity, traj.state_names)
+        ax.plot(d.t, value, color="k", lw=1.0, label=label)
+        ax.plot(d.t, traj.x(target), color="tab:red", lw=1.2, ls="--", label=f"target {target}")
+        ax.set_ylabel(label)
+        ax.legend(loc="lower right", fontsize=8)
+        ax.grid(alpha=0.3, lw=0.5)
+        _time_xlim(ax, d)
+    axes[-1].set_xlabel("$t$ [s]")
+    _title(fig, traj, "controlled quantities and their targets", d)
+    return fig
+
+
 def plot_inputs(traj: Trajectory) -> Figure:
     """Control inputs against time, stance shaded (S Fig. 34, 36, 38, 41)."""
     keys = list(traj.model.controller.input_names)
@@ -705,8 +732,11 @@ def save_all(traj: Trajectory, folder: str | Path, dpi: int = DPI) -> list[Path]
     folder.mkdir(parents=True, exist_ok=True)
     out = []
     figures = dict(FIGURES)
-    if getattr(traj.model, "controller", None) is not None:
+    controller = getattr(traj.model, "controller", None)
+    if controller is not None:
         figures["inputs"] = plot_inputs
+        if getattr(controller, "target_of", None):
+            figures["targets"] = plot_targets
     for name, make in figures.items():
         fig = make(traj)
         path = folder / f"{name}.png"
