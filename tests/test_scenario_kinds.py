@@ -37,3 +37,11 @@ def test_slip_auto_stabilisation_small_grid(tmp_path):
     assert row["points"] == 1 and row["converged"] == 1
     lo, hi = row["gait_xd_range"]
     assert abs(lo - 3.0918) < 1e-3 and abs(hi - 3.0918) < 1e-3
+
+
+def test_controlled_run_figures(tmp_path):
+    """A controlled run adds the inputs and, for a controller with set-point
+    states, the targets figure (S Fig. 8–10)."""
+    s = run_scenario(load("hopper-controlled"), tmp_path, animation=False).summary
+    assert {"figures/inputs.png", "figures/targets.png"} <= set(s["files"])
+    assert (tmp_path / "figures" / "targets.png").stat().st_size > 10_000
