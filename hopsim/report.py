@@ -246,12 +246,19 @@ def run_gait_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Re
 def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     """Per stance phase of a controlled run: peak |input|, control work
     ∫ (f ṙ + τ α̇) dt (S eq. (38); f q̇ for the hopper, eq. (14)) and the
-    smallest normal ground force."""
+    smallest normal ground force; and μ_TD (eq. (52)) at the touchdown where the
+    plant defines it."""
     obs, names = traj.observables, traj.model.controller.input_names
-    # the rate each input does work on (the SLIP family: f on r, τ on α)
-    rates = getattr(traj.model.plant, "input_rates", {"f": "rd", "tau": "alphad"})
-    rates = {u: traj.x(rates[u]) for u in names}
+    rates = {u: traj.x(traj.model.plant.input_rates[u]) for u in names}
     power = sum(obs[u] * rates[u] for u in names)
+    mu = (
+        {
+            e.t: metrics.event_value(traj, e, "mu_TD", after=False)
+            for e in traj.events_of("touchdown")
+        }
+        if "mu_TD" in obs
+        else {}
+    )
     rows = []
     for i, (a, b) in enumerate(traj.phase_intervals("stance")):
         m = (traj.t >= a) & (traj.t <= b) & (traj.mode == 1)
@@ -262,6 +269,8 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
             row[f"peak_abs_{u}"] = float(np.max(np.abs(obs[u][m])))
         row["work"] = float(np.trapezoid(power[m], traj.t[m]))
         row["min_normal_force"] = float(np.min(obs["F_z"][m]))
+        if a in mu:
+            row["mu_TD"] = float(mu[a])
         rows.append(row)
     return rows
 

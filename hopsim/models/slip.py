@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
@@ -402,6 +403,7 @@ class _SLIPFamily(Model):
     system = SYSTEM
     gait_families = True  # (body-SLIP too: its touchdown loss is quadratic in μ_TD)
     input_names = INPUT_NAMES
+    input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "alphad"}  # S eq. (38)
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
 
