@@ -48,7 +48,7 @@ import numpy as np
 from ..params import ParameterError
 from .fixed_points import find_fixed_point
 from .return_map import ReturnMap
-from .stability import Stability, jacobian, stability
+from .stability import Stability, jacobian, multiplier_summary, stability
 
 if TYPE_CHECKING:
     from ..hybrid.trajectory import Event
@@ -105,20 +105,13 @@ class Gait:
         return {c: float(v) for c, v in zip(self.coords, self.x, strict=True)}
 
     def summary(self) -> dict:
-        lam = self.multipliers
         out = {
             "model": self.model,
             "section": self.section,
             "gait": self.named(),
             "period": self.T,
             "residual": self.residual,
-            "multipliers": [[float(v.real), float(v.imag)] for v in lam],
-            "abs": [float(abs(v)) for v in lam],
-            "trivial_multiplier": None
-            if self.trivial is None
-            else [float(lam[self.trivial].real), float(lam[self.trivial].imag)],
-            "max_abs_without_trivial": self.max_abs,
-            "stable": self.stable,
+            **multiplier_summary(self.multipliers, self.trivial, self.max_abs, self.stable),
             "refined": self.refined,
         }
         if self.parameter is not None:

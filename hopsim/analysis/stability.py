@@ -46,16 +46,20 @@ class Stability:
     jacobian: np.ndarray
 
     def summary(self) -> dict:
-        lam = self.multipliers
-        return {
-            "multipliers": [[float(v.real), float(v.imag)] for v in lam],
-            "abs": [float(abs(v)) for v in lam],
-            "trivial_multiplier": None
-            if self.trivial is None
-            else [float(lam[self.trivial].real), float(lam[self.trivial].imag)],
-            "max_abs_without_trivial": self.max_abs,
-            "stable": self.stable,
-        }
+        return multiplier_summary(self.multipliers, self.trivial, self.max_abs, self.stable)
+
+
+def multiplier_summary(lam: np.ndarray, trivial: int | None, max_abs: float, stable: bool) -> dict:
+    """JSON-ready multipliers (as [re, im]), their moduli, the trivial one."""
+    return {
+        "multipliers": [[float(v.real), float(v.imag)] for v in lam],
+        "abs": [float(abs(v)) for v in lam],
+        "trivial_multiplier": None
+        if trivial is None
+        else [float(lam[trivial].real), float(lam[trivial].imag)],
+        "max_abs_without_trivial": max_abs,
+        "stable": stable,
+    }
 
 
 def multipliers(J: np.ndarray, conservative: bool) -> Stability:
