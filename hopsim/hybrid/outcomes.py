@@ -31,8 +31,10 @@ REMEDY = {
     Status.FELL: "the model fell; start closer to a periodic gait or add a controller",
     Status.NO_TOUCHDOWN: "no touchdown within the allowed flight time; check the "
     "initial height and velocity or raise max_phase_duration",
-    Status.CHATTERING: "events piled up in a short interval (Zeno behaviour); check "
-    "the guards for normal phase switching or the reset for an immediate re-trigger",
+    Status.CHATTERING: "the phases would switch without end (Zeno behaviour), e.g. a "
+    "false landing where the ground would have to pull the foot (S eq. (19)); saturate "
+    "the force law (S eq. (20)) or keep a force margin (22), or check the guards for "
+    "normal phase switching",
     Status.CONTACT_LOST: "the leg would have to pull on the ground; reduce the "
     "actuation or let the foot lift off",
     Status.STEP_FAILED: "the integrator step fell below its minimum; the dynamics "
