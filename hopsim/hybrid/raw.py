@@ -9,6 +9,25 @@ import numpy as np
 from .outcomes import Status
 
 
+@dataclass(frozen=True)
+class RunOptions:
+    """When a run stops and how it integrates, as both engines take it
+    (see :func:`hopsim.hybrid.simulate.simulate` for the meaning of each)."""
+
+    t0: float
+    t_end: float
+    max_events: int
+    stop_guard: int
+    stop_count: int
+    enabled: np.ndarray
+    rtol: float
+    atol: float
+    max_steps: int
+    dt_sample: float
+    chatter_n: int
+    chatter_window: float
+
+
 @dataclass
 class RawRun:
     """Samples, event log and end state of one run, before it becomes a

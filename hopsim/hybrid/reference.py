@@ -14,7 +14,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from .outcomes import Status
-from .raw import RawRun
+from .raw import RawRun, RunOptions
 from .system import START_TOLERANCE, TIE_TIME, HybridSystem
 
 
@@ -57,23 +57,11 @@ def _tie_winner(system, p, ks, i, events, sol, t_ev):
 
 
 def run_reference(
-    system: HybridSystem,
-    t0: float,
-    y0: np.ndarray,
-    mode0: int,
-    p: np.ndarray,
-    t_end: float,
-    max_events: int,
-    stop_guard: int,
-    stop_count: int,
-    enabled: np.ndarray,
-    rtol: float,
-    atol: float,
-    dt_sample: float,
-    chatter_n: int,
-    chatter_window: float,
+    system: HybridSystem, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptions
 ) -> RawRun:
-    """Same contract as the compiled kernel, returned as a :class:`RawRun`."""
+    """Same contract as the compiled kernel, returned as a :class:`RawRun`
+    (``o.max_steps`` is left to scipy)."""
+    t0, t_end, dt_sample, enabled = o.t0, o.t_end, o.dt_sample, o.enabled
     run = RawRun.start(t0, y0, mode0, sampling=dt_sample > 0.0)
     t, y, mode = t0, np.array(y0, dtype=float), mode0
     j_sample, hits, just_fired = 1, 0, -1
@@ -109,8 +97,8 @@ def run_reference(
             (t, t_phase_end),
             y,
             method="DOP853",
-            rtol=rtol,
-            atol=atol,
+            rtol=o.rtol,
+            atol=o.atol,
             events=events,
             dense_output=True,
             max_step=max_step,
@@ -140,12 +128,12 @@ def run_reference(
         new_mode = system.phase_index(g.target)
         run.event(t, k, y_ev, y, mode, new_mode)
         mode, just_fired = new_mode, k
-        if k == stop_guard:
+        if k == o.stop_guard:
             hits += 1
-            if hits >= stop_count:
+            if hits >= o.stop_count:
                 return run.finish(Status.COMPLETED, k, t, y, mode)
         n_e = len(run.e_t)
-        if n_e >= max_events:
+        if n_e >= o.max_events:
             return run.finish(Status.COMPLETED, -1, t, y, mode)
-        if n_e >= chatter_n and t - run.e_t[n_e - chatter_n] < chatter_window:
+        if n_e >= o.chatter_n and t - run.e_t[n_e - o.chatter_n] < o.chatter_window:
             return run.finish(Status.CHATTERING, k, t, y, mode)

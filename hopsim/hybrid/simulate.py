@@ -8,7 +8,7 @@ import numpy as np
 
 from .compiled import build_kernel
 from .outcomes import REMEDY, Outcome, Status
-from .raw import RawRun
+from .raw import RawRun, RunOptions
 from .reference import run_reference
 from .trajectory import Event, Trajectory
 
@@ -19,64 +19,27 @@ Backend = Literal["compiled", "reference"]
 BACKENDS = ("compiled", "reference")
 
 
-def _run_compiled(
-    system,
-    t0,
-    y0,
-    mode0,
-    p,
-    t_end,
-    max_events,
-    stop_guard,
-    stop_count,
-    enabled,
-    rtol,
-    atol,
-    max_steps,
-    dt_sample,
-    chatter_n,
-    chatter_window,
-) -> RawRun:
+def _run_compiled(system, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptions) -> RawRun:
     kernel = build_kernel(system)
     n = y0.shape[0]
-    cap_e = min(max_events, 4096) + 2
-    span = t_end - t0 if np.isfinite(t_end) else 60.0
-    cap_s = int(span / dt_sample) + 2 * cap_e + 16 if dt_sample > 0.0 else 1
+    cap_e = min(o.max_events, 4096) + 2
+    span = o.t_end - o.t0 if np.isfinite(o.t_end) else 60.0
+    cap_s = int(span / o.dt_sample) + 2 * cap_e + 16 if o.dt_sample > 0.0 else 1
     while True:
         s_t, s_y, s_mode = np.empty(cap_s), np.empty((cap_s, n)), np.empty(cap_s, np.int64)
         e_t, e_k = np.empty(cap_e), np.empty(cap_e, np.int64)
         e_yb, e_ya, y_final = np.empty((cap_e, n)), np.empty((cap_e, n)), np.empty(n)
         p_run = p.copy()  # resets may update parameters: every attempt starts afresh
         status, k_end, n_s, n_e, t, mode = kernel(
-            t0,
-            y0,
-            mode0,
-            p_run,
-            t_end,
-            max_events,
-            stop_guard,
-            stop_count,
-            enabled,
-            rtol,
-            atol,
-            max_steps,
-            dt_sample,
-            chatter_n,
-            chatter_window,
-            s_t,
-            s_y,
-            s_mode,
-            e_t,
-            e_k,
-            e_yb,
-            e_ya,
-            y_final,
-        )
+            o.t0, y0, mode0, p_run, o.t_end, o.max_events, o.stop_guard, o.stop_count,
+            o.enabled, o.rtol, o.atol, o.max_steps, o.dt_sample, o.chatter_n,
+            o.chatter_window, s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y_final,
+        )  # fmt: skip
         if status != Status.BUFFER_FULL:
             break
         cap_e, cap_s = 2 * cap_e, 2 * cap_s
     p[:] = p_run
-    run = RawRun(sampling=dt_sample > 0.0)
+    run = RawRun(sampling=o.dt_sample > 0.0)
     run.s_t, run.s_y, run.s_mode = list(s_t[:n_s]), list(s_y[:n_s]), list(s_mode[:n_s])
     run.e_t, run.e_k = list(e_t[:n_e]), [int(k) for k in e_k[:n_e]]
     run.e_yb, run.e_ya = list(e_yb[:n_e]), list(e_ya[:n_e])
@@ -156,24 +119,13 @@ def simulate(
     for name in disable:
         enabled[system.guard_index(name)] = False
     p = model.pack()
-    args = (
-        system,
-        t0,
-        y0,
-        mode0,
-        p,
-        t_end,
-        max_events,
-        stop_guard,
-        stop_count,
-        enabled,
-        rtol,
-        atol,
-    )
-    if backend == "compiled":
-        run = _run_compiled(*args, max_steps, dt_sample, chatter_n, chatter_window)
-    else:
-        run = run_reference(*args, dt_sample, chatter_n, chatter_window)
+    options = RunOptions(
+        t0=t0, t_end=t_end, max_events=max_events, stop_guard=stop_guard,
+        stop_count=stop_count, enabled=enabled, rtol=rtol, atol=atol, max_steps=max_steps,
+        dt_sample=dt_sample, chatter_n=chatter_n, chatter_window=chatter_window,
+    )  # fmt: skip
+    engine = _run_compiled if backend == "compiled" else run_reference
+    run = engine(system, y0, mode0, p, options)
     events = [
         Event(
             t=float(t),
