@@ -5,9 +5,12 @@ from __future__ import annotations
 from ..params import ParameterError
 from .base import Model
 from .hopper1d import Hopper1D
+from .monopod import Monopod
 from .slip import SLIP, BodySLIP, PitchingSLIP
 
-MODELS: dict[str, type[Model]] = {m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D)}
+MODELS: dict[str, type[Model]] = {
+    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod)
+}
 
 
 def get_model(name: str) -> type[Model]:

@@ -1,0 +1,611 @@
+"""The planar one-legged robot with body and hip of Stivala (2023) §5.1,
+eq. (53)–(58), Table 6 (after Hyon and Emura): a body (inertia J_b) and a leg
+(inertia J_l) joined at the hip, where the whole mass m sits; a rotational hip
+spring K_h between them, a preloaded leg spring K_r along the prismatic joint
+and a massless foot.
+
+State: [x_c, ẋ_c, z_c, ż_c, α, α̇, φ, φ̇, r, ṙ] (Table 7): the COM (= hip), the
+absolute leg angle α from the vertical, the absolute body angle φ and the leg
+length r. Convention (CONVENTIONS.md): the foot is at (x_c + r sin α,
+z_c − r cos α), so α > 0 at touchdown means forward running; the body points
+along (cos φ, sin φ) (φ = 0: horizontal), so φ − α is the hip deflection.
+
+Inputs u = (τ, f) (Table 7): τ the hip motor torque, on the body +τ and on the
+leg −τ; f the leg force along r (no effect in flight: the foot is massless).
+Viscous joint damping (S §5.3.6): the hip torque −C_h (φ̇ − α̇) on the body (and
+its opposite on the leg), the leg force −C_r ṙ in stance.
+
+* Flight, eq. (53): ballistic COM, r = r0, ṙ = 0 and
+  J_l α̈ = −τ_h, J_b φ̈ = τ_h with τ_h = τ − C_h (φ̇ − α̇) − K_h (φ − α).
+  Flight is integrated (inputs act in flight) with a step bound on the leg's
+  rotation, so no pair of foot-height roots hides in one step (CONVENTIONS.md).
+* Stance, eq. (54) (Lagrangian about the foot, see the symbolic test), with the
+  COM slots integrated with their exact kinematic derivatives as in
+  :mod:`.slip`: m r̈ = m r α̇² + K_r (r0 − r) + m g (1 − cos α) + f − C_r ṙ,
+  (J_l + m r²) α̈ = m g r sin α − 2 m r ṙ α̇ − τ_h, J_b φ̈ = τ_h.
+  The leg spring is preloaded with m g at r = r0.
+* Lift-off, eq. (55): r = r0 (extending); ṙ⁺ = 0, the rest continuous.
+* Touchdown, eq. (56)–(57) corrected (CONVENTIONS.md erratum): the foot becomes
+  a pivot, the angular momentum about it is conserved and φ̇ is unchanged:
+  ẋ⁺ = ẋ⁻ − J_l cos α/(J_l + m r0²) μ, ż⁺ = ż⁻ − J_l sin α/(J_l + m r0²) μ,
+  α̇⁺ = α̇⁻ − m r0/(J_l + m r0²) μ, ṙ⁺ = −sin α ẋ⁺ + cos α ż⁺, with
+  μ_TD = r0 α̇ + cos α ẋ + sin α ż (eq. (57)). S prints J_b where J_l belongs in
+  the three jumps; only J_l conserves the momentum and gives the loss (58),
+  ΔE = −m J_l μ² / (2 (J_l + m r0²)).
+
+Energy (CONVENTIONS.md): ½ m (ẋ² + ż²) + ½ (J_l α̇² + J_b φ̇²) + m g z_c +
+½ K_r (r − r0 − m g/K_r)² + ½ K_h (φ − α)²; in flight the leg spring keeps its
+preload energy (m g)²/(2 K_r).
+
+The body half-length ``l_b`` is not in S (it only draws the body and decides
+when the body touches the ground); its default is the half-length of a uniform
+bar of the body's inertia and most of the mass.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import ClassVar
+
+import numpy as np
+from numba import njit
+
+from ..hybrid.outcomes import Status
+from ..hybrid.sections import Section
+from ..hybrid.system import Guard, HybridSystem, Phase
+from ..params import ParameterError, Params, param
+from .base import Model
+
+# state (S Table 7)
+XC, DXC, ZC, DZC, AL, DAL, PH, DPH, R, DR = range(10)
+STATE_NAMES = ("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "phi", "phid", "r", "rd")
+
+# flat parameter array
+P_M, P_JL, P_JB, P_KR, P_KH, P_R0, P_G, P_CH, P_CR, P_LB = range(10)
+N_P = 10
+
+FLIGHT, STANCE = 0, 1
+(
+    TOUCHDOWN,
+    APEX,
+    COM_GROUND,
+    BODY_GROUND,
+    LIFTOFF,
+    BOTTOM,
+    LEG_HORIZONTAL,
+    LEG_COLLAPSED,
+    BODY_GROUND_STANCE,
+    CONTACT_LOST,
+) = range(10)
+MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
+INPUT_NAMES = ("tau", "f")  # hip torque on the body [N m], leg force along r [N] (Table 7)
+NO_INPUT = (0.0, 0.0)
+MAX_ROTATION = 0.1  # rad: bound on the leg's rotation in one flight step
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def hip_torque(y, p, tau):
+    """Net torque of the hip on the body (the leg gets its opposite):
+    τ − C_h (φ̇ − α̇) − K_h (φ − α)."""
+    return tau - p[P_CH] * (y[DPH] - y[DAL]) - p[P_KH] * (y[PH] - y[AL])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_accelerations(y, p, tau=0.0, f=0.0):
+    """(α̈, φ̈, r̈, sin α, cos α) in stance, eq. (54) with damping and inputs."""
+    m, K_r, r0, g = p[P_M], p[P_KR], p[P_R0], p[P_G]
+    al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+    s, c = math.sin(al), math.cos(al)
+    th = hip_torque(y, p, tau)
+    ddal = (m * g * r * s - 2.0 * m * r * dr * dal - th) / (p[P_JL] + m * r * r)
+    ddph = th / p[P_JB]
+    ddr = r * dal * dal + g * (1.0 - c) - K_r / m * (r - r0) + (f - p[P_CR] * dr) / m
+    return ddal, ddph, ddr, s, c
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def com_acceleration(y, ddal, ddr, s, c):
+    """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
+    dal, r, dr = y[DAL], y[R], y[DR]
+    xdd = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
+    zdd = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
+    return xdd, zdd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def dynamics(mode, t, y, p, u, dy):
+    """Flight eq. (53) and stance eq. (54) with u = (τ, f) and joint damping."""
+    if mode == FLIGHT:
+        th = hip_torque(y, p, u[0])
+        dy[XC] = y[DXC]
+        dy[DXC] = 0.0
+        dy[ZC] = y[DZC]
+        dy[DZC] = -p[P_G]
+        dy[AL] = y[DAL]
+        dy[DAL] = -th / p[P_JL]
+        dy[PH] = y[DPH]
+        dy[DPH] = th / p[P_JB]
+        dy[R] = 0.0
+        dy[DR] = 0.0
+        return
+    dal, r, dr = y[DAL], y[R], y[DR]
+    ddal, ddph, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
+    dy[XC] = -dr * s - r * dal * c
+    dy[ZC] = dr * c - r * dal * s
+    dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
+    dy[AL] = dal
+    dy[DAL] = ddal
+    dy[PH] = y[DPH]
+    dy[DPH] = ddph
+    dy[R] = dr
+    dy[DR] = ddr
+
+
+@njit(cache=True, error_model="numpy")
+def vector_field(mode, t, y, p, dy):
+    """The passive robot: :func:`dynamics` with τ = f = 0."""
+    dynamics(mode, t, y, p, NO_INPUT, dy)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def ground_force(y, p, tau, f):
+    """Ground reaction force on the foot in stance, m (ẍ_c, z̈_c + g)."""
+    ddal, _, ddr, s, c = stance_accelerations(y, p, tau, f)
+    xdd, zdd = com_acceleration(y, ddal, ddr, s, c)
+    return p[P_M] * xdd, p[P_M] * (zdd + p[P_G])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def body_clearance(y, p):
+    """Height of the body's lower end, z_c − l_b |sin φ|."""
+    return y[ZC] - p[P_LB] * abs(math.sin(y[PH]))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def actuated_guard(k, t, y, p, u):
+    """Guard values with the inputs u = (τ, f); see :data:`GUARDS`."""
+    if k == TOUCHDOWN:  # foot height z_c − r0 cos α
+        return y[ZC] - p[P_R0] * math.cos(y[AL])
+    if k == APEX:
+        return y[DZC]
+    if k == COM_GROUND:
+        return y[ZC]
+    if k == BODY_GROUND:
+        return body_clearance(y, p)
+    if k == BODY_GROUND_STANCE:
+        return body_clearance(y, p)
+    if k == LIFTOFF:
+        return y[R] - p[P_R0]
+    if k == BOTTOM:
+        return y[DR]
+    if k == LEG_HORIZONTAL:
+        return -math.cos(y[AL])
+    if k == LEG_COLLAPSED:
+        return y[R] - MIN_LEG_FRACTION * p[P_R0]
+    # CONTACT_LOST: normal ground force
+    return ground_force(y, p, u[0], u[1])[1]
+
+
+@njit(cache=True, error_model="numpy")
+def guard(k, t, y, p):
+    """Guard values of the passive robot."""
+    return actuated_guard(k, t, y, p, NO_INPUT)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def mu_td(y, p):
+    """Energy dissipation coefficient μ_TD = r0 α̇ + cos α ẋ_c + sin α ż_c, eq. (57)."""
+    return p[P_R0] * y[DAL] + math.cos(y[AL]) * y[DXC] + math.sin(y[AL]) * y[DZC]
+
+
+@njit(cache=True, error_model="numpy")
+def reset(k, t, y, p, out):
+    """Touchdown: eq. (56) with J_l (module docstring). Lift-off: eq. (55),
+    ṙ⁺ = 0 with the COM from the stance kinematics. Others: identity."""
+    out[:] = y
+    if k == TOUCHDOWN:
+        m, J_l, r0 = p[P_M], p[P_JL], p[P_R0]
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        mu = mu_td(y, p)
+        inertia = J_l + m * r0 * r0
+        out[DXC] = y[DXC] - J_l * c / inertia * mu
+        out[DZC] = y[DZC] - J_l * s / inertia * mu
+        out[DAL] = y[DAL] - m * r0 / inertia * mu
+        out[R] = r0
+        out[DR] = -s * out[DXC] + c * out[DZC]
+    elif k == LIFTOFF:
+        al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
+        s, c = math.sin(al), math.cos(al)
+        out[DXC] = -dr * s - r * dal * c
+        out[DZC] = dr * c - r * dal * s
+        out[ZC] = r * c
+        out[R] = p[P_R0]
+        out[DR] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def max_step(mode, y, p):
+    """In flight the leg may rotate at most 0.1 rad per step. With
+    θ = φ − α oscillating at Ω_h (eq. (69)), |α̇| stays below
+    |α̇| + 2|θ̇| + Ω_h|θ| (passive flight; re-evaluated at every step)."""
+    if mode != FLIGHT:
+        return np.inf
+    omega = math.sqrt(p[P_KH] * (1.0 / p[P_JB] + 1.0 / p[P_JL]))
+    th, dth = y[PH] - y[AL], y[DPH] - y[DAL]
+    w = abs(y[DAL]) + 2.0 * abs(dth) + omega * abs(th)
+    if w > 0.0:
+        return MAX_ROTATION / w
+    return np.inf
+
+
+PHASES = (
+    Phase("flight", max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ż_c = 0"),
+    Guard(
+        "com_ground",
+        "flight",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        start_violation=Status.FELL,
+        description="COM below ground",
+    ),
+    Guard(
+        "body_ground",
+        "flight",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        start_violation=Status.FELL,
+        description="body end z_c − l_b |sin φ| below ground",
+    ),
+    Guard("liftoff", "stance", +1, "flight", description="r = r0 (S §5.1)"),
+    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
+    Guard(
+        "leg_horizontal",
+        "stance",
+        +1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        description="leg beyond ±π/2 in stance",
+    ),
+    Guard(
+        "leg_collapsed",
+        "stance",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        description="leg compressed below 1 % of r0",
+    ),
+    Guard(
+        "body_ground_stance",
+        "stance",
+        -1,
+        None,
+        kind="fall",
+        outcome=Status.FELL,
+        start_violation=Status.FELL,
+        description="body end z_c − l_b |sin φ| below ground",
+    ),
+    Guard(
+        "contact_lost",
+        "stance",
+        -1,
+        None,
+        kind="contact_lost",
+        outcome=Status.CONTACT_LOST,
+        description="normal ground force below 0",
+    ),
+)
+
+SYSTEM = HybridSystem(
+    name="monopod",
+    state_names=STATE_NAMES,
+    phases=PHASES,
+    guards=GUARDS,
+    vector_field=vector_field,
+    guard=guard,
+    reset=reset,
+    max_step=max_step,
+)
+
+
+# --------------------------------------------------------------------------- energy
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def energy_parts(mode, y, p):
+    """(translational kinetic, rotational kinetic, gravitational, leg spring,
+    hip spring) energy; the leg spring with its preload, ½ K_r (r − r0 − m g/K_r)²."""
+    m, K_r, r0, g = p[P_M], p[P_KR], p[P_R0], p[P_G]
+    if mode == STANCE:
+        r = y[R]
+        trans = 0.5 * m * (y[DR] * y[DR] + r * r * y[DAL] * y[DAL])
+        height = r * math.cos(y[AL])
+    else:
+        trans = 0.5 * m * (y[DXC] * y[DXC] + y[DZC] * y[DZC])
+        height = y[ZC]
+    rot = 0.5 * (p[P_JL] * y[DAL] * y[DAL] + p[P_JB] * y[DPH] * y[DPH])
+    deflection = y[R] - r0 - m * g / K_r
+    hip = y[PH] - y[AL]
+    return trans, rot, m * g * height, 0.5 * K_r * deflection**2, 0.5 * p[P_KH] * hip * hip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def energy(mode, y, p):
+    """Total energy E (the sum of :func:`energy_parts`)."""
+    a, b, c, d, e = energy_parts(mode, y, p)
+    return a + b + c + d + e
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def foot_momentum(mode, y, p):
+    """Angular momentum about the foot: (J_l + m r²) α̇ + J_b φ̇ in stance; in
+    flight about the point where the foot would land,
+    J_l α̇ + J_b φ̇ − m r0 (sin α ż_c + cos α ẋ_c), which touchdown conserves."""
+    m, r0 = p[P_M], p[P_R0]
+    rot = p[P_JB] * y[DPH]
+    if mode == STANCE:
+        return (p[P_JL] + m * y[R] * y[R]) * y[DAL] + rot
+    s, c = math.sin(y[AL]), math.cos(y[AL])
+    return p[P_JL] * y[DAL] + rot - m * r0 * (s * y[DZC] + c * y[DXC])
+
+
+def touchdown_loss(y_minus: np.ndarray, p: np.ndarray) -> float:
+    """Energy lost at a touchdown, eq. (58): m J_l μ_TD² / (2 (J_l + m r0²))."""
+    m, J_l, r0 = p[P_M], p[P_JL], p[P_R0]
+    mu = float(mu_td(np.asarray(y_minus, dtype=float), p))
+    return 0.5 * m * J_l * mu * mu / (J_l + m * r0 * r0)
+
+
+@njit(cache=True, error_model="numpy")
+def _observe(y, mode, p, u):
+    n = y.shape[0]
+    out = np.empty((n, 10))
+    for i in range(n):
+        yi = y[i]
+        a, b, c, d, e = energy_parts(mode[i], yi, p)
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = a, b, c, d, e
+        out[i, 5] = foot_momentum(mode[i], yi, p)
+        out[i, 6] = mu_td(yi, p)
+        if mode[i] == STANCE:
+            out[i, 7], out[i, 8] = ground_force(yi, p, u[i, 0], u[i, 1])
+        else:
+            out[i, 7], out[i, 8] = 0.0, 0.0
+        out[i, 9] = hip_torque(yi, p, u[i, 0])
+    return out
+
+
+# --------------------------------------------------------------------------- model
+
+
+@dataclasses.dataclass(frozen=True)
+class MonopodParams(Params):
+    """S Table 6, the joint damping of S §5.3.6 (Table 10: C_h = 0.001,
+    C_r = 0.01; 0 for the passive robot) and the body half-length (not in S)."""
+
+    m: float = param(1.007, "kg", "total mass of body and leg, at the hip")
+    J_l: float = param(0.002, "kg m^2", "leg inertia about the hip")
+    J_b: float = param(0.008, "kg m^2", "body inertia about the hip")
+    K_r: float = param(2000.0, "N/m", "leg spring stiffness (preloaded with m g)")
+    K_h: float = param(1.0, "N m/rad", "hip spring stiffness", strict=False)
+    r0: float = param(0.23124, "m", "leg rest length")
+    g: float = param(9.81, "m/s^2", "gravitational acceleration")
+    C_h: float = param(0.0, "N m s/rad", "hip viscous damping", strict=False)
+    C_r: float = param(0.0, "N s/m", "leg viscous damping (stance)", strict=False)
+    l_b: float = param(0.16, "m", "body half-length (drawing and fall rule)", strict=False)
+
+
+class Monopod(Model):
+    name = "monopod"
+    title = "planar one-legged robot with body and hip spring"
+    source = "Stivala (2023) §5.1, eq. (53)–(58), Table 6"
+    ParamsType = MonopodParams
+    system = SYSTEM
+    # the touchdown loss (58) is quadratic in μ_TD, which vanishes on a passive gait:
+    # periodic gaits keep a multiplier 1 and form families (S Fig. 60)
+    gait_families = True
+    input_names = INPUT_NAMES
+    # f does work on ṙ; τ on the hip rate φ̇ − α̇ (power τ (φ̇ − α̇)), which is not
+    # one state slot: see the observable "hip_rate"
+    input_rates: ClassVar[dict[str, str]] = {"f": "rd"}
+    dynamics = staticmethod(dynamics)
+    actuated_guard = staticmethod(actuated_guard)
+
+    def pack(self) -> np.ndarray:
+        pr = self.params
+        p = np.zeros(N_P)
+        p[P_M], p[P_JL], p[P_JB], p[P_KR], p[P_KH] = pr.m, pr.J_l, pr.J_b, pr.K_r, pr.K_h
+        p[P_R0], p[P_G], p[P_CH], p[P_CR], p[P_LB] = pr.r0, pr.g, pr.C_h, pr.C_r, pr.l_b
+        return p
+
+    def default_state(self) -> dict[str, float]:
+        pr = self.params
+        return {
+            "x_c": 0.0,
+            "xd_c": 0.0,
+            "z_c": 1.2 * pr.r0,
+            "zd_c": 0.0,
+            "alpha": 0.0,
+            "alphad": 0.0,
+            "phi": 0.0,
+            "phid": 0.0,
+            "r": pr.r0,
+            "rd": 0.0,
+        }
+
+    # ------------------------------------------------------------------ §5.3.1
+    def hip_frequency(self) -> float:
+        """Ω_h = sqrt(K_h (1/J_b + 1/J_l)), eq. (69)."""
+        pr = self.params
+        return math.sqrt(pr.K_h * (1.0 / pr.J_b + 1.0 / pr.J_l))
+
+    def approximate_touchdown_speed(self) -> float:
+        """ż_c0 = −g π/2 (2/Ω_h − 1/Ω_r), eq. (71)–(74)."""
+        pr = self.params
+        omega_h = self.hip_frequency()
+        if omega_h <= 0.0:
+            raise ParameterError("the approximate passive gait needs a hip spring: K_h > 0")
+        omega_r = math.sqrt(pr.K_r / pr.m)
+        t_f = math.pi * (2.0 / omega_h - 1.0 / omega_r)
+        if t_f <= 0.0:
+            raise ParameterError(
+                f"eq. (72) gives no flight (T_f = {t_f:.4g} s): the hip oscillation "
+                "(Ω_h) must be slower than twice the leg's (Ω_r); lower K_h or raise J_b, J_l"
+            )
+        return -0.5 * pr.g * t_f
+
+    def approximate_passive_gait(
+        self, xd_c: float, alpha: float, zd_c: float | None = None
+    ) -> np.ndarray:
+        """The TD⁺ stance state of the approximate passive gait, eq. (69)–(78):
+        r = r0, ż_c0 from eq. (74) (unless given), α̇0 from μ_TD = 0 (75),
+        φ0 = −J_l α0/J_b (76), φ̇0 = −J_l α̇0/J_b (77), ṙ0 from (78); x_c = 0."""
+        pr = self.params
+        dz = self.approximate_touchdown_speed() if zd_c is None else float(zd_c)
+        dx, al = float(xd_c), float(alpha)
+        s, c = math.sin(al), math.cos(al)
+        dal = -(dx * c + dz * s) / pr.r0
+        return self.state(
+            x_c=0.0,
+            xd_c=dx,
+            z_c=pr.r0 * c,
+            zd_c=dz,
+            alpha=al,
+            alphad=dal,
+            phi=-pr.J_l / pr.J_b * al,
+            phid=-pr.J_l / pr.J_b * dal,
+            r=pr.r0,
+            rd=dz * c - dx * s,
+        )
+
+    # ------------------------------------------------------------------ sections
+    def sections(self) -> dict[str, Section]:
+        """``apex``: ż_c = 0 in flight, reduced to (ẋ_c, z_c, α, α̇, φ, φ̇);
+        ``touchdown``: after the impact (TD⁺, as S Fig. 60 uses), reduced to
+        (α, α̇, φ, φ̇, ṙ) with r = r0 and the COM from the stance kinematics."""
+        r0 = self.params.r0
+        apex = Section(
+            "apex",
+            "apex",
+            "flight",
+            ("xd_c", "z_c", "alpha", "alphad", "phi", "phid"),
+            {"x_c": 0.0, "zd_c": 0.0, "r": r0, "rd": 0.0},
+            angles=("alpha", "phi"),
+        )
+
+        def stance_com(v: dict[str, float]) -> dict[str, float]:
+            s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
+            return {
+                "z_c": r0 * c,
+                "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
+                "zd_c": v["rd"] * c - r0 * v["alphad"] * s,
+            }
+
+        touchdown = Section(
+            "touchdown",
+            "touchdown",
+            "stance",
+            ("alpha", "alphad", "phi", "phid", "rd"),
+            {"x_c": 0.0, "r": r0},
+            after=True,
+            angles=("alpha", "phi"),
+            complete=stance_com,
+        )
+        return {"apex": apex, "touchdown": touchdown}
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        pr = self.params
+        p = self.pack()
+        if body_clearance(y, p) < 0.0:
+            raise ParameterError(
+                f"initial state has the body below the ground (z_c − l_b |sin φ| = "
+                f"{body_clearance(y, p):.4g} m); raise z_c or change phi"
+            )
+        if mode == FLIGHT:
+            foot = y[ZC] - pr.r0 * math.cos(y[AL])
+            if foot < 0.0:
+                raise ParameterError(
+                    f"initial state has the foot {-foot:.4g} m below the ground "
+                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
+                    "raise z_c or change alpha"
+                )
+            if y[R] != pr.r0 or y[DR] != 0.0:
+                raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
+            return
+        if not 0.0 < y[R] <= pr.r0:
+            raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        want = {
+            "z_c": y[R] * c,
+            "xd_c": -y[DR] * s - y[R] * y[DAL] * c,
+            "zd_c": y[DR] * c - y[R] * y[DAL] * s,
+        }
+        for name, value in want.items():
+            got = y[STATE_NAMES.index(name)]
+            if abs(got - value) > 1e-9 * (1.0 + abs(value)):
+                raise ParameterError(
+                    f"stance start: {name} = {got:.6g} does not put the foot on the ground; "
+                    f"with alpha, alphad, r, rd as given it must be {value:.12g} "
+                    "(z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α)"
+                )
+
+    def observables(
+        self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """Foot, energy parts (:func:`energy_parts`), ground reaction force
+        m (ẍ_c, z̈_c + g) in stance (0 in flight), l_f (:func:`foot_momentum`),
+        μ_TD (eq. (57)), the hip deflection φ − α, its rate and the net hip torque
+        on the body; ``u`` holds (τ, f) per sample when a controller acts."""
+        p = self.pack()
+        y = np.ascontiguousarray(y, dtype=float)
+        mode = np.asarray(mode, dtype=np.int64)
+        u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
+        o = _observe(y, mode, p, u)
+        r, s, c = y[:, R], np.sin(y[:, AL]), np.cos(y[:, AL])
+        return {
+            "x_foot": y[:, XC] + r * s,
+            "z_foot": y[:, ZC] - r * c,
+            "E_kin_trans": o[:, 0],
+            "E_kin_rot": o[:, 1],
+            "E_grav": o[:, 2],
+            "E_spring": o[:, 3],
+            "E_hip": o[:, 4],
+            "E_total": o[:, :5].sum(axis=1),
+            "F_x": o[:, 7],
+            "F_z": o[:, 8],
+            "l_f": o[:, 5],
+            "mu_TD": o[:, 6],
+            "hip_angle": y[:, PH] - y[:, AL],
+            "hip_rate": y[:, DPH] - y[:, DAL],
+            "hip_torque": o[:, 9],
+        }
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        """Hip (= COM), foot, the two body ends and the hip spring's two anchors
+        (a short arm on the body and one on the leg, a quarter of l_b long)."""
+        pr = self.params
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        hip = np.array([y[XC], y[ZC]])
+        body = np.array([math.cos(y[PH]), math.sin(y[PH])])
+        leg = np.array([s, -c])
+        arm = 0.25 * pr.l_b
+        return {
+            "com": hip,
+            "hip": hip,
+            "foot": hip + y[R] * leg,
+            "body_front": hip + pr.l_b * body,
+            "body_rear": hip - pr.l_b * body,
+            "hip_spring_body": hip - arm * np.array([-body[1], body[0]]),
+            "hip_spring_leg": hip + arm * leg,
+        }
