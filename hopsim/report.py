@@ -249,7 +249,11 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     smallest normal ground force; and μ_TD (eq. (52)) at the touchdown where the
     plant defines it."""
     obs, names = traj.observables, traj.model.controller.input_names
-    rates = {u: traj.x(traj.model.plant.input_rates[u]) for u in names}
+
+    def rate(name: str):  # a state coordinate or an observable (e.g. a joint rate)
+        return traj.x(name) if name in traj.state_names else obs[name]
+
+    rates = {u: rate(traj.model.plant.input_rates[u]) for u in names}
     power = sum(obs[u] * rates[u] for u in names)
     mu = (
         {

@@ -416,9 +416,8 @@ class Monopod(Model):
     # periodic gaits keep a multiplier 1 and form families (S Fig. 60)
     gait_families = True
     input_names = INPUT_NAMES
-    # f does work on ṙ; τ on the hip rate φ̇ − α̇ (power τ (φ̇ − α̇)), which is not
-    # one state slot: see the observable "hip_rate"
-    input_rates: ClassVar[dict[str, str]] = {"f": "rd"}
+    # f does work on ṙ; τ on the hip rate φ̇ − α̇ (the observable "hip_rate")
+    input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "hip_rate"}
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
 
