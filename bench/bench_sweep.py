@@ -21,36 +21,19 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import tempfile
 import time
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from bench_return_map import machine
 
 from hopsim.analysis.basin import basin_batch, run_basin, summarize
 from hopsim.analysis.sweep import local_executor, same_table
 
 ALPHA = 0.35
 TARGET_S = 30.0  # 2 workers, cold
-
-
-def machine() -> dict[str, str | int]:
-    cpu = platform.processor() or "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {
-        "cpu": cpu,
-        "cores": os.cpu_count() or 0,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 def _warm() -> int:

@@ -6,11 +6,14 @@ targets (§3.3.3), the variants (20)–(22), false landings and chattering."""
 from __future__ import annotations
 
 import math
+from functools import partial
 from types import SimpleNamespace
 
+import checks
 import numpy as np
 import pytest
 import sympy as sp
+from checks import is_zero
 from conftest import max_event_difference
 from sympy.physics.mechanics import dynamicsymbols
 
@@ -30,15 +33,7 @@ TARGETS = (0.35, 0.35, 0.30, 0.40)  # S §3.3.3: two jumps at 0.35 m, one at 0.3
 RTOL = 1e-12
 
 
-def assert_close(actual, expected, rtol=RTOL):
-    actual, expected = np.asarray(actual, float), np.asarray(expected, float)
-    scale = max(1.0, float(np.max(np.abs(expected))))
-    np.testing.assert_allclose(actual, expected, rtol=rtol, atol=rtol * scale)
-
-
-def is_zero(expr) -> bool:
-    e = sp.Matrix([expr]) if not isinstance(expr, sp.MatrixBase) else expr
-    return sp.simplify(e) == sp.zeros(*e.shape)
+assert_close = partial(checks.assert_close, rtol=RTOL)
 
 
 def random_states(rng, n=40):

@@ -15,11 +15,14 @@ the printed J_b does not conserve the momentum.
 from __future__ import annotations
 
 import math
+from functools import partial
 from types import SimpleNamespace
 
+import checks
 import numpy as np
 import pytest
 import sympy as sp
+from checks import is_zero
 from scipy.optimize import minimize_scalar
 from sympy.physics.mechanics import dynamicsymbols
 
@@ -45,15 +48,7 @@ RTOL = 1e-10
 TD_IDX = [mp.DXC, mp.DZC, mp.AL, mp.DAL, mp.PH, mp.DPH]  # S Fig. 60 state norm
 
 
-def assert_close(actual, expected, rtol=RTOL):
-    actual, expected = np.asarray(actual, float), np.asarray(expected, float)
-    scale = max(1.0, float(np.max(np.abs(expected))))
-    np.testing.assert_allclose(actual, expected, rtol=rtol, atol=rtol * scale)
-
-
-def is_zero(expr) -> bool:
-    e = sp.Matrix([expr]) if not isinstance(expr, sp.MatrixBase) else expr
-    return sp.simplify(e) == sp.zeros(*e.shape)
+assert_close = partial(checks.assert_close, rtol=RTOL)
 
 
 def test_layout_and_registry():

@@ -12,11 +12,14 @@ corrected to ṙ⁺ = 0.
 from __future__ import annotations
 
 import math
+from functools import partial
 from types import SimpleNamespace
 
+import checks
 import numpy as np
 import pytest
 import sympy as sp
+from checks import is_zero
 from sympy.physics.mechanics import dynamicsymbols
 
 from hopsim.mechanics import (
@@ -46,16 +49,7 @@ N_STATES = 50
 RTOL = 1e-12
 
 
-def assert_close(actual, expected, rtol=RTOL):
-    """rtol on every entry, with an absolute floor at rtol × the largest entry."""
-    actual, expected = np.asarray(actual, float), np.asarray(expected, float)
-    scale = max(1.0, float(np.max(np.abs(expected))))
-    np.testing.assert_allclose(actual, expected, rtol=rtol, atol=rtol * scale)
-
-
-def is_zero(expr) -> bool:
-    e = sp.Matrix([expr]) if not isinstance(expr, sp.MatrixBase) else expr
-    return sp.simplify(e) == sp.zeros(*e.shape)
+assert_close = partial(checks.assert_close, rtol=RTOL)
 
 
 def test_flat_layout():
