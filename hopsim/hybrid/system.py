@@ -87,6 +87,16 @@ class Guard:
     start_violation: Status | None = None
     description: str = ""
 
+    @classmethod
+    def fall(
+        cls, name: str, phase: str, direction: int, description: str, at_start: bool = False
+    ) -> Guard:
+        """A terminal guard that ends the run as fallen; ``at_start``: also when
+        it is already past zero as its phase starts."""
+        return cls(name, phase, direction, None, kind="fall", outcome=Status.FELL,
+                   start_violation=Status.FELL if at_start else None,
+                   description=description)  # fmt: skip
+
     def __post_init__(self) -> None:
         if self.direction not in (-1, 1):
             raise ValueError(f"guard {self.name!r}: direction must be +1 or -1")

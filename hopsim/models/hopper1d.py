@@ -195,15 +195,7 @@ GUARDS = (
     ),
     Guard("liftoff", "stance", -1, "flight", description="ground force N_z = 0 (S eq. (10))"),
     Guard("bottom", "stance", +1, "stance", description="q̇ = 0, maximum compression"),
-    Guard(
-        "leg_collapsed",
-        "stance",
-        -1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        description="leg compressed below 1 % of r0",
-    ),
+    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
     Guard(
         "false_landing",
         "stance",

@@ -247,55 +247,16 @@ PHASES = (
 GUARDS = (
     Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
     Guard("apex", "flight", -1, "flight", description="ż_c = 0"),
-    Guard(
-        "com_ground",
-        "flight",
-        -1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        start_violation=Status.FELL,
-        description="COM below ground",
-    ),
-    Guard(
-        "body_ground",
-        "flight",
-        -1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        start_violation=Status.FELL,
-        description="body end z_c − l_b |sin φ| below ground",
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard.fall(
+        "body_ground", "flight", -1, "body end z_c − l_b |sin φ| below ground", at_start=True
     ),
     Guard("liftoff", "stance", +1, "flight", description="r = r0 (S §5.1)"),
     Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
-    Guard(
-        "leg_horizontal",
-        "stance",
-        +1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        description="leg beyond ±π/2 in stance",
-    ),
-    Guard(
-        "leg_collapsed",
-        "stance",
-        -1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        description="leg compressed below 1 % of r0",
-    ),
-    Guard(
-        "body_ground_stance",
-        "stance",
-        -1,
-        None,
-        kind="fall",
-        outcome=Status.FELL,
-        start_violation=Status.FELL,
-        description="body end z_c − l_b |sin φ| below ground",
+    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
+    Guard.fall(
+        "body_ground_stance", "stance", -1, "body end z_c − l_b |sin φ| below ground", at_start=True
     ),
     Guard(
         "contact_lost",
