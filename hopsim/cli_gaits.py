@@ -489,20 +489,4 @@ def register(subparsers) -> None:
     ls.set_defaults(func=cmd_list)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry (``python -m hopsim.cli_gaits gaits ...``)."""
-    ap = argparse.ArgumentParser(prog="hopsim")
-    register(ap.add_subparsers(dest="command", required=True))
-    args = ap.parse_args(argv)
-    try:
-        return args.func(args)
-    except (ParameterError, ValueError) as exc:
-        print(f"hopsim: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())
-
-
-__all__ = ["Progress", "main", "number", "register"]
+__all__ = ["Progress", "number", "register"]

@@ -1,14 +1,12 @@
 """Command line: ``hopsim sweep basin ...`` (parallel sweeps with resume).
 
-Wired into ``hopsim`` by :func:`register`; also runs on its own as
-``python -m hopsim.cli_sweep basin ...``.
+Wired into ``hopsim`` (:mod:`hopsim.cli`) by :func:`register`.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 from .params import ParameterError
@@ -102,18 +100,3 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     b.add_argument("--no-figures", action="store_true", help="write no figures")
     b.add_argument("--quiet", action="store_true", help="no progress bar")
     b.set_defaults(func=cmd_basin)
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="hopsim")
-    register(ap.add_subparsers(dest="command", required=True))
-    args = ap.parse_args(["sweep", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return args.func(args)
-    except ParameterError as exc:
-        print(f"hopsim: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -32,7 +32,7 @@ from hopsim.analysis.sweep import (
     run_sweep,
     same_table,
 )
-from hopsim.cli_sweep import main as sweep_main
+from hopsim.cli import main as hopsim_main
 from hopsim.cli_sweep import register
 
 HERE = Path(__file__).resolve().parent
@@ -307,18 +307,21 @@ def test_cli(tmp_path, capsys):
         "--quiet",
         "--no-figures",
     ]
-    assert sweep_main(argv) == 0
+    assert hopsim_main(["sweep", *argv]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["points"] == 6 and s["chunks"] == 2 and s["chunks_computed"] == 2
     assert s["converged"] >= 1 and s["per_alpha"][0]["alpha_TD"] == 0.35
     assert json.loads((out / "summary.json").read_text()) == s
-    assert sweep_main(argv) == 0 and json.loads(capsys.readouterr().out)["chunks_reused"] == 2
+    assert (
+        hopsim_main(["sweep", *argv]) == 0
+        and json.loads(capsys.readouterr().out)["chunks_reused"] == 2
+    )
     changed = [*argv[:6], "0.25,0.31", *argv[7:]]
-    assert sweep_main(changed) == 2
+    assert hopsim_main(["sweep", *changed]) == 2
     assert "choose another folder" in capsys.readouterr().err
-    assert sweep_main([*changed, "--restart"]) == 0
+    assert hopsim_main(["sweep", *changed, "--restart"]) == 0
     assert json.loads(capsys.readouterr().out)["chunks_computed"] == 2
-    assert sweep_main([*argv[:4], "2:4", *argv[5:]]) == 2
+    assert hopsim_main(["sweep", *argv[:4], "2:4", *argv[5:]]) == 2
     assert "START:STOP:COUNT" in capsys.readouterr().err
 
 
