@@ -132,7 +132,7 @@ def run_scenario(
     if scenario.kind == "basin":
         return run_basin_scenario(scenario, out, figures)
     model = scenario.build_model()
-    y0 = model.state(**scenario.initial)
+    y0 = scenario.initial_state(model)
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
     out.mkdir(parents=True, exist_ok=True)
     summary = summarize(scenario, traj)
@@ -326,8 +326,8 @@ def run_control_scenario(
     loop = close_loop(model, controller)
     loop.state_units = getattr(controller, "state_units", {})  # axis labels of its states
     # the thesis's start (its printed digits) if the scenario gives one, else the gait
-    if scenario.initial or stride is None:
-        y_plant = model.state(**scenario.initial)
+    if scenario.initial or scenario.start or stride is None:
+        y_plant = scenario.initial_state(model)
     else:
         y_plant = stride.y[0].copy()
     for name, delta in scenario.disturbance.items():

@@ -34,6 +34,8 @@ class Model:
     # u a tuple with one entry per input (jitted; the passive system uses u = 0)
     dynamics: ClassVar = None
     actuated_guard: ClassVar = None
+    # named starting states a scenario's [start] table may use: method -> its phase
+    starts: ClassVar[dict[str, str]] = {}
 
     def __init__(self, params: Params | None = None, **changes: float) -> None:
         base = params if params is not None else self.ParamsType()

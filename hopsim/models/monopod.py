@@ -381,6 +381,11 @@ class Monopod(Model):
     input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "hip_rate"}
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
+    # starts a scenario's [start] table may name (method -> the phase it starts in)
+    starts: ClassVar[dict[str, str]] = {
+        "approximate_passive_gait": "stance",
+        "stance_state": "stance",
+    }
 
     def pack(self) -> np.ndarray:
         pr = self.params
@@ -436,17 +441,41 @@ class Monopod(Model):
         dx, al = float(xd_c), float(alpha)
         s, c = math.sin(al), math.cos(al)
         dal = -(dx * c + dz * s) / pr.r0
-        return self.state(
-            x_c=0.0,
-            xd_c=dx,
-            z_c=pr.r0 * c,
-            zd_c=dz,
+        return self.stance_state(
             alpha=al,
             alphad=dal,
             phi=-pr.J_l / pr.J_b * al,
             phid=-pr.J_l / pr.J_b * dal,
-            r=pr.r0,
             rd=dz * c - dx * s,
+        )
+
+    def stance_state(
+        self,
+        alpha: float,
+        alphad: float,
+        phi: float,
+        phid: float,
+        rd: float,
+        r: float | None = None,
+        x_c: float = 0.0,
+    ) -> np.ndarray:
+        """A stance state from the leg and body coordinates (S Table 9 gives a
+        start this way); the COM follows from the foot on the ground:
+        z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α.
+        ``r`` defaults to r0 (the state just after a touchdown)."""
+        r = self.params.r0 if r is None else float(r)
+        s, c = math.sin(alpha), math.cos(alpha)
+        return self.state(
+            x_c=x_c,
+            xd_c=-rd * s - r * alphad * c,
+            z_c=r * c,
+            zd_c=rd * c - r * alphad * s,
+            alpha=alpha,
+            alphad=alphad,
+            phi=phi,
+            phid=phid,
+            r=r,
+            rd=rd,
         )
 
     # ------------------------------------------------------------------ sections

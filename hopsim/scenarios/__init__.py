@@ -12,6 +12,10 @@ takes its energy and angular momentum as set points of the ``[controller]``
 ``[controller]`` table alone sets it up (its ``for_plant``, e.g. the hopper's
 apex-height targets) and the run starts from ``[initial]``.
 
+A ``[start]`` table instead of ``[initial]`` builds the initial state with one
+of the model's named starts (``method`` plus its arguments, e.g. the monopod's
+``approximate_passive_gait`` with ``xd_c`` and ``alpha``, S eq. (69)–(78)).
+
 ``kind = "family"`` continues a gait into its family (``[family]``: start,
 along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
 of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17.
@@ -30,6 +34,8 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from ..models import get_model
 from ..models.base import Model
@@ -83,16 +89,28 @@ class Scenario:
     controller: dict[str, Any] = dataclasses.field(default_factory=dict)
     disturbance: dict[str, float] = dataclasses.field(default_factory=dict)
     options: dict[str, Any] = dataclasses.field(default_factory=dict)  # [family] / [basin]
+    start: dict[str, Any] = dataclasses.field(default_factory=dict)  # [start]: method, args
 
     def build_model(self) -> Model:
         return get_model(self.model)(**self.params)
+
+    def initial_state(self, model: Model) -> np.ndarray:
+        """The plant's initial state: ``[start]`` (a named start of the model)
+        or ``[initial]``."""
+        if not self.start:
+            return model.state(**self.initial)
+        args = {k: v for k, v in self.start.items() if k != "method"}
+        try:
+            return np.asarray(getattr(model, self.start["method"])(**args), dtype=float)
+        except TypeError as err:
+            raise ParameterError(f"{self.name}: [start] {self.start['method']}: {err}") from None
 
     def with_settings(self, settings: dict[str, str]) -> Scenario:
         """Apply ``--set name=value`` overrides to parameters, initial state, run
         options or controller gains; an unknown name raises and lists the known."""
         cls = get_model(self.model)
         params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
-        controller = dict(self.controller)
+        controller, start = dict(self.controller), dict(self.start)
         state_names = cls.system.state_names
         settable_run = [k for k in RUN_OPTIONS if k != "disable"]
         gains = []
@@ -107,19 +125,22 @@ class Scenario:
                 raise ParameterError(f"--set {name}={text}: value must be a number") from None
             if name in cls.ParamsType.names():
                 params[name] = value
-            elif name in state_names:
+            elif name in start and name != "method":
+                start[name] = value
+            elif name in state_names and not start:
                 initial[name] = value
             elif name in settable_run:
                 run[name] = RUN_OPTIONS[name](value)
             elif name in gains:
                 controller[name] = value
             else:
-                known = ", ".join([*cls.ParamsType.names(), *state_names, *RUN_OPTIONS, *gains])
+                coords = [k for k in start if k != "method"] if start else list(state_names)
+                known = ", ".join([*cls.ParamsType.names(), *coords, *settable_run, *gains])
                 raise ParameterError(
                     f"--set: unknown name {name!r} for {self.name}; known: {known}"
                 )
         return dataclasses.replace(
-            self, params=params, initial=initial, run=run, controller=controller
+            self, params=params, initial=initial, run=run, controller=controller, start=start
         )
 
 
@@ -234,6 +255,17 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
             )
         if not gaits:
             raise ParameterError(f"{source}: a gaits scenario needs at least one [[gait]]")
+    start = dict(data.get("start", {}))
+    if start:
+        method = start.get("method")
+        if method not in cls.starts:
+            raise ParameterError(
+                f"{source}: [start] method must be one of {sorted(cls.starts)} for {model}, "
+                f"got {method!r}"
+            )
+        if initial:
+            raise ParameterError(f"{source}: give either [start] or [initial], not both")
+        phase = cls.starts[method]
     controller = dict(data.get("controller", {}))
     disturbance = {str(k): float(v) for k, v in data.get("disturbance", {}).items()}
     unknown = sorted(set(disturbance) - set(cls.system.state_names))
@@ -257,6 +289,7 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         controller=controller,
         disturbance=disturbance,
         options=options,
+        start=start,
     )
-    scenario.build_model().state(**initial)  # unknown names and bad values fail here
+    scenario.initial_state(scenario.build_model())  # unknown names and bad values fail here
     return scenario
