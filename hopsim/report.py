@@ -253,8 +253,9 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     def rate(name: str):  # a state coordinate or an observable (e.g. a joint rate)
         return traj.x(name) if name in traj.state_names else obs[name]
 
-    rates = {u: rate(traj.model.plant.input_rates[u]) for u in names}
-    power = sum(obs[u] * rates[u] for u in names)
+    # inputs that do work on a rate (a stiffness change ΔK_h does not enter the power)
+    rates = {u: rate(r) for u, r in traj.model.plant.input_rates.items() if u in names}
+    power = sum(obs[u] * rates[u] for u in rates)
     mu = (
         {
             e.t: metrics.event_value(traj, e, "mu_TD", after=False)

@@ -66,7 +66,7 @@ def test_layout_and_registry():
     )
     assert len(Monopod().pack()) == len(PARAMS)
     assert MODELS["monopod"] is Monopod
-    assert Monopod.input_names == ("tau", "f")
+    assert Monopod.input_names == ("tau", "f", "dK_h")
     assert [gd.name for gd in mp.GUARDS].index("contact_lost") == mp.CONTACT_LOST
     assert [gd.name for gd in mp.GUARDS].index("liftoff") == mp.LIFTOFF
 
@@ -215,18 +215,18 @@ def test_stance_dynamics(stance, name):
         q, qd = y[[mp.AL, mp.PH, mp.R]], y[[mp.DAL, mp.DPH, mp.DR]]
         acc = stance.acc_fn(q, qd, pu).ravel()
         dxc, ddxc, dzc, ddzc = stance.kin_fn(q, qd, pu).ravel()
-        mp.dynamics(mp.STANCE, 0.0, y, p, (u[0], u[1]), dy)
+        mp.dynamics(mp.STANCE, 0.0, y, p, (u[0], u[1], 0.0), dy)
         assert_close(dy, [dxc, ddxc, dzc, ddzc, qd[0], acc[0], qd[1], acc[1], qd[2], acc[2]])
-        F_N = mp.actuated_guard(mp.CONTACT_LOST, 0.0, y, p, (u[0], u[1]))
+        F_N = mp.actuated_guard(mp.CONTACT_LOST, 0.0, y, p, (u[0], u[1], 0.0))
         assert_close(F_N, p[mp.P_M] * (ddzc + p[mp.P_G]))
-        obs = model.observables(y[None], np.array([mp.STANCE]), u[None])
+        obs = model.observables(y[None], np.array([mp.STANCE]), np.append(u, 0.0)[None])
         assert_close([obs["F_x"][0], obs["F_z"][0]], [p[mp.P_M] * ddxc, F_N])
         assert_close(obs["E_total"][0], stance.E_fn(q, qd, pu))
     # the passive field is the dynamics with u = 0
     y = stance_states(rng, p, n=1)[0]
     dy0 = np.empty(10)
     mp.vector_field(mp.STANCE, 0.0, y, p, dy0)
-    mp.dynamics(mp.STANCE, 0.0, y, p, (0.0, 0.0), dy)
+    mp.dynamics(mp.STANCE, 0.0, y, p, (0.0, 0.0, 0.0), dy)
     assert np.array_equal(dy, dy0)
 
 
@@ -242,12 +242,35 @@ def test_flight_dynamics(flight, name):
         pu = np.concatenate([p, u])
         q, qd = y[[mp.XC, mp.ZC, mp.AL, mp.PH]], y[[mp.DXC, mp.DZC, mp.DAL, mp.DPH]]
         acc = flight.acc_fn(q, qd, pu).ravel()
-        mp.dynamics(mp.FLIGHT, 0.0, y, p, (u[0], u[1]), dy)
+        mp.dynamics(mp.FLIGHT, 0.0, y, p, (u[0], u[1], 0.0), dy)
         expect = [qd[0], acc[0], qd[1], acc[1], qd[2], acc[2], qd[3], acc[3], 0.0, 0.0]
         assert_close(dy, expect)
-        obs = model.observables(y[None], np.array([mp.FLIGHT]), u[None])
+        obs = model.observables(y[None], np.array([mp.FLIGHT]), np.append(u, 0.0)[None])
         assert_close(obs["E_total"][0], flight.E_fn(q, qd, pu))
         assert obs["F_x"][0] == 0.0 and obs["F_z"][0] == 0.0
+
+
+def test_variable_hip_stiffness_input():
+    """The input ΔK_h acts as a hip spring of stiffness K_h + ΔK_h (S eq. (89)
+    adapts K_h) in both phases, in the ground force and in the hip energy."""
+    rng = np.random.default_rng(5)
+    base, stiffer = Monopod(K_h=1.0, C_h=0.05), Monopod(K_h=1.37, C_h=0.05)
+    p, q = base.pack(), stiffer.pack()
+    dy, dy_ref = np.empty(10), np.empty(10)
+    for mode, states in (
+        (mp.STANCE, stance_states(rng, p, n=5)),
+        (mp.FLIGHT, flight_states(rng, p, n=5)),
+    ):
+        for y in states:
+            tau_, f_ = rng.uniform(-1, 1), rng.uniform(-5, 5)
+            mp.dynamics(mode, 0.0, y, p, (tau_, f_, 0.37), dy)
+            mp.dynamics(mode, 0.0, y, q, (tau_, f_, 0.0), dy_ref)
+            assert_close(dy, dy_ref)
+            u = np.array([[tau_, f_, 0.37]])
+            got = base.observables(y[None], np.array([mode]), u)
+            ref = stiffer.observables(y[None], np.array([mode]), u * [1, 1, 0])
+            for name in ("E_hip", "E_total", "F_z", "hip_torque"):
+                assert_close(got[name], ref[name])
 
 
 def test_power_balance(stance, flight):

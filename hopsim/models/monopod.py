@@ -10,8 +10,10 @@ length r. Convention (CONVENTIONS.md): the foot is at (x_c + r sin α,
 z_c − r cos α), so α > 0 at touchdown means forward running; the body points
 along (cos φ, sin φ) (φ = 0: horizontal), so φ − α is the hip deflection.
 
-Inputs u = (τ, f) (Table 7): τ the hip motor torque, on the body +τ and on the
-leg −τ; f the leg force along r (no effect in flight: the foot is massless).
+Inputs u = (τ, f, ΔK_h): τ the hip motor torque (Table 7), on the body +τ and on
+the leg −τ; f the leg force along r (no effect in flight: the foot is massless);
+ΔK_h the stiffness a variable hip spring adds to K_h (S eq. (89) adapts the hip
+frequency through K_h; 0 for a fixed spring).
 Viscous joint damping (S §5.3.6): the hip torque −C_h (φ̇ − α̇) on the body (and
 its opposite on the leg), the leg force −C_r ṙ in stance.
 
@@ -79,25 +81,27 @@ FLIGHT, STANCE = 0, 1
     CONTACT_LOST,
 ) = range(10)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
-INPUT_NAMES = ("tau", "f")  # hip torque on the body [N m], leg force along r [N] (Table 7)
-NO_INPUT = (0.0, 0.0)
+# hip torque on the body [N m], leg force along r [N] (Table 7), and the stiffness a
+# variable hip spring adds to K_h [N m/rad] (S eq. (89) adapts K_h)
+INPUT_NAMES = ("tau", "f", "dK_h")
+NO_INPUT = (0.0, 0.0, 0.0)
 MAX_ROTATION = 0.1  # rad: bound on the leg's rotation in one flight step
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def hip_torque(y, p, tau):
+def hip_torque(y, p, tau, dK_h=0.0):
     """Net torque of the hip on the body (the leg gets its opposite):
-    τ − C_h (φ̇ − α̇) − K_h (φ − α)."""
-    return tau - p[P_CH] * (y[DPH] - y[DAL]) - p[P_KH] * (y[PH] - y[AL])
+    τ − C_h (φ̇ − α̇) − (K_h + ΔK_h) (φ − α)."""
+    return tau - p[P_CH] * (y[DPH] - y[DAL]) - (p[P_KH] + dK_h) * (y[PH] - y[AL])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def stance_accelerations(y, p, tau=0.0, f=0.0):
+def stance_accelerations(y, p, tau=0.0, f=0.0, dK_h=0.0):
     """(α̈, φ̈, r̈, sin α, cos α) in stance, eq. (54) with damping and inputs."""
     m, K_r, r0, g = p[P_M], p[P_KR], p[P_R0], p[P_G]
     al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
     s, c = math.sin(al), math.cos(al)
-    th = hip_torque(y, p, tau)
+    th = hip_torque(y, p, tau, dK_h)
     ddal = (m * g * r * s - 2.0 * m * r * dr * dal - th) / (p[P_JL] + m * r * r)
     ddph = th / p[P_JB]
     ddr = r * dal * dal + g * (1.0 - c) - K_r / m * (r - r0) + (f - p[P_CR] * dr) / m
@@ -115,9 +119,9 @@ def com_acceleration(y, ddal, ddr, s, c):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
-    """Flight eq. (53) and stance eq. (54) with u = (τ, f) and joint damping."""
+    """Flight eq. (53) and stance eq. (54) with u = (τ, f, ΔK_h) and joint damping."""
     if mode == FLIGHT:
-        th = hip_torque(y, p, u[0])
+        th = hip_torque(y, p, u[0], u[2])
         dy[XC] = y[DXC]
         dy[DXC] = 0.0
         dy[ZC] = y[DZC]
@@ -130,7 +134,7 @@ def dynamics(mode, t, y, p, u, dy):
         dy[DR] = 0.0
         return
     dal, r, dr = y[DAL], y[R], y[DR]
-    ddal, ddph, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
+    ddal, ddph, ddr, s, c = stance_accelerations(y, p, u[0], u[1], u[2])
     dy[XC] = -dr * s - r * dal * c
     dy[ZC] = dr * c - r * dal * s
     dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
@@ -149,9 +153,9 @@ def vector_field(mode, t, y, p, dy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def ground_force(y, p, tau, f):
-    """Ground reaction force on the foot in stance, m (ẍ_c, z̈_c + g)."""
-    ddal, _, ddr, s, c = stance_accelerations(y, p, tau, f)
+def ground_force(y, p, u):
+    """Ground reaction force on the foot in stance, m (ẍ_c, z̈_c + g), inputs u."""
+    ddal, _, ddr, s, c = stance_accelerations(y, p, u[0], u[1], u[2])
     xdd, zdd = com_acceleration(y, ddal, ddr, s, c)
     return p[P_M] * xdd, p[P_M] * (zdd + p[P_G])
 
@@ -164,7 +168,7 @@ def body_clearance(y, p):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def actuated_guard(k, t, y, p, u):
-    """Guard values with the inputs u = (τ, f); see :data:`GUARDS`."""
+    """Guard values with the inputs u = (τ, f, ΔK_h); see :data:`GUARDS`."""
     if k == TOUCHDOWN:  # foot height z_c − r0 cos α
         return y[ZC] - p[P_R0] * math.cos(y[AL])
     if k == APEX:
@@ -184,7 +188,7 @@ def actuated_guard(k, t, y, p, u):
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force
-    return ground_force(y, p, u[0], u[1])[1]
+    return ground_force(y, p, u)[1]
 
 
 @njit(cache=True, error_model="numpy")
@@ -285,9 +289,10 @@ SYSTEM = HybridSystem(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def energy_parts(mode, y, p):
+def energy_parts(mode, y, p, dK_h=0.0):
     """(translational kinetic, rotational kinetic, gravitational, leg spring,
-    hip spring) energy; the leg spring with its preload, ½ K_r (r − r0 − m g/K_r)²."""
+    hip spring) energy; the leg spring with its preload, ½ K_r (r − r0 − m g/K_r)²,
+    the hip spring ½ (K_h + ΔK_h) (φ − α)²."""
     m, K_r, r0, g = p[P_M], p[P_KR], p[P_R0], p[P_G]
     if mode == STANCE:
         r = y[R]
@@ -299,13 +304,14 @@ def energy_parts(mode, y, p):
     rot = 0.5 * (p[P_JL] * y[DAL] * y[DAL] + p[P_JB] * y[DPH] * y[DPH])
     deflection = y[R] - r0 - m * g / K_r
     hip = y[PH] - y[AL]
-    return trans, rot, m * g * height, 0.5 * K_r * deflection**2, 0.5 * p[P_KH] * hip * hip
+    hip_energy = 0.5 * (p[P_KH] + dK_h) * hip * hip
+    return trans, rot, m * g * height, 0.5 * K_r * deflection**2, hip_energy
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def energy(mode, y, p):
+def energy(mode, y, p, dK_h=0.0):
     """Total energy E (the sum of :func:`energy_parts`)."""
-    a, b, c, d, e = energy_parts(mode, y, p)
+    a, b, c, d, e = energy_parts(mode, y, p, dK_h)
     return a + b + c + d + e
 
 
@@ -335,15 +341,15 @@ def _observe(y, mode, p, u):
     out = np.empty((n, 10))
     for i in range(n):
         yi = y[i]
-        a, b, c, d, e = energy_parts(mode[i], yi, p)
+        a, b, c, d, e = energy_parts(mode[i], yi, p, u[i, 2])
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = a, b, c, d, e
         out[i, 5] = foot_momentum(mode[i], yi, p)
         out[i, 6] = mu_td(yi, p)
         if mode[i] == STANCE:
-            out[i, 7], out[i, 8] = ground_force(yi, p, u[i, 0], u[i, 1])
+            out[i, 7], out[i, 8] = ground_force(yi, p, u[i])
         else:
             out[i, 7], out[i, 8] = 0.0, 0.0
-        out[i, 9] = hip_torque(yi, p, u[i, 0])
+        out[i, 9] = hip_torque(yi, p, u[i, 0], u[i, 2])
     return out
 
 
@@ -555,11 +561,15 @@ class Monopod(Model):
         """Foot, energy parts (:func:`energy_parts`), ground reaction force
         m (ẍ_c, z̈_c + g) in stance (0 in flight), l_f (:func:`foot_momentum`),
         μ_TD (eq. (57)), the hip deflection φ − α, its rate and the net hip torque
-        on the body; ``u`` holds (τ, f) per sample when a controller acts."""
+        on the body; ``u`` holds (τ, f, ΔK_h) per sample when a controller acts."""
         p = self.pack()
         y = np.ascontiguousarray(y, dtype=float)
         mode = np.asarray(mode, dtype=np.int64)
-        u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
+        u = np.zeros((len(y), 3)) if u is None else np.ascontiguousarray(u, dtype=float)
+        if u.shape != (len(y), len(INPUT_NAMES)):
+            raise ParameterError(
+                f"inputs must be N × {len(INPUT_NAMES)} ({', '.join(INPUT_NAMES)}), got {u.shape}"
+            )
         o = _observe(y, mode, p, u)
         r, s, c = y[:, R], np.sin(y[:, AL]), np.cos(y[:, AL])
         return {
