@@ -3,10 +3,12 @@
 from .base import Controller
 from .closed_loop import ClosedLoop, close_loop
 from .energy import EnergyRegulator
+from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 
 CONTROLLERS: dict[str, type[Controller]] = {
-    c.name: c for c in (EnergyMomentumController, EnergyRegulator)
+    c.name: c
+    for c in (EnergyMomentumController, EnergyRegulator, HyonEmuraController)
 }
 
 __all__ = [
@@ -15,5 +17,6 @@ __all__ = [
     "Controller",
     "EnergyMomentumController",
     "EnergyRegulator",
+    "HyonEmuraController",
     "close_loop",
 ]

@@ -66,8 +66,9 @@ class Controller:
     def pack(self) -> np.ndarray:
         return np.array([self.params[k] for k in self.param_names])
 
-    def initial_memory(self, plant_state: np.ndarray) -> dict[str, float]:
-        """Starting values of the controller's states."""
+    def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
+        """Starting values of the controller's states for the plant's start
+        ``plant_state``; ``plant`` is the plant :class:`~hopsim.models.base.Model`."""
         return dict.fromkeys(self.state_names, 0.0)
 
     def compile(self, n_plant: int, p_offset: int) -> Compiled:

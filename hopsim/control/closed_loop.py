@@ -99,13 +99,13 @@ class ClosedLoop(Model):
     def default_state(self) -> dict[str, float]:
         base = self.plant.default_state()
         y = np.array([base[s] for s in self.plant.state_names])
-        return {**base, **self.controller.initial_memory(y)}
+        return {**base, **self.controller.initial_memory(y, self.plant)}
 
     def state(self, **named: float) -> np.ndarray:
         plant_names = set(self.plant.state_names)
         y_plant = self.plant.state(**{k: v for k, v in named.items() if k in plant_names})
         memory = {
-            **self.controller.initial_memory(y_plant),
+            **self.controller.initial_memory(y_plant, self.plant),
             **{k: v for k, v in named.items() if k not in plant_names},
         }
         unknown = sorted(set(memory) - set(self.controller.state_names))

@@ -110,7 +110,7 @@ class EnergyRegulator(Controller):
         n = self.targets.size
         return np.concatenate([super().pack(), [float(n)], self.targets, self.E_targets])
 
-    def initial_memory(self, plant_state: np.ndarray) -> dict[str, float]:
+    def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
         return {"z_des": float(self.targets[0]), "E_des": float(self.E_targets[0]), "jump": 0.0}
 
     def describe(self) -> dict[str, Any]:

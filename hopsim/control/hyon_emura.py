@@ -1,0 +1,317 @@
+"""Non-dissipative touchdown control of the planar monopod (after Hyon and
+Emura), Stivala (2023) §5.3.2–§5.3.6, eq. (79)–(97), App. B.
+
+At every lift-off (the k-th jump starts) the controller plans the flight:
+
+* touchdown angle from past lift-off angles, eq. (79):
+  α_td,des(k) = −½ (α_lo(k) + α_lo(k − p)) if k > p, else −α_lo(k);
+  p = 0 mirrors the last lift-off, p = 1 converges to periodic gaits, p = 2 to
+  two-periodic ones;
+* plus a deviation α_err for velocity control, eq. (95): a time schedule
+  (eq. (96)) and/or the PI law (97) on the flight speed,
+  α_err = K̂_p (ẋ_lo − ẋ_des) + K̂_i ∫ (ẋ_c − ẋ_des) dt over the flights so far;
+* flight time T_f* = 2 ż_lo/g + Δt, eq. (85)–(86), from the ballistic COM and
+  the heights r0 cos α at lift-off and touchdown;
+* touchdown rate for μ_TD = 0 (no touchdown loss), eq. (80)–(88):
+  α̇_td,des = −(ẋ_lo cos α_td,des − (ż_lo + g Δt) sin α_td,des)/r0;
+* the flight torque profile's two coefficients (τ₁, τ₂ or τ_A, τ_B) that reach
+  (α_td,des, α̇_td,des) at T_f: :mod:`.flight_torque` (App. B.1, B.2, eq. (94));
+* adaptation with Δτ(k − 1) = τ₂(k − 1) − τ₁(k − 1) of the previous flight
+  (eq. (90)), from lift-off time ``t_adapt`` on: the hip frequency
+  Ω_h(k) = Ω_h(k − 1) + γ_Ω Δτ(k − 1) (eq. (89)) realised by the variable hip
+  stiffness K_h = Ω_h²/(1/J_b + 1/J_l) (the input ΔK_h), and/or the stance leg
+  force f = γ_f sign(Δτ) Δτ = γ_f |Δτ| (eq. (91)).
+
+In stance the leg force is that of eq. (91) plus, with γ_E > 0, the energy
+regulator f = −γ_E (E − E_des) ṙ of eq. (13) (S §5.3.6.2; E the total energy
+with the adapted hip spring). Everything that changes lives in the controller's
+states, so each sample carries the plan of its flight.
+
+With joint damping the feed-forward flight torques no longer reach their target
+(S §5.3.6.1); the PI law and the energy regulator compensate (S §5.3.6.2).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from numba import njit
+
+from ..models.monopod import (
+    AL,
+    DAL,
+    DPH,
+    DR,
+    DXC,
+    DZC,
+    FLIGHT,
+    LIFTOFF,
+    P_G,
+    P_JB,
+    P_JL,
+    P_KH,
+    P_R0,
+    PH,
+    energy,
+)
+from ..params import ParameterError
+from .base import Compiled, Controller
+from .flight_torque import PROFILES, profile_value, solve_profile
+
+STATES = (
+    "jump",  # k: lift-offs so far
+    "t_lo",  # time of the last lift-off (start of the flight profile)
+    "T_f",  # planned flight time, eq. (85)
+    "tau_1",  # profile coefficients: τ₁, τ₂ (constant, Fourier) or τ_A, τ_B (triangular)
+    "tau_2",
+    "alpha_td_des",  # commanded touchdown angle (with α_err), eq. (79), (95)
+    "alphad_td_des",  # commanded touchdown rate, eq. (88)
+    "alpha_lo_0",  # α_lo(k), α_lo(k − 1), α_lo(k − 2)
+    "alpha_lo_1",
+    "alpha_lo_2",
+    "alpha_err",  # eq. (95)–(97)
+    "xd_err_int",  # ∫ (ẋ_c − ẋ_des) dt over flights, eq. (97)
+    "K_h",  # hip stiffness, adapted by eq. (89)
+    "f_adapt",  # stance leg force of eq. (91)
+    "E_des",  # energy set point of the stance regulator (13)
+    "xd_des",  # speed set point of eq. (97)
+)
+
+
+class HyonEmuraController(Controller):
+    name = "hyon-emura"
+    title = "non-dissipative touchdown control"
+    source = "Stivala (2023) §5.3.2–§5.3.6, eq. (79)–(97), App. B"
+    input_names = ("tau", "f", "dK_h")
+    state_names = STATES
+    param_names = (
+        "p",
+        "profile",
+        "order",
+        "gamma_Omega",
+        "gamma_f",
+        "t_adapt",
+        "gamma_E",
+        "K_p_alpha",
+        "K_i_alpha",
+    )
+    state_units: ClassVar[dict[str, str]] = {
+        "tau_1": "N m",
+        "tau_2": "N m",
+        "K_h": "N m/rad",
+        "T_f": "s",
+        "alpha_td_des": "rad",
+        "alphad_td_des": "rad/s",
+        "alpha_err": "rad",
+        "f_adapt": "N",
+        "E_des": "J",
+        "xd_des": "m/s",
+    }
+    # what the viz plots per step (the value after each lift-off) and against time
+    step_states: ClassVar[tuple[str, ...]] = ("tau_1", "tau_2")
+    time_states: ClassVar[tuple[str, ...]] = ("K_h", "alpha_err")
+    target_of: ClassVar[dict[str, str]] = {"xd_des": "xd_c", "E_des": "E_total"}
+
+    def __init__(
+        self,
+        p: int = 1,
+        profile: str | float = "constant",
+        order: int = 4,
+        gamma_Omega: float = 0.0,
+        gamma_f: float = 0.0,
+        t_adapt: float = 0.0,
+        gamma_E: float = 0.0,
+        E_des: float | None = None,
+        K_p_alpha: float = 0.0,
+        K_i_alpha: float = 0.0,
+        xd_des: float | None = None,
+        alpha_err_times: Sequence[float] = (),
+        alpha_err_values: Sequence[float] = (),
+    ) -> None:
+        if isinstance(profile, str):
+            if profile not in PROFILES:
+                raise ParameterError(
+                    f"profile must be one of {', '.join(PROFILES)}, got {profile!r}"
+                )
+            profile = float(PROFILES.index(profile))
+        self.E_des = E_des
+        self.xd_des = xd_des
+        self.schedule_t = np.array(alpha_err_times, dtype=float).ravel()
+        self.schedule_v = np.array(alpha_err_values, dtype=float).ravel()
+        super().__init__(
+            p=p,
+            profile=profile,
+            order=order,
+            gamma_Omega=gamma_Omega,
+            gamma_f=gamma_f,
+            t_adapt=t_adapt,
+            gamma_E=gamma_E,
+            K_p_alpha=K_p_alpha,
+            K_i_alpha=K_i_alpha,
+        )
+
+    @classmethod
+    def for_plant(cls, plant, **settings: Any) -> HyonEmuraController:
+        """From a scenario's [controller] table (the plant is not needed: the
+        set points E_des and xd_des default to the start's energy and speed)."""
+        return cls(**settings)
+
+    @property
+    def profile(self) -> str:
+        return PROFILES[int(self.params["profile"])]
+
+    def validate(self) -> None:
+        pr = self.params
+        if pr["p"] not in (0.0, 1.0, 2.0):
+            raise ParameterError(f"p must be 0, 1 or 2 (S eq. (79)), got {pr['p']:g}")
+        if pr["profile"] not in (0.0, 1.0, 2.0):
+            raise ParameterError(f"profile code must be 0, 1 or 2 ({', '.join(PROFILES)})")
+        if pr["order"] < 0 or pr["order"] != int(pr["order"]):
+            raise ParameterError("order (the Fourier order N of eq. (94)) must be an integer >= 0")
+        for gain in ("gamma_Omega", "gamma_f", "gamma_E", "K_p_alpha", "K_i_alpha"):
+            if not pr[gain] >= 0.0:
+                raise ParameterError(f"{gain} must be >= 0 (S eq. (89)–(97): positive gains)")
+        if not math.isfinite(pr["t_adapt"]):
+            raise ParameterError("t_adapt (when the adaptation starts) must be finite")
+        for name in ("E_des", "xd_des"):
+            v = getattr(self, name)
+            if v is not None and not math.isfinite(v):
+                raise ParameterError(f"{name} must be finite (or left out: the start's value)")
+        t, v = self.schedule_t, self.schedule_v
+        if t.size != v.size:
+            raise ParameterError(
+                f"alpha_err_times and alpha_err_values need one value per time; got {t.size} "
+                f"and {v.size}"
+            )
+        if np.any(np.diff(t) <= 0.0) or not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+            raise ParameterError("alpha_err_times must be finite and increasing (S eq. (96))")
+
+    def pack(self) -> np.ndarray:
+        n = self.schedule_t.size
+        return np.concatenate([super().pack(), [float(n)], self.schedule_t, self.schedule_v])
+
+    def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
+        """Nothing planned yet (no torque before the first lift-off); K_h the
+        plant's; E_des and xd_des the start's energy and speed unless given (on a
+        passive gait started at TD⁺ with μ_TD = 0 the speed is the flight speed)."""
+        if plant is None:
+            raise ParameterError(f"{self.name} needs the plant to set up its states")
+        y, p = np.asarray(plant_state, dtype=float), plant.pack()
+        memory = dict.fromkeys(self.state_names, 0.0)
+        memory["K_h"] = float(p[P_KH])
+        # the flight formula holds in stance too for a state with the foot on the ground
+        memory["E_des"] = float(energy(FLIGHT, y, p)) if self.E_des is None else self.E_des
+        memory["xd_des"] = float(y[DXC]) if self.xd_des is None else self.xd_des
+        return memory
+
+    def describe(self) -> dict[str, Any]:
+        return {
+            "controller": self.name,
+            **{k: v for k, v in self.params.items() if k != "profile"},
+            "profile": self.profile,
+            "E_des": self.E_des,
+            "xd_des": self.xd_des,
+            "alpha_err_times": self.schedule_t.tolist(),
+            "alpha_err_values": self.schedule_v.tolist(),
+        }
+
+    def compile(self, n_plant: int, p_offset: int) -> Compiled:
+        (
+            i_jump,
+            i_tlo,
+            i_tf,
+            i_c1,
+            i_c2,
+            i_ades,
+            i_dades,
+            i_lo0,
+            i_lo1,
+            i_lo2,
+            i_err,
+            i_int,
+            i_kh,
+            i_f,
+            i_edes,
+            i_xdes,
+        ) = (n_plant + i for i in range(len(STATES)))
+        q_p, q_prof, q_ord, q_gom, q_gf, q_tad, q_ge, q_kp, q_ki, q_n = (
+            p_offset + i for i in range(10)
+        )
+        q_times = p_offset + 10
+
+        @njit
+        def law(mode, t, y, p):
+            dK = y[i_kh] - p[P_KH]
+            if mode == FLIGHT:
+                tau = profile_value(
+                    int(p[q_prof]), y[i_c1], y[i_c2], y[i_tf], t - y[i_tlo], int(p[q_ord])
+                )
+                return (tau, 0.0, dK)
+            f = y[i_f]
+            if p[q_ge] > 0.0:  # eq. (13) with the total energy
+                f -= p[q_ge] * (energy(mode, y, p, dK) - y[i_edes]) * y[DR]
+            return (0.0, f, dK)
+
+        @njit
+        def memory_rates(mode, t, y, p, u, dy):
+            for i in range(i_jump, i_xdes + 1):
+                dy[i] = 0.0
+            if mode == FLIGHT:
+                dy[i_int] = y[DXC] - y[i_xdes]
+
+        @njit
+        def scheduled_error(t, p):
+            """α_err of the time schedule (eq. (96)): the value of the last time ≤ t."""
+            n = int(p[q_n])
+            value = 0.0
+            for j in range(n):
+                if t >= p[q_times + j]:
+                    value = p[q_times + n + j]
+            return value
+
+        @njit
+        def update(k, t, y, p):
+            if k != LIFTOFF:
+                return
+            y[i_jump] += 1.0
+            jump = y[i_jump]
+            y[i_lo2], y[i_lo1], y[i_lo0] = y[i_lo1], y[i_lo0], y[AL]
+            kappa = 1.0 / p[P_JL] + 1.0 / p[P_JB]
+            if jump > 1.0 and t >= p[q_tad]:  # eq. (89)–(91) with Δτ(k − 1)
+                d_tau = y[i_c2] - y[i_c1]
+                omega = math.sqrt(y[i_kh] * kappa) + p[q_gom] * d_tau
+                y[i_kh] = omega * omega / kappa
+                y[i_f] = p[q_gf] * abs(d_tau)
+            pp = int(p[q_p])
+            past = y[i_lo0] if pp == 0 else (y[i_lo1] if pp == 1 else y[i_lo2])
+            a_td = -0.5 * (y[i_lo0] + past) if jump > pp else -y[i_lo0]  # eq. (79)
+            err = scheduled_error(t, p)  # eq. (96)
+            err += p[q_kp] * (y[DXC] - y[i_xdes]) + p[q_ki] * y[i_int]  # eq. (97)
+            y[i_err] = err
+            a_td += err  # eq. (95)
+            g, r0 = p[P_G], p[P_R0]
+            dz = y[DZC]
+            disc = dz * dz - 2.0 * g * r0 * (math.cos(a_td) - math.cos(y[AL]))
+            dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
+            T_f = 2.0 * dz / g + dt  # eq. (85)
+            da_td = -(y[DXC] * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
+            y[i_tlo], y[i_tf], y[i_ades], y[i_dades] = t, T_f, a_td, da_td
+            c1, c2 = solve_profile(
+                int(p[q_prof]),
+                T_f,
+                y[AL],
+                y[DAL],
+                y[PH],
+                y[DPH],
+                a_td,
+                da_td,
+                p[P_JL],
+                p[P_JB],
+                y[i_kh],
+            )
+            y[i_c1], y[i_c2] = c1, c2
+
+        return Compiled(law, memory_rates, update, acts_in_flight=True)
