@@ -31,7 +31,11 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 def _format_row(row: dict) -> str:
     ours = "—" if row["ours"] is None else f"{row['ours']:.6g}"
-    if row["rel_diff"] is not None:
+    if row.get("bound") and row["within_bound"] is not None:
+        sign = "≤" if row["bound"] == "upper" else "≥"
+        kept = "kept" if row["within_bound"] else "BROKEN"
+        diff = f"thesis bound {sign} {row['thesis']:.6g}: {kept}"
+    elif row["rel_diff"] is not None:
         diff = f"rel. diff {row['rel_diff']:.2%}"
     elif row["abs_diff"] is not None:
         diff = f"abs. diff {row['abs_diff']:.3g}"
@@ -68,6 +72,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     elif s.get("kind") == "family":
         f = s["family"]
         print(f"  {f['n_points']} gaits, {f.get('n_stable', '?')} stable")
+        for row in s["comparison"]:
+            print(_format_row(row))
+    elif s.get("kind") == "passive-gaits":
+        f = s["family"]
+        lo, hi = f.get("speed_range", [float("nan")] * 2)
+        print(f"  exact family: {f['n_gaits']} gaits, xd_c0 {lo:.3g} to {hi:.4g} m/s")
         for row in s["comparison"]:
             print(_format_row(row))
     elif s.get("kind") == "basin":

@@ -4,12 +4,26 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
 
 ``steps``
     completed steps (lift-offs) before the run ended.
+``t_final``
+    the time the run ended (a fall, the final time ...).
 ``energy``
     total energy E at the start.
 ``event:KIND:I:before|after:NAME``
-    state coordinate or observable NAME just before/after the I-th event of KIND.
+    state coordinate or observable NAME just before/after the I-th event of KIND;
+    I counts from 1, a negative I from the end (−1: the last event).
 ``apex_change:NAME:N``
     largest change of NAME between the last N apexes.
+``spread:KIND:before|after:NAME:N[:STEP]``
+    max − min of NAME over the last N events of KIND, every STEP-th counted
+    back from the last (STEP = 2 tests a two-periodic gait).
+``max_abs:KIND:before|after:NAME:N``
+    largest |NAME| over the last N events of KIND.
+``change:KIND:before|after:NAME:T0:T1``
+    NAME at the last event of KIND before time T1 minus NAME at the first one
+    after T0 (how much a schedule moved it).
+``step_spread:T_s|T_f:N``
+    max − min of the stance or flight time over the last N complete steps (the
+    last stance of a run that ends in stance is cut short and left out).
 ``touchdown_loss:I``
     energy lost at the I-th touchdown, E⁻ − E⁺.
 """
@@ -29,7 +43,7 @@ def event_value(traj: Trajectory, event: Event, name: str, after: bool) -> float
         return float(y[traj.state_names.index(name)])
     phase = event.phase_after if after else event.phase_before
     mode = np.array([traj.phase_names.index(phase)], dtype=np.int64)
-    obs = traj.model.observables(y[None, :], mode)
+    obs = traj.model.observe(y[None, :], mode, np.array([event.t]))
     if name not in obs:
         known = ", ".join([*traj.state_names, *obs])
         raise ParameterError(f"unknown quantity {name!r}; known: {known}")
@@ -37,14 +51,19 @@ def event_value(traj: Trajectory, event: Event, name: str, after: bool) -> float
 
 
 def _nth(traj: Trajectory, kind: str, index: str) -> Event | None:
+    """The I-th event of ``kind`` (from 1; −1 the last, −2 the one before ...)."""
     events = traj.events_of(kind)
     i = int(index)
+    if i < 0:
+        i += len(events) + 1
     return events[i - 1] if 0 < i <= len(events) else None
 
 
 def evaluate(traj: Trajectory, expr: str) -> float | None:
     """Value of ``expr`` on ``traj``; None when the run has no such event."""
     head, *args = expr.split(":")
+    if head == "t_final" and not args:
+        return float(traj.t_final)
     if head == "steps" and not args:
         return float(len(traj.events_of("liftoff")))
     if head == "energy" and not args:
@@ -58,6 +77,32 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
             return None
         vals = [event_value(traj, e, args[0], after=False) for e in apexes]
         return float(np.max(vals) - np.min(vals))
+    if head == "spread" and len(args) in (4, 5) and args[1] in ("before", "after"):
+        step = int(args[4]) if len(args) == 5 else 1
+        events = traj.events_of(args[0])[::-1][::step][: int(args[3])]
+        if len(events) < 2:
+            return None
+        vals = [event_value(traj, e, args[2], args[1] == "after") for e in events]
+        return float(np.max(vals) - np.min(vals))
+    if head == "max_abs" and len(args) == 4 and args[1] in ("before", "after"):
+        events = traj.events_of(args[0])[-int(args[3]) :]
+        vals = [abs(event_value(traj, e, args[2], args[1] == "after")) for e in events]
+        return float(np.max(vals)) if vals else None
+    if head == "change" and len(args) == 5 and args[1] in ("before", "after"):
+        t0, t1 = float(args[3]), float(args[4])
+        inside = [e for e in traj.events_of(args[0]) if t0 <= e.t < t1]
+        if len(inside) < 2:
+            return None
+        side = args[1] == "after"
+        return event_value(traj, inside[-1], args[2], side) - event_value(
+            traj, inside[0], args[2], side
+        )
+    if head == "step_spread" and len(args) == 2 and args[0] in ("T_s", "T_f"):
+        rows = traj.step_durations()
+        if rows and traj.phase_names[traj.mode[-1]] == "stance":
+            rows = rows[:-1]
+        vals = [r[args[0]] for r in rows[-int(args[1]) :]]
+        return float(np.max(vals) - np.min(vals)) if len(vals) >= 2 else None
     if head == "touchdown_loss" and len(args) == 1:
         ev = _nth(traj, "touchdown", args[0])
         if ev is None:

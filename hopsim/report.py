@@ -38,7 +38,7 @@ def _compare_row(c: Compare, value: float | None) -> dict[str, Any]:
     ours = _finite_or_none(value)
     diff = None if ours is None else abs(ours - c.thesis)
     rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
-    return {
+    row = {
         "quantity": c.quantity,
         "thesis": c.thesis,
         "ours": ours,
@@ -46,6 +46,12 @@ def _compare_row(c: Compare, value: float | None) -> dict[str, Any]:
         "rel_diff": rel,
         "note": c.note,
     }
+    if c.bound:  # the thesis states a bound: report whether ours keeps it
+        row["bound"] = c.bound
+        row["within_bound"] = (
+            None if ours is None else (ours <= c.thesis if c.bound == "upper" else ours >= c.thesis)
+        )
+    return row
 
 
 def comparison_rows(
@@ -131,6 +137,8 @@ def run_scenario(
         return run_family_scenario(scenario, out, figures)
     if scenario.kind == "basin":
         return run_basin_scenario(scenario, out, figures)
+    if scenario.kind == "passive-gaits":
+        return run_passive_gaits_scenario(scenario, out, figures)
     model = scenario.build_model()
     y0 = scenario.initial_state(model)
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
@@ -244,10 +252,12 @@ def run_gait_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Re
 
 
 def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
-    """Per stance phase of a controlled run: peak |input|, control work
-    ∫ (f ṙ + τ α̇) dt (S eq. (38); f q̇ for the hopper, eq. (14)) and the
-    smallest normal ground force; and μ_TD (eq. (52)) at the touchdown where the
-    plant defines it."""
+    """Per step of a controlled run — a stance phase with the flight before it
+    (controllers act in both: Raibert's foot placement, Hyon–Emura's flight
+    torques): peak |input|, in the whole step and in its flight; control work
+    ∫ (f ṙ + τ (φ̇ − α̇) ...) dt over the step (S eq. (38); f q̇ for the hopper,
+    eq. (14)); the smallest normal ground force in the stance; and μ_TD (eq. (52),
+    (57)) at the touchdown where the plant defines it."""
     obs, names = traj.observables, traj.model.controller.input_names
 
     def rate(name: str):  # a state coordinate or an observable (e.g. a joint rate)
@@ -265,15 +275,22 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
         else {}
     )
     rows = []
+    previous_end = traj.t_start
     for i, (a, b) in enumerate(traj.phase_intervals("stance")):
-        m = (traj.t >= a) & (traj.t <= b) & (traj.mode == 1)
-        if m.sum() < 2:
+        stance = (traj.t >= a) & (traj.t <= b) & (traj.mode == 1)
+        step = (traj.t >= previous_end) & (traj.t <= b)
+        flight = step & (traj.mode == 0)
+        previous_end = b
+        if stance.sum() < 2:
             continue
         row = {"step": i + 1, "t_touchdown": float(a)}
         for u in names:
-            row[f"peak_abs_{u}"] = float(np.max(np.abs(obs[u][m])))
-        row["work"] = float(np.trapezoid(power[m], traj.t[m]))
-        row["min_normal_force"] = float(np.min(obs["F_z"][m]))
+            row[f"peak_abs_{u}"] = float(np.max(np.abs(obs[u][step])))
+            row[f"peak_abs_{u}_flight"] = (
+                float(np.max(np.abs(obs[u][flight]))) if flight.any() else 0.0
+            )
+        row["work"] = float(np.trapezoid(power[step], traj.t[step]))
+        row["min_normal_force"] = float(np.min(obs["F_z"][stance]))
         if a in mu:
             row["mu_TD"] = float(mu[a])
         rows.append(row)
@@ -328,16 +345,17 @@ def run_control_scenario(
     loop.state_units = getattr(controller, "state_units", {})  # axis labels of its states
     # the thesis's start (its printed digits) if the scenario gives one, else the gait
     if scenario.initial or scenario.start or stride is None:
-        y_plant = scenario.initial_state(model)
+        y_plant, phase = scenario.initial_state(model), scenario.phase
     else:
-        y_plant = stride.y[0].copy()
+        y_plant, phase = stride.y[0].copy(), model.sections()[scenario.section].phase
     for name, delta in scenario.disturbance.items():
         y_plant[model.state_names.index(name)] += delta
     run = dict(scenario.run)
-    traj = simulate(loop, loop.state(**model.named(y_plant)), backend=backend, **run)
+    traj = simulate(loop, loop.state(**model.named(y_plant)), phase=phase, backend=backend, **run)
     open_loop = simulate(
         model,
         y_plant,
+        phase=phase,
         backend=backend,
         dt_sample=0.0,
         **{k: v for k, v in run.items() if k != "dt_sample"},
@@ -364,6 +382,9 @@ def run_control_scenario(
         "min_normal_force": min((r["min_normal_force"] for r in steps), default=stance_force),
         "distance_to_gait_at_last_apex": distance[-1] if distance else float("nan"),
         **{f"last_step_peak_{u}": last.get(u, float("nan")) for u in names},
+        **{
+            f"peak_abs_{u}": max((r[f"peak_abs_{u}"] for r in steps), default=np.nan) for u in names
+        },
         **{
             f"effort_ratio_{u}": last[u] / first[u] if first.get(u) else float("nan") for u in names
         },
@@ -487,6 +508,43 @@ def run_basin_scenario(scenario: Scenario, out: Path, figures: bool = True) -> R
     summary = {
         **_summary_head(scenario, model),
         "basin": summarize_basin(result.table),
+        "files": written,
+    }
+    _write_summary(out, summary)
+    return Report(scenario, None, summary, out)
+
+
+def run_passive_gaits_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Report:
+    """The monopod's passive gaits over speed (S §5.3.1, Fig. 60–62): the
+    three sets per speed (``gait_sets.csv``), the exact family with its
+    multipliers and ends, and the passive flights of Fig. 61 (event logs)."""
+    import csv
+
+    from .analysis.passive_gaits import Options, passive_gaits
+
+    out.mkdir(parents=True, exist_ok=True)
+    model = scenario.build_model()
+    res = passive_gaits(model, Options.parse(scenario.options, model=type(model)))
+    table = res.table()
+    with (out / "gait_sets.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    written = ["summary.json", "gait_sets.csv"]
+    for label, flight in res.flights.items():
+        flight.traj.events_to_csv(out / f"flight-{label}-events.csv")
+        written.append(f"flight-{label}-events.csv")
+    if figures:
+        from .viz.passive_gaits import save_passive_gait_figures
+
+        paths = save_passive_gait_figures(res, out / "figures")
+        written += [str(p.relative_to(out)) for p in paths]
+    extra = {c.ours: res.metric(c.ours) for c in scenario.compare}
+    summary = {
+        **_summary_head(scenario, model),
+        **res.summary(),
+        "metrics": {k: _finite_or_none(v) for k, v in extra.items()},
+        "comparison": [_compare_row(c, extra[c.ours]) for c in scenario.compare],
         "files": written,
     }
     _write_summary(out, summary)

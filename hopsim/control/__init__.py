@@ -5,10 +5,11 @@ from .closed_loop import ClosedLoop, close_loop
 from .energy import EnergyRegulator
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
+from .raibert import RaibertController
 
 CONTROLLERS: dict[str, type[Controller]] = {
     c.name: c
-    for c in (EnergyMomentumController, EnergyRegulator, HyonEmuraController)
+    for c in (EnergyMomentumController, EnergyRegulator, HyonEmuraController, RaibertController)
 }
 
 __all__ = [
@@ -18,5 +19,6 @@ __all__ = [
     "EnergyMomentumController",
     "EnergyRegulator",
     "HyonEmuraController",
+    "RaibertController",
     "close_loop",
 ]

@@ -119,17 +119,27 @@ class ClosedLoop(Model):
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         self.plant.validate_state(y[: len(self.plant.state_names)], mode)
 
-    def inputs(self, y: np.ndarray, mode: np.ndarray) -> np.ndarray:
-        """The control inputs at every sample (N × number of inputs)."""
-        return self._observe_inputs(np.ascontiguousarray(y), np.asarray(mode, np.int64), self._p)
+    def inputs(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
+        """The control inputs at every sample (N × number of inputs), at the
+        sample times ``t`` (the laws may depend on time: flight torque profiles,
+        schedules); without ``t`` the law is evaluated at t = 0."""
+        t = np.zeros(len(y)) if t is None else np.asarray(t, dtype=float)
+        return self._observe_inputs(
+            np.ascontiguousarray(y), np.asarray(mode, np.int64), np.ascontiguousarray(t), self._p
+        )
 
-    def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
+    def observables(
+        self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
         n = len(self.plant.state_names)
-        u = self.inputs(y, mode)
+        u = self.inputs(y, mode, t)
         obs = self.plant.observables(y[:, :n], mode, u)
         for i, name in enumerate(self.controller.input_names):
             obs[name] = u[:, i]
         return obs
+
+    def observe(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray) -> dict[str, np.ndarray]:
+        return self.observables(y, mode, t)
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
         return self.plant.drawing(y[: len(self.plant.state_names)], mode)
@@ -143,10 +153,10 @@ def _input_sampler(ctrl: Controller, n_plant: int, p_offset: int):
     n_u = len(ctrl.input_names)
 
     @njit
-    def sample(y, mode, p):
+    def sample(y, mode, t, p):
         out = np.empty((y.shape[0], n_u))
         for i in range(y.shape[0]):
-            u = law(mode[i], 0.0, y[i], p)
+            u = law(mode[i], t[i], y[i], p)
             for j in range(n_u):
                 out[i, j] = u[j]
         return out

@@ -65,7 +65,7 @@ class Trajectory:
 
     @cached_property
     def observables(self) -> dict[str, np.ndarray]:
-        return self.model.observables(self.y, self.mode)
+        return self.model.observe(self.y, self.mode, self.t)
 
     def events_of(self, kind: str) -> list[Event]:
         return [e for e in self.events if e.kind == kind or e.guard == kind]

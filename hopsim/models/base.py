@@ -59,6 +59,11 @@ class Model:
         """Named points of the model's picture for one state."""
         raise NotImplementedError
 
+    def observe(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`observables` of samples taken at times ``t``; a plant is
+        autonomous, a closed loop's inputs may depend on time."""
+        return self.observables(y, mode)
+
     def default_state(self) -> dict[str, float]:
         """Named initial coordinates used where a scenario gives none."""
         raise NotImplementedError

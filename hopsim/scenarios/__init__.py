@@ -18,7 +18,9 @@ of the model's named starts (``method`` plus its arguments, e.g. the monopod's
 
 ``kind = "family"`` continues a gait into its family (``[family]``: start,
 along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
-of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17.
+of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17. ``kind =
+"passive-gaits"`` computes the monopod's passive gaits over speed, S Fig. 60–62
+(``[passive-gaits]``, see :class:`hopsim.analysis.passive_gaits.Options`).
 
 A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
 Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
@@ -59,6 +61,8 @@ class Compare:
     thesis: float
     ours: str
     note: str = ""
+    # "" compares values; "upper" / "lower": the thesis number is a bound ("below 0.3 N m")
+    bound: str = ""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,12 +170,17 @@ def _compare_rows(rows: list[dict[str, Any]], where: str) -> tuple[Compare, ...]
         missing = {"quantity", "thesis", "ours"} - set(row)
         if missing:
             raise ParameterError(f"{where}: [[compare]] row {i + 1} lacks {sorted(missing)}")
+        if row.get("bound", "") not in ("", "upper", "lower"):
+            raise ParameterError(
+                f"{where}: [[compare]] row {i + 1}: bound must be 'upper' or 'lower'"
+            )
         out.append(
             Compare(
                 str(row["quantity"]),
                 float(row["thesis"]),
                 str(row["ours"]),
                 str(row.get("note", "")),
+                str(row.get("bound", "")),
             )
         )
     return tuple(out)
@@ -213,12 +222,16 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
     kind = str(data.get("kind", "simulate"))
-    kinds = ("simulate", "gaits", "control", "family", "basin")
+    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits")
     if kind not in kinds:
         raise ParameterError(f"{source}: kind must be one of {kinds}, got {kind!r}")
-    options = dict(data.get(kind, {})) if kind in ("family", "basin") else {}
+    options = dict(data.get(kind, {})) if kind in ("family", "basin", "passive-gaits") else {}
     if kind in ("family", "basin") and not options:
         raise ParameterError(f"{source}: a {kind} scenario needs a [{kind}] table")
+    if kind == "passive-gaits":  # S §5.3.1; bad options fail here, at load
+        from ..analysis.passive_gaits import Options
+
+        Options.parse(options, f"{source}: [passive-gaits]", model=cls)
     if kind == "control":
         if "controller" not in data:
             raise ParameterError(f"{source}: a control scenario needs [controller]")

@@ -1,0 +1,394 @@
+"""Raibert's hopping controller for the planar one-legged robot with a body,
+Stivala (2023) §5.2, eq. (60)–(68), Table 8 (after Raibert's foot placement).
+
+The hip spring is off in §5.2 (K_h = 0); the hip motor swings the leg in flight
+and holds the body in stance. Three tasks (S §5.2.1):
+
+* **Hopping height**, stance: the leg force regulates the "vertical energy"
+
+      f = −γ_E (E_v − E_v,des) ṙ                                eq. (60)
+      E_v = m g z_c + ½ m ż_c² + ½ K_r (r − r0 − m g/K_r)²        eq. (61)
+      E_v,des = m g z_c,des                                      eq. (62)
+
+  saturated to f ≥ 0 as in the thesis's simulations (S Fig. 52). In flight f = 0.
+  E_v counts the spring's preload energy (m g)²/(2 K_r) in flight while E_v,des
+  does not, so the apex aims about (m g)/(2 K_r) ≈ 2.5 mm below z_c,des.
+* **Body attitude**, stance: τ = K_φ (φ_des − φ) − K_φ̇ φ̇               eq. (63).
+* **Forward speed**, flight, by foot placement:
+
+      x̄_des = K_ẋ (ẋ_c − ẋ_c,des) + x̄_CG                         eq. (64)
+      x̄_CG = ½ ẋ_c T_s                                            eq. (65)
+      α_TD,des = arcsin(x̄_des / r)                               eq. (66)
+      τ = −(K_α (α_TD,des − α) − K_α̇ α̇)                          eq. (67), sign corrected
+
+  with T_s the duration of the previous stance. The arcsin argument is clipped
+  to [−1, 1] (a leg that cannot reach x̄_des is laid flat; the robot then falls
+  and the run says so).
+* **Point to point** (S §5.2.2.2): ẋ_c,des = clip(K_x (x_c,des − x_c), −ẋ_max,
+  ẋ_max) (eq. (68), sign corrected); K_x = 0 keeps the constant ẋ_c,des of
+  Table 8.
+
+Errata (tests/test_raibert.py shows both in closed loop):
+
+* **Eq. (67).** The hip torque acts +τ on the body and −τ on the leg
+  (S eq. (53), (93): J_b φ̈ + K_h (φ − α) = τ and J_l α̈ = −J_b φ̈), so in flight
+  J_l α̈ = −τ. The printed τ = K_α (α_TD,des − α) − K_α̇ α̇ then gives
+  J_l α̈ = −K_α (α_TD,des − α) + K_α̇ α̇: positive feedback on the leg angle,
+  which runs away from α_TD,des (the robot falls at the next touchdown). The
+  leg reaches α_TD,des with the opposite torque, τ = −K_α (α_TD,des − α) + K_α̇ α̇.
+  ``sign_alpha = +1`` runs the printed law, −1 (the default) the corrected one.
+* **Eq. (68).** The printed ẋ_c,des = min(K_x (x_c − x_c,des), ẋ_c,max) is
+  negative while the robot is short of x_c,des and grows in magnitude as it
+  moves away: the robot runs away from the target, while the text says it
+  travels from x = 0 to x = 1 m. ẋ_c,des = clip(K_x (x_c,des − x_c), −ẋ_max,
+  ẋ_max) brings it there and stops it. ``sign_x = −1`` runs the printed law.
+
+Controller states (appended to the monopod's state, so every sample carries
+them):
+
+``z_des``
+    the apex target z_c,des (constant; a state so reports put each apex beside it);
+``xd_des``
+    the speed target ẋ_c,des, eq. (68), sampled at every lift-off (the flight
+    that follows uses it; with K_x = 0 it is the constant ẋ_c,des);
+``alpha_des``
+    the touchdown angle α_TD,des, eq. (64)–(66), computed at every lift-off:
+    in flight ẋ_c, r = r0, T_s and ẋ_c,des are constant, so it is the value the
+    continuous law would compute at any time of the flight;
+``T_s``
+    the duration of the last stance, measured as lift-off time − ``t_TD``;
+``t_TD``
+    the time of the last touchdown. A run that starts in stance starts at a
+    touchdown at t = 0 (S Table 9 gives a TD⁺ state).
+
+``K_h`` of the plant is 0 in S §5.2; another value is allowed (the hip spring
+then adds its torque to the motor's) but is not the thesis's setting.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+from numba import njit
+
+from ..models.monopod import (
+    AL,
+    DAL,
+    DPH,
+    DR,
+    DXC,
+    DZC,
+    INPUT_NAMES,
+    LIFTOFF,
+    P_G,
+    P_KR,
+    P_M,
+    P_R0,
+    PH,
+    STANCE,
+    STATE_NAMES,
+    TOUCHDOWN,
+    XC,
+    ZC,
+    R,
+)
+from ..params import ParameterError
+from .base import Compiled, Controller
+
+# S Table 8 (the constant-speed run of §5.2.2.1); K_x = 0: constant speed mode
+TABLE_8: dict[str, float] = {
+    "gamma_E": 30.0,
+    "K_xd": 0.008,
+    "K_phi": 6.0,
+    "K_phid": 0.9,
+    "K_alpha": 50.0,
+    "K_alphad": 3.0,
+    "z_c_des": 0.3,
+    "phi_des": 0.0,
+    "xd_c_des": 1.3,
+}
+GAINS = ("gamma_E", "K_xd", "K_phi", "K_phid", "K_alpha", "K_alphad", "K_x")
+
+
+# --------------------------------------------------------------------------- the law
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def vertical_energy(y, p):
+    """E_v = m g z_c + ½ m ż_c² + ½ K_r (r − r0 − m g/K_r)², S eq. (61)."""
+    m, g, K_r = p[P_M], p[P_G], p[P_KR]
+    deflection = y[R] - p[P_R0] - m * g / K_r
+    return m * g * y[ZC] + 0.5 * m * y[DZC] * y[DZC] + 0.5 * K_r * deflection * deflection
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def leg_force(y, p, gamma_E, z_c_des, saturated):
+    """f = −γ_E (E_v − m g z_c,des) ṙ, S eq. (60) with (62); f ≥ 0 if ``saturated``."""
+    f = -gamma_E * (vertical_energy(y, p) - p[P_M] * p[P_G] * z_c_des) * y[DR]
+    if saturated != 0.0:
+        f = max(f, 0.0)
+    return f
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def attitude_torque(phi, phid, phi_des, K_phi, K_phid):
+    """τ = K_φ (φ_des − φ) − K_φ̇ φ̇, S eq. (63) (+τ acts on the body)."""
+    return K_phi * (phi_des - phi) - K_phid * phid
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def desired_speed(x_c, xd_c_des, K_x, x_c_des, xd_c_max, sign_x):
+    """ẋ_c,des: the constant ``xd_c_des`` if K_x = 0; else, S eq. (68),
+    clip(K_x (x_c,des − x_c), −ẋ_max, ẋ_max) (``sign_x`` = +1, corrected) or
+    min(K_x (x_c − x_c,des), ẋ_max) (``sign_x`` = −1, as printed)."""
+    if K_x == 0.0:
+        return xd_c_des
+    if sign_x < 0.0:
+        return min(K_x * (x_c - x_c_des), xd_c_max)
+    return min(max(K_x * (x_c_des - x_c), -xd_c_max), xd_c_max)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def foot_offset(xd_c, xd_des, T_s, K_xd):
+    """x̄_des = K_ẋ (ẋ_c − ẋ_c,des) + ½ ẋ_c T_s, S eq. (64)–(65): the foot's
+    desired position at touchdown relative to the COM."""
+    return K_xd * (xd_c - xd_des) + 0.5 * xd_c * T_s
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def touchdown_angle(x_bar, r):
+    """α_TD,des = arcsin(x̄_des / r), S eq. (66), the argument clipped to [−1, 1]."""
+    return math.asin(min(max(x_bar / r, -1.0), 1.0))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def swing_torque(alpha, alphad, alpha_des, K_alpha, K_alphad, sign_alpha):
+    """Hip torque that swings the leg in flight, S eq. (67):
+    τ = s (K_α (α_TD,des − α) − K_α̇ α̇) with s = −1 (corrected: the leg gets −τ)
+    or s = +1 (as printed)."""
+    return sign_alpha * (K_alpha * (alpha_des - alpha) - K_alphad * alphad)
+
+
+# --------------------------------------------------------------------------- controller
+
+
+class RaibertController(Controller):
+    """Raibert's three-part controller of S §5.2.1 for the monopod (module
+    docstring): energy regulation (60)–(62) and body attitude (63) in stance,
+    foot placement (64)–(67) in flight, and the point-to-point speed (68).
+
+    Eq. (67) is applied with the sign that swings the leg to α_TD,des,
+    τ = −(K_α (α_TD,des − α) − K_α̇ α̇) (``sign_alpha = −1``): the motor's torque
+    acts −τ on the leg. Eq. (68) is applied as ẋ_c,des = clip(K_x (x_c,des − x_c),
+    −ẋ_max, ẋ_max) (``sign_x = +1``). ``sign_alpha = +1`` / ``sign_x = −1`` run
+    the printed laws (tests/test_raibert.py: the robot falls / runs away).
+    """
+
+    name = "raibert"
+    title = "Raibert foot placement with energy and body-attitude control"
+    source = "Stivala (2023) §5.2, eq. (60)–(68), Table 8"
+    input_names = INPUT_NAMES
+    state_names = ("z_des", "xd_des", "alpha_des", "T_s", "t_TD")
+    param_names = (
+        *GAINS,
+        "z_c_des",
+        "phi_des",
+        "xd_c_des",
+        "x_c_des",
+        "xd_c_max",
+        "T_s0",
+        "saturated",
+        "sign_alpha",
+        "sign_x",
+    )
+    state_units: ClassVar[dict[str, str]] = {
+        "z_des": "m",
+        "xd_des": "m/s",
+        "alpha_des": "rad",
+        "T_s": "s",
+        "t_TD": "s",
+    }
+    # controller state -> the quantity it is the target of
+    target_of: ClassVar[dict[str, str]] = {
+        "z_des": "z_c",
+        "xd_des": "xd_c",
+        "alpha_des": "alpha",
+    }
+
+    def __init__(
+        self,
+        gamma_E: float = TABLE_8["gamma_E"],
+        K_xd: float = TABLE_8["K_xd"],
+        K_phi: float = TABLE_8["K_phi"],
+        K_phid: float = TABLE_8["K_phid"],
+        K_alpha: float = TABLE_8["K_alpha"],
+        K_alphad: float = TABLE_8["K_alphad"],
+        z_c_des: float = TABLE_8["z_c_des"],
+        phi_des: float = TABLE_8["phi_des"],
+        xd_c_des: float = TABLE_8["xd_c_des"],
+        K_x: float = 0.0,
+        x_c_des: float = 0.0,
+        xd_c_max: float = 1.0,
+        T_s0: float = 0.0,
+        saturated: bool | float = True,
+        sign_alpha: float = -1.0,
+        sign_x: float = 1.0,
+    ) -> None:
+        """Gains and set points (S Table 8 by default; K_x = 0: constant speed
+        ``xd_c_des``; K_x > 0: go to ``x_c_des`` at most at ``xd_c_max``, eq. (68)).
+        ``T_s0`` is the stance duration assumed before the first lift-off (only
+        a run that starts in flight uses it)."""
+        super().__init__(
+            gamma_E=gamma_E,
+            K_xd=K_xd,
+            K_phi=K_phi,
+            K_phid=K_phid,
+            K_alpha=K_alpha,
+            K_alphad=K_alphad,
+            K_x=K_x,
+            z_c_des=z_c_des,
+            phi_des=phi_des,
+            xd_c_des=xd_c_des,
+            x_c_des=x_c_des,
+            xd_c_max=xd_c_max,
+            T_s0=T_s0,
+            saturated=float(saturated),
+            sign_alpha=sign_alpha,
+            sign_x=sign_x,
+        )
+
+    @classmethod
+    def for_plant(cls, plant: Any, **gains: float) -> RaibertController:
+        """The controller for a monopod ``plant``: ``gains`` as in
+        :meth:`__init__` (S Table 8 for those not given); ``T_s0`` defaults to
+        half the period of the leg spring, π sqrt(m/K_r)."""
+        if tuple(getattr(plant, "state_names", ())) != STATE_NAMES:
+            raise ParameterError(
+                f"the raibert controller drives the monopod (S §5.1); got "
+                f"{getattr(plant, 'name', plant)!r}"
+            )
+        unknown = sorted(set(gains) - set(cls.param_names))
+        if unknown:
+            raise ParameterError(
+                f"raibert: unknown parameter(s) {', '.join(unknown)}; known: "
+                f"{', '.join(cls.param_names)}"
+            )
+        pr = plant.params
+        gains = {"T_s0": math.pi * math.sqrt(pr.m / pr.K_r), **gains}
+        return cls(**gains)
+
+    # ------------------------------------------------------------------ checks
+    def validate(self) -> None:
+        q = self.params
+        bad = [k for k in self.param_names if not math.isfinite(q[k])]
+        if bad:
+            raise ParameterError(f"raibert: {', '.join(bad)} must be finite")
+        negative = [k for k in GAINS if q[k] < 0.0]
+        if negative:
+            raise ParameterError(
+                "raibert: gains must be >= 0 (S §5.2.1: positive gains), got "
+                + ", ".join(f"{k} = {q[k]:g}" for k in negative)
+            )
+        if q["z_c_des"] <= 0.0:
+            raise ParameterError(f"raibert: z_c_des must be > 0 m, got {q['z_c_des']:g}")
+        if q["K_x"] > 0.0 and q["xd_c_max"] <= 0.0:
+            raise ParameterError(
+                f"raibert: point-to-point mode (K_x > 0) needs xd_c_max > 0 m/s (eq. (68)), "
+                f"got {q['xd_c_max']:g}"
+            )
+        if q["T_s0"] < 0.0:
+            raise ParameterError(f"raibert: T_s0 must be >= 0 s, got {q['T_s0']:g}")
+        if q["saturated"] not in (0.0, 1.0):
+            raise ParameterError("raibert: saturated must be true/false (1 or 0)")
+        for k, what in (("sign_alpha", "eq. (67)"), ("sign_x", "eq. (68)")):
+            if q[k] not in (-1.0, 1.0):
+                raise ParameterError(
+                    f"raibert: {k} must be -1 or +1 (the corrected or the printed {what}), "
+                    f"got {q[k]:g}"
+                )
+
+    @property
+    def mode(self) -> str:
+        """Either "constant speed" (K_x = 0) or "point to point" (eq. (68))."""
+        return "point to point" if self.params["K_x"] > 0.0 else "constant speed"
+
+    # ------------------------------------------------------------------ states
+    def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
+        """The targets from the initial state (eq. (64)–(66) with the leg at
+        the plant's r0, or at the state's r without a plant); T_s = ``T_s0``,
+        t_TD = 0 (a stance start is a touchdown at t = 0)."""
+        q = self.params
+        y = np.asarray(plant_state, dtype=float)
+        xd_des = float(
+            desired_speed(y[XC], q["xd_c_des"], q["K_x"], q["x_c_des"], q["xd_c_max"], q["sign_x"])
+        )
+        r = float(plant.params.r0) if plant is not None else float(y[R])
+        x_bar = float(foot_offset(y[DXC], xd_des, q["T_s0"], q["K_xd"]))
+        return {
+            "z_des": q["z_c_des"],
+            "xd_des": xd_des,
+            "alpha_des": float(touchdown_angle(x_bar, r)),
+            "T_s": q["T_s0"],
+            "t_TD": 0.0,
+        }
+
+    def describe(self) -> dict[str, Any]:
+        q = self.params
+        return {
+            "controller": self.name,
+            "mode": self.mode,
+            **{k: q[k] for k in (*GAINS, "z_c_des", "phi_des")},
+            **(
+                {"x_c_des": q["x_c_des"], "xd_c_max": q["xd_c_max"]}
+                if self.mode == "point to point"
+                else {"xd_c_des": q["xd_c_des"]}
+            ),
+            "T_s0": q["T_s0"],
+            "saturated": bool(q["saturated"]),
+            "eq_67": "corrected: tau = -(K_alpha (alpha_des - alpha) - K_alphad alphad)"
+            if q["sign_alpha"] < 0
+            else "as printed: tau = K_alpha (alpha_des - alpha) - K_alphad alphad",
+            "eq_68": "corrected: clip(K_x (x_c_des - x_c), -xd_c_max, xd_c_max)"
+            if q["sign_x"] > 0
+            else "as printed: min(K_x (x_c - x_c_des), xd_c_max)",
+        }
+
+    # ------------------------------------------------------------------ compiled
+    def compile(self, n_plant: int, p_offset: int) -> Compiled:
+        i_z, i_xd, i_al, i_ts, i_td = (n_plant + i for i in range(5))
+        ix = {k: p_offset + i for i, k in enumerate(self.param_names)}
+        g_e, sat, k_ph, k_phd, ph_d = (
+            ix[k] for k in ("gamma_E", "saturated", "K_phi", "K_phid", "phi_des")
+        )
+        k_al, k_ald, s_al = ix["K_alpha"], ix["K_alphad"], ix["sign_alpha"]
+        k_xd, k_x, xd_d, x_d, xd_m, s_x = (
+            ix[k] for k in ("K_xd", "K_x", "xd_c_des", "x_c_des", "xd_c_max", "sign_x")
+        )
+
+        @njit
+        def law(mode, t, y, p):
+            if mode == STANCE:  # eq. (60)–(63)
+                f = leg_force(y, p, p[g_e], y[i_z], p[sat])
+                tau = attitude_torque(y[PH], y[DPH], p[ph_d], p[k_ph], p[k_phd])
+                return (tau, f, 0.0)
+            tau = swing_torque(y[AL], y[DAL], y[i_al], p[k_al], p[k_ald], p[s_al])  # (67)
+            return (tau, 0.0, 0.0)
+
+        @njit
+        def memory_rates(mode, t, y, p, u, dy):
+            for i in range(i_z, i_td + 1):
+                dy[i] = 0.0
+
+        @njit
+        def update(k, t, y, p):
+            if k == TOUCHDOWN:
+                y[i_td] = t
+            elif k == LIFTOFF:  # the flight's targets, eq. (64)–(66) and (68)
+                y[i_ts] = t - y[i_td]
+                y[i_xd] = desired_speed(y[XC], p[xd_d], p[k_x], p[x_d], p[xd_m], p[s_x])
+                x_bar = foot_offset(y[DXC], y[i_xd], y[i_ts], p[k_xd])
+                y[i_al] = touchdown_angle(x_bar, p[P_R0])
+
+        return Compiled(law, memory_rates, update, acts_in_flight=True)
