@@ -80,6 +80,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  exact family: {f['n_gaits']} gaits, xd_c0 {lo:.3g} to {hi:.4g} m/s")
         for row in s["comparison"]:
             print(_format_row(row))
+    elif s.get("kind") == "comparison":
+        for v in s["variants"]:
+            print(f"  {v['label']}: {v['outcome']['reason']}, {v['steps']} steps")
+            for row in v["comparison"]:
+                print("  " + _format_row(row))
+        for row in s["comparison"]:
+            print(_format_row(row))
     elif s.get("kind") == "basin":
         for row in s["basin"]["per_alpha"]:
             print("  " + ", ".join(f"{k} = {v}" for k, v in row.items() if not isinstance(v, dict)))

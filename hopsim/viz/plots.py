@@ -12,6 +12,7 @@ stance, a run sampled at its events only (``dt_sample=0``) or no samples at all.
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -33,6 +34,8 @@ STANCE_SHADE = "0.87"
 GROUND_COLOR = "0.80"
 PHASE_COLORS = {"flight": "tab:blue", "stance": "tab:red"}
 EXTRA_COLORS = ("tab:green", "tab:purple", "tab:brown", "tab:olive", "tab:cyan")
+ORBIT_COLOR = "red"  # the last stride in the phase planes (S Fig. 68)
+RUN_BEHIND_COLOR = "0.62"  # the run behind it
 
 # event kind -> (legend label, marker, colour, use the state after the event)
 EVENT_STYLE: dict[str, tuple[str, str, str, bool]] = {
@@ -44,7 +47,7 @@ EVENT_STYLE: dict[str, tuple[str, str, str, bool]] = {
     "contact_lost": ("contact lost", "X", "tab:pink", False),
 }
 
-_GREEK = {"alpha", "beta", "gamma", "delta", "theta", "phi", "psi", "varphi", "omega", "eta"}
+_GREEK = {"alpha", "beta", "gamma", "delta", "theta", "phi", "psi", "varphi", "omega", "eta", "tau"}
 _ANGLES = {"alpha", "beta", "gamma", "theta", "phi", "psi", "varphi", "eta"}
 _OBS_LABELS = {
     "x_foot": r"$x_f$ [m]",
@@ -179,7 +182,7 @@ def _data(traj: Trajectory) -> _Data:
         obs: dict[str, np.ndarray] = {}
     else:
         mode = mode.astype(np.int64)
-        obs = traj.observables if not events_only else traj.model.observables(y, mode)
+        obs = traj.observables if not events_only else traj.model.observe(y, mode, t)
     return _Data(t, y, mode, dict(obs), phases, events_only)
 
 
@@ -248,7 +251,9 @@ def _outcome_note(traj: Trajectory, d: _Data | None = None) -> str:
 
 
 def _title(fig: Figure, traj: Trajectory, what: str, d: _Data | None = None) -> None:
-    text = f"{traj.model.title}: {what}"
+    # a closed loop's long title goes on two lines rather than off the figure
+    width = 12 * fig.get_figwidth()  # characters that fit at fontsize 11
+    text = "\n".join(textwrap.wrap(f"{traj.model.title}: {what}", int(width)))
     note = _outcome_note(traj, d)
     if note:
         text += f"\n({note})"
@@ -343,11 +348,27 @@ def _phase_plane_pairs(names: tuple[str, ...]) -> list[tuple[str, str]]:
     return out[:4]
 
 
+def last_stride(traj: Trajectory, d: _Data) -> tuple[int, int] | None:
+    """Sample indices (first, last) of the last stride: from the state just after
+    the last-but-one touchdown to the state just before the last one; None with
+    fewer than two touchdowns."""
+    tds = [e.t for e in traj.events if _event_kind(e) == "touchdown"]
+    if len(tds) < 2 or d.empty:
+        return None
+    at_a, at_b = np.flatnonzero(d.t == tds[-2]), np.flatnonzero(d.t == tds[-1])
+    if not (at_a.size and at_b.size):
+        return None
+    return int(at_a[-1]), int(at_b[0])
+
+
 def plot_phase_planes(traj: Trajectory) -> Figure:
     """Phase planes (z_c, ż_c), (α, α̇), (r, ṙ) and (z_c, ẋ_c), coloured by phase,
     with TD+/LO-/AP/BOT markers (S Fig. 13/19/24). A somersaulting α is
-    wrapped to [-π, π)."""
+    wrapped to [-π, π). With two touchdowns or more the run is grey and its
+    last stride (:func:`last_stride`) red (S Fig. 68: "The red lines indicate
+    the orbits after convergence")."""
     d = _data(traj)
+    stride = last_stride(traj, d)
     names = tuple(traj.state_names)
     labels = _labels(traj)
     pairs = _phase_plane_pairs(names)
@@ -371,10 +392,17 @@ def plot_phase_planes(traj: Trajectory) -> Figure:
             wrap = True
             xa = _wrap(xa)
         breaks = np.abs(np.diff(xa)) > math.pi if wrap else None
-        for seg in d.segments(breaks):
+        segments = d.segments(breaks)
+        for seg in segments:
             k = int(d.mode[seg[0]])
             used_phases.add(k)
-            ax.plot(xa[seg], yb[seg], color=_phase_color(d.phases, k), lw=0.9)
+            color = RUN_BEHIND_COLOR if stride else _phase_color(d.phases, k)
+            ax.plot(xa[seg], yb[seg], color=color, lw=0.9)
+        if stride:
+            for seg in segments:
+                part = seg[(seg >= stride[0]) & (seg <= stride[1])]
+                if part.size:
+                    ax.plot(xa[part], yb[part], color=ORBIT_COLOR, lw=1.6, zorder=4)
         for kind, (_, ys) in groups.items():
             ex = _wrap(ys[:, ia]) if wrap else ys[:, ia]
             _plot_events(ax, kind, ex, ys[:, ib])
@@ -383,11 +411,18 @@ def plot_phase_planes(traj: Trajectory) -> Figure:
         ax.grid(alpha=0.3, lw=0.5)
         if d.empty:
             _message(ax, "no samples")
-    handles = [
-        Line2D([], [], color=_phase_color(d.phases, k), label=d.phases[k])
-        for k in sorted(used_phases)
-        if k < len(d.phases)
-    ] + [_event_handle(k) for k in EVENT_STYLE if k in groups]
+    if stride:
+        handles = [
+            Line2D([], [], color=RUN_BEHIND_COLOR, label="run"),
+            Line2D([], [], color=ORBIT_COLOR, lw=1.6, label="last stride"),
+        ]
+    else:
+        handles = [
+            Line2D([], [], color=_phase_color(d.phases, k), label=d.phases[k])
+            for k in sorted(used_phases)
+            if k < len(d.phases)
+        ]
+    handles += [_event_handle(k) for k in EVENT_STYLE if k in groups]
     if handles:
         _fig_legend(fig, handles)
     _title(fig, traj, "phase planes", d)
@@ -712,6 +747,18 @@ def plot_path(traj: Trajectory, n_snapshots: int = 8, n_touchdowns: int = 3) -> 
     return fig
 
 
+# --------------------------------------------------------------------------- 7. per step
+
+
+def plot_step_angles(traj: Trajectory) -> Figure:
+    """Poincaré images of the leg and body angles at touchdown and lift-off
+    (S Fig. 51, 69): :func:`hopsim.viz.steps.plot_step_angles` (imported when
+    called: that module builds on the helpers here)."""
+    from .steps import plot_step_angles as plot
+
+    return plot(traj)
+
+
 # --------------------------------------------------------------------------- all
 
 
@@ -722,21 +769,27 @@ FIGURES = {
     "energy": plot_energy,
     "step_durations": plot_step_durations,
     "path": plot_path,
+    "step_angles": plot_step_angles,  # models with a leg angle alpha only
 }
 
 
 def save_all(traj: Trajectory, folder: str | Path, dpi: int = DPI) -> list[Path]:
-    """Write every figure of :data:`FIGURES` as ``<name>.png`` into ``folder``
-    (created if needed); returns the written paths."""
+    """Write every figure of :data:`FIGURES` that applies to ``traj`` as
+    ``<name>.png`` into ``folder`` (created if needed), plus the controller's
+    figures and the per-step ones of :func:`hopsim.viz.steps.step_figures`;
+    returns the written paths."""
+    from .steps import step_figures
+
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     out = []
-    figures = dict(FIGURES)
+    figures = {k: v for k, v in FIGURES.items() if k != "step_angles"}
     controller = getattr(traj.model, "controller", None)
     if controller is not None:
         figures["inputs"] = plot_inputs
         if getattr(controller, "target_of", None):
             figures["targets"] = plot_targets
+    figures.update(step_figures(traj))
     for name, make in figures.items():
         fig = make(traj)
         path = folder / f"{name}.png"
