@@ -24,6 +24,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_return_map.py
 	$(BIN)/python bench/bench_family.py
 	$(BIN)/python bench/bench_sweep.py
+	$(BIN)/python bench/bench_hyon_emura.py
 
 lint: $(STAMP)
 	$(BIN)/ruff format --check hopsim tests bench

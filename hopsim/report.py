@@ -139,6 +139,10 @@ def run_scenario(
         return run_basin_scenario(scenario, out, figures)
     if scenario.kind == "passive-gaits":
         return run_passive_gaits_scenario(scenario, out, figures)
+    if scenario.kind == "comparison":
+        from .comparison import run_comparison_scenario
+
+        return run_comparison_scenario(scenario, out, backend, figures)
     model = scenario.build_model()
     y0 = scenario.initial_state(model)
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)

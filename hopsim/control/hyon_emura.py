@@ -113,7 +113,6 @@ class HyonEmuraController(Controller):
     # what the viz plots per step (the value after each lift-off) and against time
     step_states: ClassVar[tuple[str, ...]] = ("tau_1", "tau_2")
     time_states: ClassVar[tuple[str, ...]] = ("K_h", "alpha_err")
-    target_of: ClassVar[dict[str, str]] = {"xd_des": "xd_c", "E_des": "E_total"}
 
     def __init__(
         self,
@@ -158,6 +157,16 @@ class HyonEmuraController(Controller):
         """From a scenario's [controller] table (the plant is not needed: the
         set points E_des and xd_des default to the start's energy and speed)."""
         return cls(**settings)
+
+    @property
+    def target_of(self) -> dict[str, str]:
+        """Set points in use -> the quantity they are the target of (figures)."""
+        pr, out = self.params, {}
+        if pr["K_p_alpha"] > 0.0 or pr["K_i_alpha"] > 0.0:
+            out["xd_des"] = "xd_c"
+        if pr["gamma_E"] > 0.0:
+            out["E_des"] = "E_total"
+        return out
 
     @property
     def profile(self) -> str:

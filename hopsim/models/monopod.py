@@ -375,7 +375,7 @@ class MonopodParams(Params):
 
 class Monopod(Model):
     name = "monopod"
-    title = "planar one-legged robot with body and hip spring"
+    title = "planar one-legged robot with body and hip"
     source = "Stivala (2023) §5.1, eq. (53)–(58), Table 6"
     ParamsType = MonopodParams
     system = SYSTEM
@@ -463,13 +463,13 @@ class Monopod(Model):
         gait at (``xd_c``, ``alpha``, ``zd_c``) (S §5.3.1; CONVENTIONS.md: the
         thesis's own "exact" gaits are near-periodic only). Raises with the
         search's message when no gait is found there."""
-        from ..analysis import ReturnMap, find_fixed_point
+        from ..analysis import ReturnMap
+        from ..analysis.passive_gaits import gait_at_alpha
 
         passive = Monopod(self.params.replace(C_h=0.0, C_r=0.0))
         rmap = ReturnMap(passive, "touchdown")
         start = passive.approximate_passive_gait(xd_c, alpha, zd_c)
-        guess = dict(zip(rmap.coords, rmap.section.reduce(self.state_names, start), strict=True))
-        fp = find_fixed_point(rmap, guess, hold=("alpha",))
+        fp = gait_at_alpha(rmap, alpha, rmap.section.reduce(self.state_names, start))
         if not fp.converged:
             raise ParameterError(
                 f"no passive gait found at alpha = {alpha}, from xd_c = {xd_c}: {fp.message}"

@@ -94,6 +94,8 @@ class Scenario:
     disturbance: dict[str, float] = dataclasses.field(default_factory=dict)
     options: dict[str, Any] = dataclasses.field(default_factory=dict)  # [family] / [basin]
     start: dict[str, Any] = dataclasses.field(default_factory=dict)  # [start]: method, args
+    # kind = "comparison": (label, control scenario) per [[variant]]
+    variants: tuple[tuple[str, Scenario], ...] = ()
 
     def build_model(self) -> Model:
         return get_model(self.model)(**self.params)
@@ -111,7 +113,10 @@ class Scenario:
 
     def with_settings(self, settings: dict[str, str]) -> Scenario:
         """Apply ``--set name=value`` overrides to parameters, initial state, run
-        options or controller gains; an unknown name raises and lists the known."""
+        options or controller gains; an unknown name raises and lists the known.
+        A comparison passes each name to the variants that know it."""
+        if self.variants:
+            return self._with_variant_settings(settings)
         cls = get_model(self.model)
         params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
         controller, start = dict(self.controller), dict(self.start)
@@ -146,6 +151,19 @@ class Scenario:
         return dataclasses.replace(
             self, params=params, initial=initial, run=run, controller=controller, start=start
         )
+
+    def _with_variant_settings(self, settings: dict[str, str]) -> Scenario:
+        variants = dict(self.variants)
+        for name, text in settings.items():
+            errors = []
+            for label, variant in variants.items():
+                try:
+                    variants[label] = variant.with_settings({name: text})
+                except ParameterError as err:
+                    errors.append(err)
+            if len(errors) == len(variants):  # a bad value before "unknown name"
+                raise min(errors, key=lambda e: "unknown name" in str(e))
+        return dataclasses.replace(self, variants=tuple(variants.items()))
 
 
 def _path(name: str) -> Path:
@@ -186,6 +204,44 @@ def _compare_rows(rows: list[dict[str, Any]], where: str) -> tuple[Compare, ...]
     return tuple(out)
 
 
+MERGED_TABLES = ("params", "run", "controller")  # a variant's entries update the base's
+
+
+def _variants(data: dict[str, Any], source: str) -> tuple[tuple[str, Scenario], ...]:
+    """The control scenarios of a ``kind = "comparison"``: each ``[[variant]]``
+    starts from the base tables and updates ``params``, ``run`` and
+    ``controller`` (a different controller ``type`` replaces the table) and
+    replaces ``start``, ``initial``, ``expect`` and its own ``compare`` rows."""
+    rows = data.get("variant", [])
+    if len(rows) < 2:
+        raise ParameterError(f"{source}: a comparison needs at least two [[variant]] tables")
+    base = {k: v for k, v in data.items() if k not in ("variant", "compare", "comparison")}
+    out, labels = [], set()
+    for i, row in enumerate(rows):
+        where = f"{source}: [[variant]] {i + 1}"
+        label = str(row.get("label", ""))
+        if not label or label in labels:
+            raise ParameterError(f"{where}: needs a label of its own")
+        labels.add(label)
+        merged = {**base, "kind": "control", "name": f"{data.get('name', '')}/{label}"}
+        for key, value in row.items():
+            if key == "label":
+                continue
+            base_type = base.get("controller", {}).get("type")
+            if key == "controller" and value.get("type", base_type) != base_type:
+                merged[key] = dict(value)  # another controller: its own table
+            elif key in MERGED_TABLES and isinstance(value, dict):
+                merged[key] = {**base.get(key, {}), **value}
+            else:
+                merged[key] = value
+        if "start" in row:
+            merged.pop("initial", None)
+        if "initial" in row:
+            merged.pop("start", None)
+        out.append((label, parse(merged, source=where)))
+    return tuple(out)
+
+
 def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
     """Validate a scenario table; errors say which key to fix."""
 
@@ -222,16 +278,18 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
     kind = str(data.get("kind", "simulate"))
-    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits")
+    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits", "comparison")
     if kind not in kinds:
         raise ParameterError(f"{source}: kind must be one of {kinds}, got {kind!r}")
-    options = dict(data.get(kind, {})) if kind in ("family", "basin", "passive-gaits") else {}
+    with_options = ("family", "basin", "passive-gaits", "comparison")
+    options = dict(data.get(kind, {})) if kind in with_options else {}
     if kind in ("family", "basin") and not options:
         raise ParameterError(f"{source}: a {kind} scenario needs a [{kind}] table")
     if kind == "passive-gaits":  # S §5.3.1; bad options fail here, at load
         from ..analysis.passive_gaits import Options
 
         Options.parse(options, f"{source}: [passive-gaits]", model=cls)
+    variants = _variants(data, source) if kind == "comparison" else ()
     if kind == "control":
         if "controller" not in data:
             raise ParameterError(f"{source}: a control scenario needs [controller]")
@@ -303,6 +361,8 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         disturbance=disturbance,
         options=options,
         start=start,
+        variants=variants,
     )
-    scenario.initial_state(scenario.build_model())  # unknown names and bad values fail here
+    if kind != "comparison":  # unknown names and bad values fail here
+        scenario.initial_state(scenario.build_model())
     return scenario
