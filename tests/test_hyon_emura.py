@@ -159,6 +159,20 @@ def test_flight_torques_reach_the_commanded_touchdown(profile):
     assert asymmetric >= 3  # eq. (86)'s Δt ≠ 0 was exercised
 
 
+@pytest.mark.parametrize("profile", ["constant", "triangular", "fourier"])
+def test_compiled_path_matches_the_reference(profile):
+    """The compiled closed loop against the scipy reference path (both at
+    rtol 1e-11): the same events at the same times and states, over 2 s with
+    adaptation (bench/bench_hyon_emura.py: 6e-10 apart after 60 s)."""
+    start = Monopod().approximate_passive_gait(1.3, 0.155)
+    controller = HyonEmuraController(p=1, profile=profile, gamma_Omega=0.5)
+    ev_c, ev_r = (run(controller, start, 2.0, backend=b).events for b in ("compiled", "reference"))
+    assert [e.guard for e in ev_c] == [e.guard for e in ev_r] and len(ev_c) >= 20
+    for a, b in zip(ev_c, ev_r, strict=True):
+        assert abs(a.t - b.t) < 1e-9
+        np.testing.assert_allclose(a.y_after, b.y_after, rtol=1e-7, atol=1e-8)
+
+
 @pytest.mark.parametrize("p_rule", [0, 1, 2])
 def test_touchdown_angle_rule(p_rule):
     """Eq. (79): α_td,des(k) = −½(α_lo(k) + α_lo(k − p)) for k > p, else −α_lo(k)."""

@@ -388,3 +388,22 @@ def test_bad_parameters(plant, gains, message):
 def test_only_for_the_monopod():
     with pytest.raises(ParameterError, match="drives the monopod"):
         RaibertController.for_plant(get_model("hopper1d")())
+
+
+def test_compiled_path_matches_the_reference():
+    """The compiled closed loop against the scipy reference path (both at
+    rtol 1e-11): the same events at the same times and states, over 1 s."""
+    sc = load("raibert-constant-speed")
+    model = sc.build_model()
+    cfg = {k: v for k, v in sc.controller.items() if k != "type"}
+    loop = close_loop(model, RaibertController.for_plant(model, **cfg))
+    y0 = loop.state(**model.named(sc.initial_state(model)))
+    runs = [
+        simulate(loop, y0, phase="stance", t_end=1.0, dt_sample=0.0, backend=b)
+        for b in ("compiled", "reference")
+    ]
+    ev_c, ev_r = (r.events for r in runs)
+    assert [e.guard for e in ev_c] == [e.guard for e in ev_r] and len(ev_c) >= 10
+    for a, b in zip(ev_c, ev_r, strict=True):
+        assert abs(a.t - b.t) < 1e-9
+        np.testing.assert_allclose(a.y_after, b.y_after, rtol=1e-7, atol=1e-8)
