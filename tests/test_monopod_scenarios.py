@@ -121,3 +121,25 @@ def test_adaptive_scenario_summary(tmp_path):
     assert abs(rows["τ₂ at the last step [N m]"]["ours"]) < 1e-4
     assert s["outcome"]["status"] == "completed"
     assert s["metrics"]["min_normal_force"] > 0.0  # never pulls on the ground
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "hyon-emura-p1",
+        "hyon-emura-p2",
+        "torque-profiles",
+        "velocity-control",
+        "damping-uncompensated",
+        "damping-compensated",
+    ],
+)
+def test_scenario_runs_and_reads_every_row(name, tmp_path):
+    """Each scenario's rows are valid metric expressions (they are read only at
+    the end of a run): a short run evaluates all of them; the full runs are the
+    scenario files' business (their numbers: tests/test_hyon_emura.py)."""
+    sc = scenarios.load(name).with_settings({"t_end": "12"})
+    s = run_scenario(sc, tmp_path, figures=False, animation=False).summary
+    rows = s["comparison"] + [r for v in s.get("variants", []) for r in v["comparison"]]
+    assert rows and all("ours" in r for r in rows)
+    assert sum(r["ours"] is not None for r in rows) >= len(rows) // 2
