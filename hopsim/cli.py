@@ -4,7 +4,9 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
+import time
 from pathlib import Path
 
 from . import cli_gaits, cli_sweep, scenarios
@@ -125,8 +127,39 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+class _Elapsed(logging.Formatter):
+    """``[  12.3 s] message``: the time since the command started."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.start = time.perf_counter()
+
+    def format(self, record: logging.LogRecord) -> str:
+        return f"[{time.perf_counter() - self.start:6.1f} s] {record.getMessage()}"
+
+
+class _Stderr(logging.Handler):
+    """Writes to whatever ``sys.stderr`` is at the time (tests capture it)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(self.format(record), file=sys.stderr, flush=True)
+
+
+def _announce_stages() -> None:
+    """Print the report's stages (the ``hopsim`` logger) to stderr, timed from
+    now; one handler however often ``main`` runs in a process."""
+    log = logging.getLogger("hopsim")
+    handler = next((h for h in log.handlers if isinstance(h, _Stderr)), None)
+    if handler is None:
+        handler = _Stderr()
+        log.addHandler(handler)
+    handler.setFormatter(_Elapsed())
+    log.setLevel(logging.INFO)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    _announce_stages()
     try:
         return args.func(args)
     except (ParameterError, ValueError) as exc:

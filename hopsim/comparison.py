@@ -17,7 +17,7 @@ from typing import Any
 
 from . import metrics
 from .params import ParameterError
-from .report import Report, _compare_row, _slug, _write_summary, run_control_scenario
+from .report import Report, _compare_row, _slug, _write_summary, log, run_control_scenario
 from .scenarios import Scenario
 
 
@@ -39,6 +39,7 @@ def run_comparison_scenario(
     out.mkdir(parents=True, exist_ok=True)
     reports: dict[str, Report] = {}
     for label, variant in scenario.variants:
+        log.info("variant %s", label)
         reports[label] = run_control_scenario(
             variant, out / _slug(label), backend, figures=figures, animation=False
         )

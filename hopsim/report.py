@@ -2,11 +2,15 @@
 
 ``DIR/summary.json``, ``DIR/trajectory.parquet``, ``DIR/events.csv``,
 ``DIR/figures/*.png`` and ``DIR/animation.gif`` (MP4 too when ffmpeg exists).
+
+Each stage of a run is announced on the ``hopsim`` logger (INFO), which the
+command line prints with the time elapsed, so a long run shows where it is.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +24,8 @@ from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
 from .params import ParameterError
 from .scenarios import Compare, GaitSpec, Scenario
+
+log = logging.getLogger("hopsim")
 
 
 @dataclass
@@ -145,6 +151,11 @@ def run_scenario(
         return run_comparison_scenario(scenario, out, backend, figures)
     model = scenario.build_model()
     y0 = scenario.initial_state(model)
+    log.info(
+        "simulating %g s (%s path; the first run in a process compiles)",
+        scenario.run["t_end"],
+        backend,
+    )
     traj = simulate(model, y0, phase=scenario.phase, backend=backend, **scenario.run)
     out.mkdir(parents=True, exist_ok=True)
     summary = summarize(scenario, traj)
@@ -160,12 +171,15 @@ def _write_run(
     animation: bool,
 ) -> Report:
     """The report folder of one run: data, figures, animation, summary."""
+    log.info("writing the trajectory and events")
     traj.to_parquet(out / "trajectory.parquet")
     traj.events_to_csv(out / "events.csv")
     written = ["summary.json", "trajectory.parquet", "events.csv"]
     if figures:
+        log.info("figures")
         written += _figures(traj, out / "figures", out)
     if animation:
+        log.info("animation")
         written += _animation(traj, out)
     summary["files"] = written
     _write_summary(out, summary)
@@ -338,6 +352,7 @@ def run_control_scenario(
     gait, stride = None, None
     if scenario.gaits:
         (spec,) = scenario.gaits
+        log.info("searching the nominal gait")
         gait, stride = gait_summary(scenario, spec)
         controller = CONTROLLERS[kind].for_gait(model, stride, **cfg)
     else:
@@ -355,7 +370,13 @@ def run_control_scenario(
     for name, delta in scenario.disturbance.items():
         y_plant[model.state_names.index(name)] += delta
     run = dict(scenario.run)
+    log.info(
+        "closed loop %s, %g s (the first run of a closed loop in a process compiles it)",
+        loop.name,
+        run["t_end"],
+    )
     traj = simulate(loop, loop.state(**model.named(y_plant)), phase=phase, backend=backend, **run)
+    log.info("open loop from the same start")
     open_loop = simulate(
         model,
         y_plant,
@@ -443,6 +464,7 @@ def run_family_scenario(scenario: Scenario, out: Path, figures: bool = True) -> 
     model = scenario.build_model()
     opt = scenario.options
     bounds = {k: tuple(v) for k, v in opt.get("box", {}).items()}
+    log.info("continuing the gait family")
     fam = continue_family(
         model,
         dict(opt["start"]),
@@ -528,6 +550,7 @@ def run_passive_gaits_scenario(scenario: Scenario, out: Path, figures: bool = Tr
 
     out.mkdir(parents=True, exist_ok=True)
     model = scenario.build_model()
+    log.info("passive gaits over %d speeds", len(scenario.options.get("speeds", ())) or 29)
     res = passive_gaits(model, Options.parse(scenario.options, model=type(model)))
     table = res.table()
     with (out / "gait_sets.csv").open("w", newline="") as fh:

@@ -123,7 +123,11 @@ def test_cli_run_with_settings(tmp_path, capsys):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["parameters"]["K_r"] == 2100.0 and s["initial_state"]["xd_c"] == 3.1
     assert s["run"]["t_end"] == 1.5
-    assert "report:" in capsys.readouterr().out
+    printed = capsys.readouterr()
+    assert "report:" in printed.out
+    # the stages, timed, on stderr
+    stages = [line for line in printed.err.splitlines() if line.startswith("[")]
+    assert "simulating 1.5 s" in stages[0] and any("figures" in line for line in stages)
 
 
 @pytest.mark.parametrize(
