@@ -99,7 +99,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         if s.get("kind") == "control":
             m = s["metrics"]
             print(f"  open loop: {s['open_loop_outcome']['reason']}")
-            print(f"  smallest normal ground force in stance: {m['min_normal_force']:.4g} N")
+            print(
+                f"  smallest normal ground force in stance: {m['min_normal_force']:.4g} N; "
+                f"friction needed: μ ≥ {m['friction_needed']:.3g}"
+            )
         for row in s["comparison"]:
             print(_format_row(row))
     print(f"report: {out.resolve()}")

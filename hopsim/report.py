@@ -269,12 +269,21 @@ def run_gait_scenario(scenario: Scenario, out: Path, figures: bool = True) -> Re
     return Report(scenario, first, summary, out)
 
 
+def friction_needed(F_x: np.ndarray, F_z: np.ndarray) -> float:
+    """The smallest friction coefficient μ that keeps the foot from slipping,
+    max |F_x|/F_z over samples that press on the ground (F_z > 0); the friction
+    cone |F_T| ≤ μ F_N of P (3.10)–(3.11). NaN when the foot never presses."""
+    pressing = F_z > 0.0
+    return float(np.max(np.abs(F_x[pressing]) / F_z[pressing])) if pressing.any() else np.nan
+
+
 def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
     """Per step of a controlled run — a stance phase with the flight before it
     (controllers act in both: Raibert's foot placement, Hyon–Emura's flight
     torques): peak |input|, in the whole step and in its flight; control work
     ∫ (f ṙ + τ (φ̇ − α̇) ...) dt over the step (S eq. (38); f q̇ for the hopper,
-    eq. (14)); the smallest normal ground force in the stance; and μ_TD (eq. (52),
+    eq. (14)); the smallest normal ground force in the stance and the friction it
+    needs (:func:`friction_needed`); and μ_TD (eq. (52),
     (57)) at the touchdown where the plant defines it."""
     obs, names = traj.observables, traj.model.controller.input_names
 
@@ -309,6 +318,8 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
             )
         row["work"] = float(np.trapezoid(power[step], traj.t[step]))
         row["min_normal_force"] = float(np.min(obs["F_z"][stance]))
+        F_x = obs.get("F_x", np.zeros_like(obs["F_z"]))  # a 1D hopper has no tangential force
+        row["friction_needed"] = friction_needed(F_x[stance], obs["F_z"][stance])
         if a in mu:
             row["mu_TD"] = float(mu[a])
         rows.append(row)
@@ -405,6 +416,10 @@ def run_control_scenario(
         "steps": float(len(traj.events_of("liftoff"))),
         "open_loop_steps": float(len(open_loop.events_of("liftoff"))),
         "min_normal_force": min((r["min_normal_force"] for r in steps), default=stance_force),
+        "friction_needed": max(
+            (r["friction_needed"] for r in steps if math.isfinite(r["friction_needed"])),
+            default=float("nan"),
+        ),
         "distance_to_gait_at_last_apex": distance[-1] if distance else float("nan"),
         **{f"last_step_peak_{u}": last.get(u, float("nan")) for u in names},
         **{

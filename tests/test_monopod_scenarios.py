@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from hopsim import scenarios
@@ -143,3 +144,18 @@ def test_scenario_runs_and_reads_every_row(name, tmp_path):
     rows = s["comparison"] + [r for v in s.get("variants", []) for r in v["comparison"]]
     assert rows and all("ours" in r for r in rows)
     assert sum(r["ours"] is not None for r in rows) >= len(rows) // 2
+
+
+def test_friction_needed_is_the_largest_force_ratio(tmp_path):
+    """The control summaries report the friction coefficient a stance needs,
+    max |F_x|/F_z where the foot presses (the friction cone of P (3.10)–(3.11))."""
+    from hopsim.report import friction_needed
+
+    assert friction_needed(np.array([1.0, -3.0, 5.0]), np.array([2.0, 4.0, -1.0])) == 0.75
+    assert np.isnan(friction_needed(np.array([1.0]), np.array([0.0])))
+    sc = scenarios.load("raibert-constant-speed").with_settings({"t_end": "2"})
+    rep = run_scenario(sc, tmp_path, figures=False, animation=False)
+    obs, stance = rep.trajectory.observables, rep.trajectory.mode == 1
+    ratio = np.abs(obs["F_x"][stance]) / obs["F_z"][stance]
+    assert rep.summary["metrics"]["friction_needed"] == pytest.approx(ratio.max(), rel=1e-12)
+    assert 0.1 < ratio.max() < 2.0
