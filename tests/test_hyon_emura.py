@@ -341,3 +341,23 @@ def test_set_points_default_to_the_start():
 def test_bad_settings_raise(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         HyonEmuraController(**kwargs)
+
+
+def test_observables_need_the_sample_times():
+    """The flight torque depends on the time since lift-off: observables of a
+    Hyon–Emura loop without sample times would silently read τ = 0, so they
+    raise; with the times they reproduce the planned profile."""
+    start = Monopod().approximate_passive_gait(1.3, 0.155)
+    traj = run(HyonEmuraController(p=1), start, 0.5, dt_sample=1e-3)
+    flight = traj.mode == mp.FLIGHT
+    with pytest.raises(ParameterError, match="pass the sample times"):
+        traj.model.observables(traj.y, traj.mode)
+    names = traj.state_names
+    y = traj.y[flight]
+    want = [
+        ft.profile_value(ft.CONSTANT, *row[[names.index(n) for n in ("tau_1", "tau_2", "T_f")]],
+                         t - row[names.index("t_lo")], 4)
+        for row, t in zip(y, traj.t[flight], strict=True)
+    ]  # fmt: skip
+    np.testing.assert_allclose(traj.observables["tau"][flight], want, rtol=0, atol=1e-15)
+    assert np.any(np.abs(want) > 1e-3)

@@ -48,6 +48,7 @@ class Controller:
     input_names: tuple[str, ...] = ()
     state_names: tuple[str, ...] = ()
     param_names: tuple[str, ...] = ()
+    uses_time: bool = False  # the law reads t (then observables need the sample times)
 
     def __init__(self, **params: float) -> None:
         unknown = sorted(set(params) - set(self.param_names))

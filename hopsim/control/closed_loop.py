@@ -120,10 +120,16 @@ class ClosedLoop(Model):
         self.plant.validate_state(y[: len(self.plant.state_names)], mode)
 
     def inputs(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
-        """The control inputs at every sample (N × number of inputs), at the
-        sample times ``t`` (the laws may depend on time: flight torque profiles,
-        schedules); without ``t`` the law is evaluated at t = 0."""
-        t = np.zeros(len(y)) if t is None else np.asarray(t, dtype=float)
+        """The control inputs at every sample (N × number of inputs) taken at
+        times ``t``; a controller whose law reads the time (``uses_time``:
+        flight torque profiles, schedules) needs them."""
+        if t is None:
+            if self.controller.uses_time:
+                raise ParameterError(
+                    f"{self.controller.name}'s law depends on time: pass the sample times t"
+                )
+            t = np.zeros(len(y))
+        t = np.broadcast_to(np.asarray(t, dtype=float), (len(y),))
         return self._observe_inputs(
             np.ascontiguousarray(y), np.asarray(mode, np.int64), np.ascontiguousarray(t), self._p
         )
@@ -131,6 +137,8 @@ class ClosedLoop(Model):
     def observables(
         self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None
     ) -> dict[str, np.ndarray]:
+        """The plant's observables with the inputs, for samples at times ``t``
+        (see :meth:`inputs`)."""
         n = len(self.plant.state_names)
         u = self.inputs(y, mode, t)
         obs = self.plant.observables(y[:, :n], mode, u)

@@ -87,6 +87,7 @@ class HyonEmuraController(Controller):
     source = "Stivala (2023) §5.3.2–§5.3.6, eq. (79)–(97), App. B"
     input_names = ("tau", "f", "dK_h")
     state_names = STATES
+    uses_time = True  # the flight torque is a profile in the time since lift-off
     param_names = (
         "p",
         "profile",
