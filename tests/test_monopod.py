@@ -604,3 +604,71 @@ def test_unknown_parameter_and_bad_starts():
     y0[mp.DXC] += 0.1
     with pytest.raises(ParameterError, match="xd_c"):
         simulate(model, y0, phase="stance")
+
+
+# ------------------------------------------------------------------ closed-form flight
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {},  # S Table 6: under-damped hip (no damper)
+        {"C_h": 0.05},  # damped oscillation
+        {"C_h": 1.0},  # over-damped
+        {"K_h": 0.0},  # Raibert's robot: no hip spring, free rotation
+        {"K_h": 0.0, "C_h": 0.05},
+    ],
+)
+def test_closed_form_flight_is_the_flow(changes):
+    """The closed-form passive flight (ballistic COM, σ uniform, ψ a damped
+    oscillator, S eq. (93)) against a tight scipy integration of eq. (53)."""
+    from scipy.integrate import solve_ivp
+
+    model = Monopod(**changes)
+    p = model.pack()
+    rng = np.random.default_rng(7)
+    out = np.empty(10)
+    for y0 in flight_states(rng, p, n=6):
+        y0[mp.ZC] += 0.3
+
+        def f(t, y):
+            dy = np.empty(10)
+            mp.vector_field(mp.FLIGHT, t, y, p, dy)
+            return dy
+
+        sol = solve_ivp(f, (0.0, 0.3), y0, method="DOP853", rtol=1e-13, atol=1e-14)
+        mp.flow(mp.FLIGHT, 0.3, y0, p, out)
+        assert_close(out, sol.y[:, -1], rtol=1e-9)
+
+
+def test_closed_form_touchdown_is_the_earliest_root():
+    """A fast leg swing makes the foot height non-monotone; the event time is
+    its first downward zero, as a fine scan of the closed form finds it."""
+    model = Monopod(C_h=0.02)
+    p = model.pack()
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(40):
+        y0 = model.state(
+            x_c=0.0, xd_c=1.0, z_c=rng.uniform(0.23, 0.35), zd_c=rng.uniform(-0.5, 1.5),
+            alpha=rng.uniform(-0.5, 0.5), alphad=rng.uniform(-40, 40), phi=0.0,
+            phid=rng.uniform(-5, 5), r=p[mp.P_R0], rd=0.0,
+        )  # fmt: skip
+        if mp._foot_height(0.0, y0, p)[0] <= 0.0:
+            continue
+        tau = mp.event_time(mp.TOUCHDOWN, y0, p)
+        grid = np.linspace(0.0, min(tau, 2.0) * (1 - 1e-9), 20001)
+        assert all(mp._foot_height(s, y0, p)[0] > 0.0 for s in grid)
+        assert mp._foot_height(tau, y0, p)[0] <= 0.0
+        checked += 1
+    assert checked >= 20
+    # the body end: its clearance z_c − l_b |sin φ| first reaches zero there
+    y0 = model.state(x_c=0.0, xd_c=0.0, z_c=0.3, zd_c=0.0, alpha=2.0, alphad=0.0,
+                     phi=0.2, phid=15.0, r=p[mp.P_R0], rd=0.0)  # fmt: skip
+    tau = mp.event_time(mp.BODY_GROUND, y0, p)
+    out = np.empty(10)
+    mp.flow(mp.FLIGHT, tau, y0, p, out)
+    assert abs(mp.body_clearance(out, p)) < 1e-12
+    for s in np.linspace(0.0, tau * (1 - 1e-9), 5001):
+        mp.flow(mp.FLIGHT, s, y0, p, out)
+        assert mp.body_clearance(out, p) > 0.0

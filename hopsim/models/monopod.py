@@ -19,8 +19,12 @@ its opposite on the leg), the leg force −C_r ṙ in stance.
 
 * Flight, eq. (53): ballistic COM, r = r0, ṙ = 0 and
   J_l α̈ = −τ_h, J_b φ̈ = τ_h with τ_h = τ − C_h (φ̇ − α̇) − K_h (φ − α).
-  Flight is integrated (inputs act in flight) with a step bound on the leg's
-  rotation, so no pair of foot-height roots hides in one step (CONVENTIONS.md).
+  The passive flight is in closed form (:func:`flow`: σ = J_b φ + J_l α moves
+  uniformly, ψ = α − φ is a damped oscillator, S eq. (93)) with the earliest
+  touchdown found without jumping a root (:mod:`hopsim.hybrid.roots`). With a
+  controller acting in flight it is integrated, with a step bound on the leg's
+  rotation so that no pair of foot-height roots hides in one step
+  (CONVENTIONS.md).
 * Stance, eq. (54) (Lagrangian about the foot, see the symbolic test), with the
   COM slots integrated with their exact kinematic derivatives as in
   :mod:`.slip`: m r̈ = m r α̇² + K_r (r0 − r) + m g (1 − cos α) + f − C_r ṙ,
@@ -54,6 +58,7 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
+from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
 from ..params import ParameterError, Params, param
@@ -243,8 +248,137 @@ def max_step(mode, y, p):
     return np.inf
 
 
+# ----------------------------------------------------------------- closed-form flight
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _hip_oscillator(tau, psi0, dpsi0, c, w2):
+    """(ψ, ψ̇)(τ) of ψ̈ + c ψ̇ + w² ψ = 0 (ψ = α − φ in passive flight, S eq. (93)
+    with the damper: c = κ C_h, w² = κ K_h, κ = 1/J_l + 1/J_b); under-, critically
+    and over-damped alike through C = cos βτ, S = sin βτ/β with β² = w² − c²/4
+    (cosh, sinh for β² < 0; 1, τ for β = 0)."""
+    b2 = w2 - 0.25 * c * c
+    if b2 > 0.0:
+        b = math.sqrt(b2)
+        C, S = math.cos(b * tau), math.sin(b * tau) / b
+    elif b2 < 0.0:
+        b = math.sqrt(-b2)
+        C, S = math.cosh(b * tau), math.sinh(b * tau) / b
+    else:
+        C, S = 1.0, tau
+    e = math.exp(-0.5 * c * tau)
+    psi = e * (psi0 * C + (dpsi0 + 0.5 * c * psi0) * S)
+    dpsi = e * (dpsi0 * C - (w2 * psi0 + 0.5 * c * dpsi0) * S)
+    return psi, dpsi
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _flight_angles(tau, y0, p):
+    """(α, α̇, φ, φ̇) at τ into a passive flight: σ = J_b φ + J_l α moves
+    uniformly (no external torque, eq. (93)), ψ = α − φ oscillates
+    (:func:`_hip_oscillator`); α = (σ + J_b ψ)/(J_b + J_l), φ = (σ − J_l ψ)/(J_b + J_l)."""
+    J_l, J_b = p[P_JL], p[P_JB]
+    kappa = 1.0 / J_l + 1.0 / J_b
+    dsig = J_b * y0[DPH] + J_l * y0[DAL]
+    sig = J_b * y0[PH] + J_l * y0[AL] + dsig * tau
+    psi, dpsi = _hip_oscillator(
+        tau, y0[AL] - y0[PH], y0[DAL] - y0[DPH], kappa * p[P_CH], kappa * p[P_KH]
+    )
+    J = J_b + J_l
+    return (
+        (sig + J_b * psi) / J,
+        (dsig + J_b * dpsi) / J,
+        (sig - J_l * psi) / J,
+        (dsig - J_l * dpsi) / J,
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def flow(mode, tau, y0, p, out):
+    """Closed-form passive flight: ballistic COM, r = r0, the angles of
+    :func:`_flight_angles`."""
+    out[:] = y0
+    out[XC] = y0[XC] + y0[DXC] * tau
+    out[ZC] = y0[ZC] + y0[DZC] * tau - 0.5 * p[P_G] * tau * tau
+    out[DZC] = y0[DZC] - p[P_G] * tau
+    out[AL], out[DAL], out[PH], out[DPH] = _flight_angles(tau, y0, p)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _rate_bounds(y0, p):
+    """Bounds on |α̇|, |α̈| and |φ̇| over a passive flight: the hip oscillator's
+    energy ½ψ̇² + ½w²ψ² never grows (c ≥ 0), so |ψ̇| ≤ v = sqrt(2 E0) and
+    |ψ̈| ≤ w²|ψ| + c|ψ̇| ≤ (w + c) v."""
+    J_l, J_b = p[P_JL], p[P_JB]
+    kappa = 1.0 / J_l + 1.0 / J_b
+    c, w2 = kappa * p[P_CH], kappa * p[P_KH]
+    psi0, dpsi0 = y0[AL] - y0[PH], y0[DAL] - y0[DPH]
+    v = math.sqrt(dpsi0 * dpsi0 + w2 * psi0 * psi0)
+    dsig = abs(J_b * y0[DPH] + J_l * y0[DAL])
+    J = J_b + J_l
+    return (dsig + J_b * v) / J, J_b * (math.sqrt(w2) + c) * v / J, (dsig + J_l * v) / J
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _foot_height(tau, y0, p):
+    """Foot height h = z_c − r0 cos α and h' in passive flight."""
+    g, r0 = p[P_G], p[P_R0]
+    al, dal, _, _ = _flight_angles(tau, y0, p)
+    h = y0[ZC] + y0[DZC] * tau - 0.5 * g * tau * tau - r0 * math.cos(al)
+    return h, y0[DZC] - g * tau + r0 * math.sin(al) * dal
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _com_ground_time(y0, p):
+    g = p[P_G]
+    if y0[ZC] <= 0.0:
+        return np.inf
+    return (y0[DZC] + math.sqrt(y0[DZC] ** 2 + 2.0 * g * y0[ZC])) / g
+
+
+@njit(cache=True, error_model="numpy")
+def _body_ground_time(y0, p):
+    """Earliest τ at which z_c − l_b |sin φ| reaches 0: |sin φ| is not smooth, so
+    safe steps use its Lipschitz bound l_b |φ̇|max on the lower bound
+    b + (ż − L) s − g s²/2 of the clearance (never past a root)."""
+    g, l_b = p[P_G], p[P_LB]
+    L = l_b * _rate_bounds(y0, p)[2]
+    tau_max = _com_ground_time(y0, p)
+    tau = 0.0
+    tol = 1e-16 * p[P_R0]
+    for _ in range(100000):
+        _, _, ph, _ = _flight_angles(tau, y0, p)
+        b = y0[ZC] + y0[DZC] * tau - 0.5 * g * tau * tau - l_b * abs(math.sin(ph))
+        if b <= tol:
+            break
+        rate = y0[DZC] - g * tau - L
+        tau += (rate + math.sqrt(rate * rate + 2.0 * g * b)) / g
+        if tau > tau_max:
+            return np.inf
+    return tau if tau > 0.0 else np.inf
+
+
+@njit(error_model="numpy")  # not cached: it compiles the shared root finder in
+def event_time(k, y0, p):
+    """Exact firing times of the flight guards from the closed-form flight."""
+    g, r0 = p[P_G], p[P_R0]
+    if k == TOUCHDOWN:
+        dal_max, ddal_max, _ = _rate_bounds(y0, p)
+        m = r0 * (ddal_max + dal_max * dal_max)
+        z0, dz0 = y0[ZC], y0[DZC]
+        tau_max = (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + r0))) / g
+        return first_downcrossing(_foot_height, y0, p, g + m, max(m - g, 0.0), tau_max, r0)
+    if k == APEX:
+        return y0[DZC] / g if y0[DZC] > 0.0 else np.inf
+    if k == COM_GROUND:
+        return _com_ground_time(y0, p)
+    if k == BODY_GROUND:
+        return _body_ground_time(y0, p) if body_clearance(y0, p) > 0.0 else np.inf
+    return np.inf
+
+
 PHASES = (
-    Phase("flight", max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
     Phase("stance", max_duration=60.0, overrun=Status.STUCK),
 )
 
@@ -281,6 +415,8 @@ SYSTEM = HybridSystem(
     vector_field=vector_field,
     guard=guard,
     reset=reset,
+    flow=flow,
+    event_time=event_time,
     max_step=max_step,
 )
 

@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
+from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
 from ..params import ParameterError, Params, param
@@ -180,60 +181,20 @@ def _foot_height(tau, y0, p):
     return h, y0[DZC] - g * tau + r0 * y0[DAL] * math.sin(a)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(error_model="numpy")
 def _first_touchdown(y0, p):
-    """Earliest τ > 0 at which the foot height h(τ) crosses zero downwards, by the
-    half-open rule (a foot below or at the ground at τ = 0 must rise first).
-
-    h'' lies in [−g − r0 α̇², r0 α̇² − g], so h is bounded by parabolas around any
-    point. Stepping to the first root of the lower bound (while h > 0) or of the
-    upper bound (while h ≤ 0) can never jump over a root, even when the
-    somersaulting leg makes h non-monotone (CONVENTIONS.md); near a simple root
-    each step is a Newton step from the safe side."""
+    """Earliest τ > 0 at which the foot height h(τ) crosses zero downwards
+    (:func:`hopsim.hybrid.roots.first_downcrossing`): h'' lies in
+    [−g − r0 α̇², r0 α̇² − g]."""
     g, r0 = p[P_G], p[P_R0]
     z0, dz0, da = y0[ZC], y0[DZC], y0[DAL]
-    m_low = g + r0 * da * da
-    m_up = max(r0 * da * da - g, 0.0)
     # past this time the COM is more than r0 below ground: the foot surely is too
     tau_max = (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + r0))) / g
-    tau = 0.0
-    h, dh = _foot_height(tau, y0, p)
-    tol = 1e-16 * r0
-    for _ in range(10000):  # arming: wait until the foot is strictly above ground
-        if h > tol:
-            break
-        if dh <= 0.0 and m_up == 0.0:
-            return np.inf  # never rises: not armed, the fall guard takes over
-        if m_up > 0.0:  # first root of the upper bound h + h' s + m_up s²/2
-            s = (-dh + math.sqrt(dh * dh - 2.0 * m_up * min(h, 0.0))) / m_up
-        else:  # h is concave: its tangent lies above it
-            s = -h / dh
-        tau += max(s, 1e-15 * (1.0 + tau))
-        if tau > tau_max:
-            return np.inf
-        h, dh = _foot_height(tau, y0, p)
-    for _ in range(10000):  # descent: safe steps on the lower bound
-        s = (dh + math.sqrt(dh * dh + 2.0 * m_low * max(h, 0.0))) / m_low
-        if h <= tol or s <= 1e-15 * (1.0 + tau):
-            break
-        tau += s
-        if tau > tau_max:
-            return np.inf
-        h, dh = _foot_height(tau, y0, p)
-    for _ in range(3):  # polish with Newton from the left
-        if dh >= 0.0 or h <= 0.0:
-            break
-        tau -= h / dh
-        h, dh = _foot_height(tau, y0, p)
-    for _ in range(64):  # report the post-trigger side (half-open rule)
-        if h <= 0.0:
-            break
-        tau = np.nextafter(tau, np.inf)
-        h, dh = _foot_height(tau, y0, p)
-    return tau
+    m = r0 * da * da
+    return first_downcrossing(_foot_height, y0, p, g + m, max(m - g, 0.0), tau_max, r0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(error_model="numpy")  # not cached: it compiles the shared root finder in
 def event_time(k, y0, p):
     """Exact firing times of the flight guards from the closed-form flight."""
     g = p[P_G]
