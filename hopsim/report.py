@@ -565,7 +565,7 @@ def run_passive_gaits_scenario(scenario: Scenario, out: Path, figures: bool = Tr
 
     out.mkdir(parents=True, exist_ok=True)
     model = scenario.build_model()
-    log.info("passive gaits over %d speeds", len(scenario.options.get("speeds", ())) or 29)
+    log.info("passive gaits over the speed grid, the exact family and Fig. 61's flights")
     res = passive_gaits(model, Options.parse(scenario.options, model=type(model)))
     table = res.table()
     with (out / "gait_sets.csv").open("w", newline="") as fh:

@@ -336,6 +336,13 @@ def _com_ground_time(y0, p):
     return (y0[DZC] + math.sqrt(y0[DZC] ** 2 + 2.0 * g * y0[ZC])) / g
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _body_clearance_at(tau, y0, p):
+    """z_c − l_b |sin φ| at τ into a passive flight."""
+    _, _, ph, _ = _flight_angles(tau, y0, p)
+    return y0[ZC] + y0[DZC] * tau - 0.5 * p[P_G] * tau * tau - p[P_LB] * abs(math.sin(ph))
+
+
 @njit(cache=True, error_model="numpy")
 def _body_ground_time(y0, p):
     """Earliest τ at which z_c − l_b |sin φ| reaches 0: |sin φ| is not smooth, so
@@ -346,15 +353,21 @@ def _body_ground_time(y0, p):
     tau_max = _com_ground_time(y0, p)
     tau = 0.0
     tol = 1e-16 * p[P_R0]
+    b = body_clearance(y0, p)
     for _ in range(100000):
-        _, _, ph, _ = _flight_angles(tau, y0, p)
-        b = y0[ZC] + y0[DZC] * tau - 0.5 * g * tau * tau - l_b * abs(math.sin(ph))
-        if b <= tol:
-            break
         rate = y0[DZC] - g * tau - L
-        tau += (rate + math.sqrt(rate * rate + 2.0 * g * b)) / g
+        s = (rate + math.sqrt(rate * rate + 2.0 * g * max(b, 0.0))) / g
+        if b <= tol or s <= 1e-15 * (1.0 + tau):  # at the root, to rounding
+            break
+        tau += s
         if tau > tau_max:
             return np.inf
+        b = _body_clearance_at(tau, y0, p)
+    for _ in range(64):  # report the post-trigger side (half-open rule)
+        if b <= 0.0:
+            break
+        tau = np.nextafter(tau, np.inf)
+        b = _body_clearance_at(tau, y0, p)
     return tau if tau > 0.0 else np.inf
 
 
