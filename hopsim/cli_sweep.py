@@ -1,4 +1,5 @@
-"""Command line: ``hopsim sweep basin ...`` (parallel sweeps with resume).
+"""Command line: ``hopsim sweep basin ...`` and ``hopsim sweep scenario NAME
+--grid ...`` (parallel sweeps with resume).
 
 Wired into ``hopsim`` (:mod:`hopsim.cli`) by :func:`register`.
 """
@@ -7,7 +8,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 from pathlib import Path
+
+import pyarrow.csv as pacsv
 
 from .params import ParameterError
 
@@ -64,6 +68,42 @@ def cmd_basin(args: argparse.Namespace) -> int:
     return 0
 
 
+def _grid(pairs: list[str]) -> dict[str, list[float]]:
+    from .analysis.sweep import parse_values
+
+    axes = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise ParameterError(f"--grid expects NAME=VALUES, got {pair!r}")
+        name, values = (s.strip() for s in pair.split("=", 1))
+        axes[name] = parse_values(values, f"--grid {name}")
+    return axes
+
+
+def cmd_scenario(args: argparse.Namespace) -> int:
+    from .scenario_sweep import run_scenario_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    out = Path(args.out or f"sweeps/{args.name}")
+    logging.getLogger("hopsim").setLevel(logging.WARNING)  # the bar, not every run's stages
+    res = run_scenario_sweep(
+        args.name,
+        _grid(args.grid or []),
+        out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        restart=args.restart,
+        progress=not args.quiet,
+    )
+    csv = out / "results.csv"
+    pacsv.write_csv(res.table, csv)
+    summary = {"sweep": f"scenario {args.name}", **res.summary(), "results": str(csv)}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``sweep`` subcommand (with its kinds) to ``hopsim``'s subparsers."""
     sweep = subparsers.add_parser(
@@ -100,3 +140,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     b.add_argument("--no-figures", action="store_true", help="write no figures")
     b.add_argument("--quiet", action="store_true", help="no progress bar")
     b.set_defaults(func=cmd_basin)
+    s = kinds.add_parser(
+        "scenario",
+        help="scan a scenario over parameters, starts or gains (one run per point)",
+        description="Run a scenario (kind simulate or control) at every point of a grid of "
+        "--set-able names and tabulate the outcome, the steps, the control metrics and each "
+        "number the thesis quotes beside ours. Values: a,b,c or START:STOP:COUNT.",
+    )
+    s.add_argument("name", help="scenario name (see 'hopsim list')")
+    s.add_argument(
+        "--grid",
+        action="append",
+        metavar="NAME=VALUES",
+        help="an axis, e.g. gamma_Omega=0.1:1:10 (repeat for a product grid)",
+    )
+    s.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    s.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786")
+    s.add_argument("--out", help="results folder (default: sweeps/NAME)")
+    s.add_argument("--restart", action="store_true", help="discard the results already in --out")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=cmd_scenario)
