@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_family.py
 	$(BIN)/python bench/bench_sweep.py
 	$(BIN)/python bench/bench_hyon_emura.py
+	$(BIN)/python bench/bench_monopod_map.py
 
 lint: $(STAMP)
 	$(BIN)/ruff format --check hopsim tests bench

@@ -487,3 +487,21 @@ def test_bad_backend_raises(ball_cls):
     ball = ball_cls()
     with pytest.raises(ValueError, match="backend"):
         simulate(ball, backend="fortran")
+
+
+def test_a_replaced_system_compiles_its_own_kernel():
+    """dataclasses.replace() of a system (here: the monopod with its flight
+    integrated instead of in closed form) must not reuse the original's kernel."""
+    import dataclasses
+
+    from hopsim.hybrid.compiled import build_section_map
+    from hopsim.models.monopod import STANCE, SYSTEM, Monopod
+
+    phases = tuple(dataclasses.replace(ph, closed_form=False) for ph in SYSTEM.phases)
+    other = dataclasses.replace(SYSTEM, phases=phases, flow=None, event_time=None)
+    assert other._kernel_cache is not SYSTEM._kernel_cache and not other._kernel_cache
+    model = Monopod()
+    y0, p = model.approximate_passive_gait(1.3, 0.17), model.pack()
+    a = build_section_map(SYSTEM, "touchdown")(y0, STANCE, p, 60.0, 1e-11, 1e-12)[3]
+    b = build_section_map(other, "touchdown")(y0, STANCE, p, 60.0, 1e-11, 1e-12)[3]
+    assert 0.0 < np.max(np.abs(a - b)) < 1e-9  # two paths, one answer
