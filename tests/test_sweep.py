@@ -200,6 +200,14 @@ def test_progress_line():
     assert "500/1000 points" in text and "50.0%" in text and "points/s" in text and "ETA" in text
 
 
+def test_progress_line_of_slow_points():
+    """Whole scenario runs per point: the rate reads as seconds per point."""
+    bar = Progress(10, label="scan", stream=io.StringIO(), every=0.0)
+    bar.t0 -= 12.0  # 12 s elapsed
+    bar.done = 3
+    assert "4.0 s/point" in bar.line() and "points/s" not in bar.line()
+
+
 # --------------------------------------------------------------------------- backends
 
 

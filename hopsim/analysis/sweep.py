@@ -365,10 +365,12 @@ class Progress:
         eta = (self.total - self.done) / rate if rate > 0 else math.inf
         if self.done >= self.total:
             eta = 0.0
+        # slow points (whole runs of a scenario scan) read better as seconds per point
+        speed = f"{rate:,.0f} points/s" if rate >= 1.0 or rate == 0.0 else f"{1 / rate:.1f} s/point"
         return (
             f"{self.label} [{'#' * filled}{'.' * (self.width - filled)}] "
             f"{self.done}/{self.total} points {100 * frac:5.1f}%  "
-            f"{rate:,.0f} points/s  elapsed {_hms(dt)}  ETA {_hms(eta)}"
+            f"{speed}  elapsed {_hms(dt)}  ETA {_hms(eta)}"
         )
 
     def draw(self, force: bool = False) -> None:
