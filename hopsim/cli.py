@@ -10,18 +10,9 @@ import time
 from pathlib import Path
 
 from . import cli_gaits, cli_sweep, scenarios
+from .cli_args import assignments
 from .hybrid.simulate import BACKENDS
 from .params import ParameterError
-
-
-def _settings(pairs: list[str]) -> dict[str, str]:
-    out = {}
-    for pair in pairs:
-        if "=" not in pair:
-            raise ParameterError(f"--set expects name=value, got {pair!r}")
-        name, value = pair.split("=", 1)
-        out[name.strip()] = value.strip()
-    return out
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -64,7 +55,7 @@ def _print_gaits(summary: dict) -> None:
 def cmd_run(args: argparse.Namespace) -> int:
     from .report import run_scenario
 
-    sc = scenarios.load(args.name).with_settings(_settings(args.set or []))
+    sc = scenarios.load(args.name).with_settings(assignments(args.set, "--set"))
     out = Path(args.out) if args.out else Path("reports") / sc.name
     print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
     rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)

@@ -27,6 +27,7 @@ import time
 
 import numpy as np
 
+from .cli_args import assignment
 from .params import ParameterError
 
 _OPS = {
@@ -73,10 +74,8 @@ def _pairs(items: list[str] | None, what: str) -> dict[str, float]:
         for pair in item.split(","):
             if not pair.strip():
                 continue
-            if "=" not in pair:
-                raise ParameterError(f"{what} expects name=value, got {pair!r}")
-            name, value = pair.split("=", 1)
-            out[name.strip()] = number(value)
+            name, value = assignment(pair, what)
+            out[name] = number(value)
     return out
 
 

@@ -13,15 +13,13 @@ from pathlib import Path
 
 import pyarrow.csv as pacsv
 
+from .cli_args import assignments
 from .params import ParameterError
 
 
-def _settings(pairs: list[str]) -> dict[str, float]:
+def _settings(pairs: list[str] | None) -> dict[str, float]:
     out = {}
-    for pair in pairs:
-        if "=" not in pair:
-            raise ParameterError(f"--set expects name=value, got {pair!r}")
-        name, value = (s.strip() for s in pair.split("=", 1))
+    for name, value in assignments(pairs, "--set").items():
         try:
             out[name] = float(value)
         except ValueError:
@@ -50,7 +48,7 @@ def cmd_basin(args: argparse.Namespace) -> int:
         tol=args.tol,
         rtol=args.rtol,
         atol=args.atol,
-        params=_settings(args.set or []),
+        params=_settings(args.set),
         chunk_size=args.chunk,
         workers=args.workers,
         scheduler=args.scheduler,
@@ -68,16 +66,13 @@ def cmd_basin(args: argparse.Namespace) -> int:
     return 0
 
 
-def _grid(pairs: list[str]) -> dict[str, list[float]]:
+def _grid(pairs: list[str] | None) -> dict[str, list[float]]:
     from .analysis.sweep import parse_values
 
-    axes = {}
-    for pair in pairs:
-        if "=" not in pair:
-            raise ParameterError(f"--grid expects NAME=VALUES, got {pair!r}")
-        name, values = (s.strip() for s in pair.split("=", 1))
-        axes[name] = parse_values(values, f"--grid {name}")
-    return axes
+    return {
+        name: parse_values(values, f"--grid {name}")
+        for name, values in assignments(pairs, "--grid").items()
+    }
 
 
 def cmd_scenario(args: argparse.Namespace) -> int:
@@ -89,7 +84,7 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     logging.getLogger("hopsim").setLevel(logging.WARNING)  # the bar, not every run's stages
     res = run_scenario_sweep(
         args.name,
-        _grid(args.grid or []),
+        _grid(args.grid),
         out,
         workers=args.workers,
         scheduler=args.scheduler,
