@@ -505,6 +505,13 @@ def _observe(y, mode, p, u):
 # --------------------------------------------------------------------------- model
 
 
+def foot_on_ground(alpha: float, alphad: float, r: float, rd: float) -> dict[str, float]:
+    """The COM slots of a stance state, the foot on the ground at x_f = x_c + r sin α:
+    z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α."""
+    s, c = math.sin(alpha), math.cos(alpha)
+    return {"z_c": r * c, "xd_c": -rd * s - r * alphad * c, "zd_c": rd * c - r * alphad * s}
+
+
 @dataclasses.dataclass(frozen=True)
 class MonopodParams(Params):
     """S Table 6, the joint damping of S §5.3.6 (Table 10: C_h = 0.001,
@@ -640,12 +647,9 @@ class Monopod(Model):
         z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α.
         ``r`` defaults to r0 (the state just after a touchdown)."""
         r = self.params.r0 if r is None else float(r)
-        s, c = math.sin(alpha), math.cos(alpha)
         return self.state(
             x_c=x_c,
-            xd_c=-rd * s - r * alphad * c,
-            z_c=r * c,
-            zd_c=rd * c - r * alphad * s,
+            **foot_on_ground(alpha, alphad, r, rd),
             alpha=alpha,
             alphad=alphad,
             phi=phi,
@@ -670,12 +674,7 @@ class Monopod(Model):
         )
 
         def stance_com(v: dict[str, float]) -> dict[str, float]:
-            s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
-            return {
-                "z_c": r0 * c,
-                "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
-                "zd_c": v["rd"] * c - r0 * v["alphad"] * s,
-            }
+            return foot_on_ground(v["alpha"], v["alphad"], r0, v["rd"])
 
         touchdown = Section(
             "touchdown",
@@ -710,13 +709,7 @@ class Monopod(Model):
             return
         if not 0.0 < y[R] <= pr.r0:
             raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
-        s, c = math.sin(y[AL]), math.cos(y[AL])
-        want = {
-            "z_c": y[R] * c,
-            "xd_c": -y[DR] * s - y[R] * y[DAL] * c,
-            "zd_c": y[DR] * c - y[R] * y[DAL] * s,
-        }
-        for name, value in want.items():
+        for name, value in foot_on_ground(y[AL], y[DAL], y[R], y[DR]).items():
             got = y[STATE_NAMES.index(name)]
             if abs(got - value) > 1e-9 * (1.0 + abs(value)):
                 raise ParameterError(
