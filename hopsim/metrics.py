@@ -59,6 +59,15 @@ def _nth(traj: Trajectory, kind: str, index: str) -> Event | None:
     return events[i - 1] if 0 < i <= len(events) else None
 
 
+def _last_values(
+    traj: Trajectory, kind: str, side: str, name: str, n: int, step: int = 1
+) -> list[float]:
+    """NAME on ``side`` ("before"/"after") of the last ``n`` events of ``kind``,
+    every ``step``-th counted back from the last one."""
+    events = traj.events_of(kind)[::-1][::step][:n]
+    return [event_value(traj, e, name, side == "after") for e in events]
+
+
 def evaluate(traj: Trajectory, expr: str) -> float | None:
     """Value of ``expr`` on ``traj``; None when the run has no such event."""
     head, *args = expr.split(":")
@@ -72,22 +81,15 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
         ev = _nth(traj, args[0], args[1])
         return None if ev is None else event_value(traj, ev, args[3], args[2] == "after")
     if head == "apex_change" and len(args) == 2:
-        apexes = traj.events_of("apex")[-int(args[1]) :]
-        if len(apexes) < 2:
-            return None
-        vals = [event_value(traj, e, args[0], after=False) for e in apexes]
-        return float(np.max(vals) - np.min(vals))
+        vals = _last_values(traj, "apex", "before", args[0], int(args[1]))
+        return float(np.ptp(vals)) if len(vals) >= 2 else None
     if head == "spread" and len(args) in (4, 5) and args[1] in ("before", "after"):
         step = int(args[4]) if len(args) == 5 else 1
-        events = traj.events_of(args[0])[::-1][::step][: int(args[3])]
-        if len(events) < 2:
-            return None
-        vals = [event_value(traj, e, args[2], args[1] == "after") for e in events]
-        return float(np.max(vals) - np.min(vals))
+        vals = _last_values(traj, args[0], args[1], args[2], int(args[3]), step)
+        return float(np.ptp(vals)) if len(vals) >= 2 else None
     if head == "max_abs" and len(args) == 4 and args[1] in ("before", "after"):
-        events = traj.events_of(args[0])[-int(args[3]) :]
-        vals = [abs(event_value(traj, e, args[2], args[1] == "after")) for e in events]
-        return float(np.max(vals)) if vals else None
+        vals = _last_values(traj, args[0], args[1], args[2], int(args[3]))
+        return float(np.max(np.abs(vals))) if vals else None
     if head == "change" and len(args) == 5 and args[1] in ("before", "after"):
         t0, t1 = float(args[3]), float(args[4])
         inside = [e for e in traj.events_of(args[0]) if t0 <= e.t < t1]
