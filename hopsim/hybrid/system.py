@@ -97,6 +97,14 @@ class Guard:
                    start_violation=Status.FELL if at_start else None,
                    description=description)  # fmt: skip
 
+    @classmethod
+    def contact_lost(cls, phase: str = "stance") -> Guard:
+        """The terminal guard on the normal ground force: below 0 the leg would
+        pull on the ground (the run ends as contact lost; scenarios may disable it)."""
+        return cls("contact_lost", phase, -1, None, kind="contact_lost",
+                   outcome=Status.CONTACT_LOST,
+                   description="normal ground force below 0")  # fmt: skip
+
     def __post_init__(self) -> None:
         if self.direction not in (-1, 1):
             raise ValueError(f"guard {self.name!r}: direction must be +1 or -1")

@@ -409,15 +409,7 @@ GUARDS = (
     Guard.fall(
         "body_ground_stance", "stance", -1, "body end z_c − l_b |sin φ| below ground", at_start=True
     ),
-    Guard(
-        "contact_lost",
-        "stance",
-        -1,
-        None,
-        kind="contact_lost",
-        outcome=Status.CONTACT_LOST,
-        description="normal ground force below 0",
-    ),
+    Guard.contact_lost(),
 )
 
 SYSTEM = HybridSystem(

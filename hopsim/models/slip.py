@@ -231,15 +231,7 @@ GUARDS = (
     Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
     Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
     Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
-    Guard(
-        "contact_lost",
-        "stance",
-        -1,
-        None,
-        kind="contact_lost",
-        outcome=Status.CONTACT_LOST,
-        description="normal ground force below 0",
-    ),
+    Guard.contact_lost(),
 )
 
 SYSTEM = HybridSystem(
