@@ -227,3 +227,25 @@ def assert_finite(tr) -> None:
     for e in tr.events:
         assert np.all(np.isfinite(e.y_before)) and np.all(np.isfinite(e.y_after))
         assert math.isfinite(e.t)
+
+
+# --------------------------------------------------------------------------- scenario runs
+
+
+@pytest.fixture(scope="session")
+def scenario_report(tmp_path_factory):
+    """``scenario_report(name)``: the scenario run at full length without figures
+    or animation, once per test session (several test files read the same runs);
+    treat the report as read-only."""
+    from hopsim.report import run_scenario
+    from hopsim.scenarios import load
+
+    cache = {}
+
+    def run(name: str):
+        if name not in cache:
+            folder = tmp_path_factory.mktemp(name)
+            cache[name] = run_scenario(load(name), folder, figures=False, animation=False)
+        return cache[name]
+
+    return run

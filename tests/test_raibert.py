@@ -18,14 +18,17 @@ from hopsim.control.raibert import (
 )
 from hopsim.metrics import evaluate
 from hopsim.models import get_model
-from hopsim.models.monopod import Monopod
+from hopsim.models.monopod import Monopod, touchdown_loss
 from hopsim.params import ParameterError
-from hopsim.report import run_scenario
 from hopsim.scenarios import load
 
 # S Table 6 with K_h = 0 (S §5.2)
 M, G, K_R, R0, J_L = 1.007, 9.81, 2000.0, 0.23124, 0.002
 TABLE_9 = {"alpha": 0.1672, "alphad": -4.2451, "phi": -0.2363, "phid": -0.0023, "rd": -1.3493}
+TABLE_9_DIGIT = 5e-5  # half a unit of Table 9's fourth decimal: its printed precision
+# The test_regression_* pins (and the counts in test_summaries) are values of our
+# own runs, hopsim at commit 22d9026 with E_v,des = m g z_c,des + (m g)²/(2 K_r)
+# (eq. (62), hopsim.control.raibert), not thesis values.
 
 
 @pytest.fixture(scope="module")
@@ -55,11 +58,10 @@ def scenario_run(name: str, t_end: float | None = None, **changes: float):
 
 
 @pytest.fixture(scope="module")
-def reports(tmp_path_factory):
+def reports(scenario_report):
     """Both scenarios through the command line's runner (closed and open loop)."""
     names = ("raibert-constant-speed", "raibert-a-to-b")
-    return {n: run_scenario(load(n), tmp_path_factory.mktemp(n), figures=False,
-                            animation=False) for n in names}  # fmt: skip
+    return {n: scenario_report(n) for n in names}
 
 
 @pytest.fixture(scope="module")
@@ -89,7 +91,9 @@ def test_stance_law_by_hand(plant):
     y = loop.state(**plant.named(plant.stance_state(al, dal, ph, dph, dr, r=r)))
     z, dz = r * math.cos(al), dr * math.cos(al) - r * dal * math.sin(al)
     E_v = M * G * z + 0.5 * M * dz**2 + 0.5 * K_R * (r - R0 - M * G / K_R) ** 2  # eq. (61)
-    f = -30.0 * (E_v - M * G * 0.3) * dr  # eq. (60), (62): γ_E = 30, z_c,des = 0.3
+    # eq. (62): E_v (61) at the desired apex z_c,des = 0.3 (ż_c = 0, r = r0)
+    E_v_des = M * G * 0.3 + 0.5 * K_R * (M * G / K_R) ** 2
+    f = -30.0 * (E_v - E_v_des) * dr  # eq. (60): γ_E = 30
     tau = 6.0 * (0.0 - ph) - 0.9 * dph  # eq. (63): K_φ = 6, K_φ̇ = 0.9
     assert f > 0.0  # E_v < E_v,des while the leg extends: the leg pushes
     np.testing.assert_allclose(inputs_at(loop, y, 1), [tau, f, 0.0], rtol=1e-13, atol=1e-13)
@@ -97,11 +101,15 @@ def test_stance_law_by_hand(plant):
     y_in = loop.state(**plant.named(plant.stance_state(al, dal, ph, dph, -dr, r=r)))
     dz_in = -dr * math.cos(al) - r * dal * math.sin(al)
     E_in = M * G * z + 0.5 * M * dz_in**2 + 0.5 * K_R * (r - R0 - M * G / K_R) ** 2
-    f_in = -30.0 * (E_in - M * G * 0.3) * (-dr)
+    f_in = -30.0 * (E_in - E_v_des) * (-dr)
     assert f_in < -1.0
     assert inputs_at(loop, y_in, 1)[1] == 0.0
     plain = loop_of(plant, saturated=False)
     assert inputs_at(plain, y_in, 1)[1] == pytest.approx(f_in, rel=1e-13)
+    # the printed eq. (62), E_v,des = m g z_c,des
+    printed = loop_of(plant, E_v_des_preload=False)
+    f_printed = -30.0 * (E_v - M * G * 0.3) * dr
+    assert inputs_at(printed, y, 1)[1] == pytest.approx(f_printed, rel=1e-13)
 
 
 def test_flight_law_by_hand(plant):
@@ -206,9 +214,6 @@ def test_stance_time_is_the_measured_stance_duration(constant_speed):
         assert at(loop, e, "T_s", after=True) == pytest.approx(t1 - t0, abs=1e-12)
     for e in tr.events_of("touchdown"):
         assert at(loop, e, "t_TD", after=True) == e.t
-    # a stance of the converged gait lasts 65.7 ms, a little more than the
-    # half leg-spring period π sqrt(m/K_r) = 70.5 ms minus the flight's share
-    assert at(loop, lift[-1], "T_s", after=True) == pytest.approx(0.0657, abs=2e-4)
 
 
 def test_touchdown_angle_is_set_at_liftoff(constant_speed):
@@ -224,58 +229,174 @@ def test_touchdown_angle_is_set_at_liftoff(constant_speed):
 # --------------------------------------------------------------------------- constant speed
 
 
-def test_constant_speed_reaches_height_and_speed(constant_speed):
-    """S §5.2.2.1: 'the desired apex height of 0.3 m and forward velocity
-    1.3 m/s are reached'. Measured: apex z_c = 0.2942 m, ẋ_c = 1.2466 m/s.
-    E_v (61) counts the preload energy (m g)²/(2 K_r) in flight and E_v,des (62)
-    does not, so the apex aims 2.5 mm low; the stance's exchange between
-    vertical and horizontal motion costs about 3 mm more. The speed settles 4 %
-    short: with K_ẋ = 0.008 s, 0.4 mm of neutral-point error is 5 cm/s."""
+def touchdowns_plus(loop, tr) -> list[dict[str, float]]:
+    """The Table 9 coordinates of every TD⁺ state of a run."""
+    return [{k: at(loop, e, k, after=True) for k in TABLE_9} for e in tr.events_of("touchdown")]
+
+
+def test_constant_speed_settles_on_table_9(constant_speed):
+    """Thesis check, S §5.2.2.1 and Table 9: the start "was initialized to be
+    already on a converged closed-loop gait", so Table 9 (r = r0, ṙ < 0) is the
+    converged gait's TD⁺ state. Our settled TD⁺ state equals every entry to
+    Table 9's printed four decimals (|Δ| ≤ 5e-5). This needs E_v,des of eq. (62)
+    to count the spring energy kept at the apex (hopsim.control.raibert)."""
     loop, tr = constant_speed
     assert tr.outcome.ok
-    last = tr.events_of("apex")[-1]
-    assert at(loop, last, "z_c") == pytest.approx(0.2942, abs=5e-4)
-    assert abs(at(loop, last, "z_c") - 0.3) < 0.01
-    assert at(loop, last, "xd_c") == pytest.approx(1.2466, abs=1e-3)
-    assert abs(at(loop, last, "xd_c") - 1.3) < 0.06
-    assert len(tr.events_of("liftoff")) == 34
+    last = touchdowns_plus(loop, tr)[-1]
+    for name, want in TABLE_9.items():
+        assert abs(last[name] - want) <= TABLE_9_DIGIT, (name, last[name], want)
 
 
-def test_constant_speed_gait_is_periodic_and_near_table_9(constant_speed):
-    """S Fig. 50–51: the touchdown and lift-off angles stay at fixed points;
-    the thesis starts on its converged gait (Table 9 = its TD⁺ state), and our
-    fixed point lies within 2 % of it in α, α̇, φ and ṙ. The body stays tilted
-    (φ < 0 throughout stance, S Fig. 49)."""
+def test_constant_speed_starts_on_the_converged_gait(constant_speed):
+    """Thesis check, S §5.2.2.1, Fig. 50–51: from the Table 9 start the gait is
+    periodic from the first step on ("the angles remain at fixed points"). The
+    touchdown (TD⁺) and lift-off (LO⁻) angles α and φ of every step, and the
+    apex height and speed, stay within Table 9's printed precision (1e-4) over
+    the whole run."""
     loop, tr = constant_speed
-    td = tr.events_of("touchdown")[-5:]
-    lo = tr.events_of("liftoff")[-5:]
+    td, lo, apexes = (tr.events_of(k) for k in ("touchdown", "liftoff", "apex"))
     for name in ("alpha", "phi"):
         for events, after in ((td, True), (lo, False)):
-            vals = [at(loop, e, name, after) for e in events]
-            assert np.ptp(vals) < 5e-5
-    last = td[-1]
-    for name in ("alpha", "alphad", "phi", "rd"):
-        assert at(loop, last, name, True) == pytest.approx(TABLE_9[name], rel=0.02)
-    assert abs(at(loop, last, "phid", True)) < 0.01  # Table 9: −0.0023
-    stance = tr.mode == 1
-    assert np.max(tr.x("phi")[stance]) < -0.15
+            assert np.ptp([at(loop, e, name, after) for e in events]) < 2 * TABLE_9_DIGIT
+    for name in ("z_c", "xd_c"):
+        assert np.ptp([at(loop, e, name) for e in apexes]) < 2 * TABLE_9_DIGIT
 
 
-def test_constant_speed_inputs(constant_speed):
-    """S Fig. 52: f ≥ 0 (saturated) and f acts; the torque peaks at about
-    30 N m (S §5.4), the swing torque right after each lift-off (α_LO ≈ −α_TD
-    against α_TD,des = 0.176); the attitude torque in stance stays below
-    1.5 N m. The leg never pulls on the ground (F_z > 10 N in stance)."""
-    _, tr = constant_speed
+def test_constant_speed_reaches_the_apex_height(constant_speed):
+    """Thesis check, S §5.2.2.1 and Fig. 49: "the desired apex height of
+    z_c,des = 0.3 m ... [is] reached", at the printed precision of 0.3 m (one
+    decimal). Ours is 3.3 mm short of the set point (the stance exchanges
+    vertical for horizontal and rotational motion, which E_v (61) leaves out);
+    the regression test pins the value."""
+    loop, tr = constant_speed
+    assert round(at(loop, tr.events_of("apex")[-1], "z_c"), 1) == 0.3
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="S §5.2.2.1 says 1.3 m/s is reached; on the gait of its own Table 9 "
+    "(which ours reproduces) the apex speed is 1.229 m/s: Table 9's TD⁺ state "
+    "needs 1.220–1.237 m/s before the impact (test_table_9_implies_the_apex_speed)",
+)
+def test_constant_speed_reaches_the_speed(constant_speed):
+    """Thesis claim, S §5.2.2.1 and Fig. 49: "forward velocity ẋ_c,des = 1.3 m/s
+    [is] reached", at the printed precision (one decimal)."""
+    loop, tr = constant_speed
+    assert round(at(loop, tr.events_of("apex")[-1], "xd_c"), 1) == 1.3
+
+
+def test_table_9_implies_the_apex_speed():
+    """S contradicts itself: Table 9 is not a TD⁺ state of a gait at 1.3 m/s.
+    The touchdown map (56)–(57) (with J_l, CONVENTIONS.md) changes the flight
+    state by μ_TD (J_l cos α, J_l sin α, m r0)/(J_l + m r0²) in (ẋ_c, ż_c, α̇),
+    so the state before the impact is Table 9's plus that vector times μ_TD,
+    and ẋ_c⁻ = ẋ_c⁺ + J_l cos α (α̇⁻ − α̇⁺)/(m r0). An apex speed of 1.3 m/s needs
+    α̇⁻ ≈ 8.4 rad/s, a leg swinging fast through α_TD,des at touchdown, where
+    the overdamped flight PD (67) has settled it (|α̇⁻| ≤ 1 rad/s gives
+    1.220–1.237 m/s; our run lands with α̇⁻ = 0.11 rad/s). The apex height that
+    goes with it is 0.2967 m."""
+    al, dal, rd = TABLE_9["alpha"], TABLE_9["alphad"], TABLE_9["rd"]
+    c, s = math.cos(al), math.sin(al)
+    xd_plus = -rd * s - R0 * dal * c  # the stance kinematics, S eq. (56)
+
+    def pre_impact(dal_minus: float) -> tuple[float, float]:
+        mu = (dal_minus - dal) * (J_L + M * R0**2) / (M * R0)
+        xd = xd_plus + J_L * c * mu / (J_L + M * R0**2)
+        zd = rd * c - R0 * dal * s + J_L * s * mu / (J_L + M * R0**2)
+        return xd, R0 * c + zd**2 / (2 * G)  # apex speed and height
+
+    dal_for_1_3 = dal + (1.3 - xd_plus) * M * R0 / (J_L * c)
+    assert dal_for_1_3 > 8.0
+    assert pre_impact(-1.0)[0] == pytest.approx(1.2200, abs=1e-4)
+    assert pre_impact(1.0)[0] == pytest.approx(1.2369, abs=1e-4)
+    xd, z = pre_impact(0.11)
+    assert xd == pytest.approx(1.2294, abs=2e-4) and z == pytest.approx(0.2967, abs=2e-4)
+
+
+def test_constant_speed_figures_49_and_52(constant_speed):
+    """Thesis checks, S Fig. 49 and 52: the body attitude "does not reach the
+    desired set-point of zero but remains negative" (φ < 0 in every sample);
+    the velocities jump at every touchdown, μ_TD ≠ 0 (eq. (58): energy is lost);
+    f ≥ 0 ("limited to positive values through a saturation") and f acts; the
+    torque peaks at "up to 30 N m" (S §5.4), at its printed precision (two
+    digits)."""
+    loop, tr = constant_speed
+    assert np.all(tr.x("phi") < 0.0)
+    p = loop.plant.pack()
+    n = len(loop.plant.state_names)
+    assert all(touchdown_loss(e.y_before[:n], p) > 0.0 for e in tr.events_of("touchdown"))
     obs = tr.observables
     stance = tr.mode == 1
     assert np.min(obs["f"]) == 0.0 and np.max(obs["f"]) > 1.0
     assert np.all(obs["f"][~stance] == 0.0) and np.all(obs["dK_h"] == 0.0)
-    assert np.max(np.abs(obs["tau"])) == pytest.approx(30.7, abs=0.3)
-    assert np.max(np.abs(obs["tau"][stance])) < 1.5
-    tau_lo = evaluate(tr, "event:liftoff:-1:after:tau")
-    assert tau_lo == pytest.approx(-np.max(np.abs(obs["tau"])), rel=1e-3)
-    assert np.min(obs["F_z"][stance]) > 10.0
+    assert round(np.max(np.abs(obs["tau"]))) == 30
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="S Fig. 52 puts the torque peaks in stance ('the body attitude controller "
+    "requires high peaks at the beginning and ending of each stance phase'); ours "
+    "are the swing torque (67) in the first milliseconds after each lift-off, and "
+    "the attitude torque (63) stays below 1.5 N m in stance",
+)
+def test_constant_speed_torque_peaks_in_stance(constant_speed):
+    """Thesis claim, S §5.2.2.1 and Fig. 52: "high peaks in the torque control
+    during stance": the run's largest |τ| falls in a stance phase."""
+    _, tr = constant_speed
+    assert tr.mode[np.argmax(np.abs(tr.observables["tau"]))] == 1
+
+
+def test_printed_eq_62_settles_short_of_table_9():
+    """S eq. (62) as printed (E_v,des = m g z_c,des, without the spring energy
+    that E_v (61) counts at every apex) aims the apex 2.5 mm low: from the same
+    start the gait drifts off Table 9 (by 3–4 mrad in the touchdown angles) and
+    settles outside its printed precision in every entry."""
+    loop, tr = scenario_run("raibert-constant-speed", E_v_des_preload=False)
+    assert tr.outcome.ok
+    last = touchdowns_plus(loop, tr)[-1]
+    for name, want in TABLE_9.items():
+        assert abs(last[name] - want) > TABLE_9_DIGIT, name
+    td = tr.events_of("touchdown")
+    assert np.ptp([at(loop, e, "alpha", True) for e in td]) > 20 * TABLE_9_DIGIT
+
+
+def test_regression_constant_speed(constant_speed):
+    """Regression: our own run (the note at the top), not thesis values. Apex
+    z_c = 0.2967 m, ẋ_c = 1.2294 m/s, T_s = 65.9 ms (a little less than the
+    half leg-spring period π sqrt(m/K_r) = 70.5 ms), 33 steps in 10 s, peak
+    |τ| = 30.27 N m, the swing torque just after the last lift-off; the attitude
+    torque in stance peaks at 1.42 N m; the smallest normal force is 10.67 N."""
+    loop, tr = constant_speed
+    last = tr.events_of("apex")[-1]
+    assert at(loop, last, "z_c") == pytest.approx(0.29670, abs=5e-6)
+    assert at(loop, last, "xd_c") == pytest.approx(1.22940, abs=5e-6)
+    assert at(loop, tr.events_of("liftoff")[-1], "T_s", True) == pytest.approx(0.06592, abs=5e-6)
+    assert len(tr.events_of("liftoff")) == 33
+    obs = tr.observables
+    stance = tr.mode == 1
+    peak = np.max(np.abs(obs["tau"]))
+    assert peak == pytest.approx(30.27, abs=5e-3)
+    assert evaluate(tr, "event:liftoff:-1:after:tau") == pytest.approx(-peak, rel=1e-3)
+    assert np.max(np.abs(obs["tau"][stance])) == pytest.approx(1.420, abs=5e-4)
+    assert np.min(obs["F_z"][stance]) == pytest.approx(10.67, abs=5e-3)
+
+
+def test_regression_printed_eq_62():
+    """Regression: our own run (the note at the top) with the printed eq. (62), not thesis
+    values; the gait hopsim settled on before E_v,des counted the apex spring
+    energy: apex z_c = 0.2942 m, ẋ_c = 1.2466 m/s, TD⁺ α = 0.1692 rad,
+    α̇ = −4.3186 rad/s, φ = −0.2400 rad, φ̇ = −0.0043 rad/s, ṙ = −1.3337 m/s,
+    34 steps in 10 s, peak |τ| = 30.73 N m."""
+    loop, tr = scenario_run("raibert-constant-speed", E_v_des_preload=False)
+    last = tr.events_of("apex")[-1]
+    assert at(loop, last, "z_c") == pytest.approx(0.29418, abs=5e-6)
+    assert at(loop, last, "xd_c") == pytest.approx(1.24656, abs=5e-6)
+    want = {"alpha": 0.1692, "alphad": -4.3186, "phi": -0.2400, "phid": -0.0043, "rd": -1.3337}
+    got = touchdowns_plus(loop, tr)[-1]
+    for name, value in want.items():
+        assert got[name] == pytest.approx(value, abs=TABLE_9_DIGIT), name
+    assert len(tr.events_of("liftoff")) == 34
+    assert np.max(np.abs(tr.observables["tau"])) == pytest.approx(30.73, abs=5e-3)
 
 
 def test_metrics_negative_index(constant_speed):
@@ -291,9 +412,12 @@ def test_metrics_negative_index(constant_speed):
 
 
 def test_a_to_b_stops_at_the_target(a_to_b):
-    """S §5.2.2.2: from a crouched stand the robot accelerates to about
-    0.13 m/s, stops at x = 1 m and hops in place with α, φ → 0 and f → 0.
-    Measured: peak 0.134 m/s, overshoot to 1.026 m, x = 0.9995 m after 30 s."""
+    """Thesis checks, S §5.2.2.2, Fig. 55–58: the robot "accelerates till
+    reaching a velocity of about 0.13 m/s" (printed precision: two decimals),
+    "decelerates to stop at x = 1 m, where it keeps hopping vertically" with
+    α, φ → 0 (Fig. 57), "f converges to zero", and "the hip torque reaches values
+    of more than 3 Nm during movement". The thresholds 1 cm, 1e-3 and 1e-4 N
+    are ours (the thesis shows plots)."""
     loop, tr = a_to_b
     assert tr.outcome.ok
     apexes = tr.events_of("apex")
@@ -301,14 +425,26 @@ def test_a_to_b_stops_at_the_target(a_to_b):
     assert abs(at(loop, last, "x_c") - 1.0) < 0.01
     assert abs(at(loop, last, "xd_c")) < 1e-3
     assert abs(at(loop, last, "alpha")) < 1e-3 and abs(at(loop, last, "phi")) < 1e-3
-    speeds = [at(loop, e, "xd_c") for e in apexes]
-    assert max(speeds) == pytest.approx(0.134, abs=0.005)
-    assert np.max(tr.x("x_c")) < 1.03
+    assert round(max(at(loop, e, "xd_c") for e in apexes), 2) == 0.13
     obs = tr.observables
     late = tr.t > tr.t[-1] - 2.0
     assert np.max(obs["f"][late]) < 1e-4
-    assert 3.0 < np.max(np.abs(obs["tau"])) < 4.0  # 'more than 3 N m during movement'
-    assert len(tr.events_of("liftoff")) == 100
+    assert np.max(np.abs(obs["tau"])) > 3.0
+
+
+def test_regression_a_to_b(a_to_b):
+    """Regression: our own run (the note at the top), not thesis values. Peak apex speed
+    0.1330 m/s at apex 13, overshoot to x = 1.0226 m, x = 0.99978 m at the last
+    apex after 30 s, 99 steps, peak |τ| = 3.408 N m."""
+    loop, tr = a_to_b
+    apexes = tr.events_of("apex")
+    speeds = [at(loop, e, "xd_c") for e in apexes]
+    assert max(speeds) == pytest.approx(0.13302, abs=5e-6)
+    assert int(np.argmax(speeds)) + 1 == 13
+    assert np.max(tr.x("x_c")) == pytest.approx(1.02261, abs=5e-6)
+    assert at(loop, apexes[-1], "x_c") == pytest.approx(0.99978, abs=5e-6)
+    assert len(tr.events_of("liftoff")) == 99
+    assert np.max(np.abs(tr.observables["tau"])) == pytest.approx(3.408, abs=5e-4)
 
 
 def test_a_to_b_speed_target_at_liftoff(a_to_b):
@@ -334,7 +470,9 @@ def test_printed_eq_68_runs_away():
 def test_summaries(reports):
     """Every compare row of both scenarios finds its value; the open loop of the
     Table 9 start falls within half a second (the body hits the ground), the
-    crouched start hops in place passively; the leg never pulls on the ground."""
+    crouched start hops in place passively; the leg never pulls on the ground.
+    The peak torque and the step counts are regression values of our own run
+    (the note at the top), not thesis values."""
     cs = reports["raibert-constant-speed"].summary
     ab = reports["raibert-a-to-b"].summary
     for s in (cs, ab):
@@ -344,10 +482,10 @@ def test_summaries(reports):
     assert cs["open_loop_outcome"]["status"] == "fell"
     assert ab["open_loop_outcome"]["status"] == "completed"
     rows = {r["quantity"]: r for r in cs["comparison"]}
-    assert rows["peak |tau| over the run [N m]"]["ours"] == pytest.approx(30.73, abs=0.05)
+    assert rows["peak |tau| over the run [N m]"]["ours"] == pytest.approx(30.27, abs=5e-3)
     assert cs["controller"]["mode"] == "constant speed"
     assert ab["controller"]["mode"] == "point to point"
-    assert cs["steps"] == 34 and ab["steps"] == 100
+    assert cs["steps"] == 33 and ab["steps"] == 99
 
 
 # --------------------------------------------------------------------------- parameters
@@ -358,6 +496,12 @@ def test_registry_and_description(plant):
     d = RaibertController.for_plant(plant).describe()
     assert d["mode"] == "constant speed" and d["xd_c_des"] == 1.3 and d["saturated"] is True
     assert d["eq_67"].startswith("corrected")
+    assert "(m g)^2/(2 K_r)" in d["eq_62"]
+    assert (
+        RaibertController.for_plant(plant, E_v_des_preload=False)
+        .describe()["eq_62"]
+        .startswith("as printed")
+    )
     d = RaibertController.for_plant(plant, K_x=0.2, x_c_des=1.0).describe()
     assert d["mode"] == "point to point" and d["x_c_des"] == 1.0 and "xd_c_des" not in d
     assert RaibertController.state_units["T_s"] == "s"
@@ -376,6 +520,7 @@ def test_registry_and_description(plant):
         ({"sign_alpha": 0.5}, r"sign_alpha must be -1 or \+1"),
         ({"sign_x": 2.0}, r"sign_x must be -1 or \+1"),
         ({"saturated": 0.5}, "saturated must be true/false"),
+        ({"E_v_des_preload": 2.0}, "E_v_des_preload must be true/false"),
         ({"T_s0": -0.1}, "T_s0 must be >= 0"),
         ({"K_z": 1.0}, "unknown parameter.*K_z; known: gamma_E"),
     ],

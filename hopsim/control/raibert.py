@@ -8,11 +8,9 @@ and holds the body in stance. Three tasks (S §5.2.1):
 
       f = −γ_E (E_v − E_v,des) ṙ                                eq. (60)
       E_v = m g z_c + ½ m ż_c² + ½ K_r (r − r0 − m g/K_r)²        eq. (61)
-      E_v,des = m g z_c,des                                      eq. (62)
+      E_v,des = m g z_c,des + (m g)²/(2 K_r)                     eq. (62), see below
 
   saturated to f ≥ 0 as in the thesis's simulations (S Fig. 52). In flight f = 0.
-  E_v counts the spring's preload energy (m g)²/(2 K_r) in flight while E_v,des
-  does not, so the apex aims about (m g)/(2 K_r) ≈ 2.5 mm below z_c,des.
 * **Body attitude**, stance: τ = K_φ (φ_des − φ) − K_φ̇ φ̇               eq. (63).
 * **Forward speed**, flight, by foot placement:
 
@@ -28,7 +26,20 @@ and holds the body in stance. Three tasks (S §5.2.1):
   ẋ_max) (eq. (68), sign corrected); K_x = 0 keeps the constant ẋ_c,des of
   Table 8.
 
-Errata (tests/test_raibert.py shows both in closed loop):
+Errata (tests/test_raibert.py shows each in closed loop):
+
+* **Eq. (62).** S takes E_v,des as "the gravitational potential energy at the
+  desired apex height", as if E_v at an apex were m g z_c. But E_v of (61) at
+  an apex (ż_c = 0, r = r0) is m g z_c + (m g)²/(2 K_r): the preloaded spring
+  keeps the energy (m g)²/(2 K_r) through the flight ("in the computation of
+  the elastic energy the spring preload is considered"). The two printed
+  equations together aim the apex (m g)/(2 K_r) ≈ 2.5 mm below z_c,des.
+  S §5.2.1 does the vertical task "in the same way as ... section 3", whose
+  E_des (eq. (16)) counts the spring energy the robot keeps at the apex,
+  (m_TO g)²/(2 K_r). With the term, the closed loop settles on S Table 9 (the
+  converged gait's TD⁺ state) in all five entries to their four printed
+  decimals; with the printed (62) it misses them by 1.2–1.7 % (and φ̇ by 90 %).
+  ``E_v_des_preload = 1`` (the default) adds the term, 0 runs the printed (62).
 
 * **Eq. (67).** The hip torque acts +τ on the body and −τ on the leg
   (S eq. (53), (93): J_b φ̈ + K_h (φ − α) = τ and J_l α̈ = −J_b φ̈), so in flight
@@ -124,9 +135,18 @@ def vertical_energy(y, p):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def leg_force(y, p, gamma_E, z_c_des, saturated):
-    """f = −γ_E (E_v − m g z_c,des) ṙ, S eq. (60) with (62); f ≥ 0 if ``saturated``."""
-    f = -gamma_E * (vertical_energy(y, p) - p[P_M] * p[P_G] * z_c_des) * y[DR]
+def desired_vertical_energy(z_c_des, p, preload):
+    """E_v,des = m g z_c,des + ``preload`` (m g)²/(2 K_r), S eq. (62): with
+    ``preload`` = 1, E_v of eq. (61) at an apex at z_c,des (ż_c = 0, r = r0, the
+    spring keeps its preload energy in flight); with 0 the printed (62)."""
+    mg = p[P_M] * p[P_G]
+    return mg * z_c_des + preload * mg * mg / (2.0 * p[P_KR])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def leg_force(y, p, gamma_E, E_v_des, saturated):
+    """f = −γ_E (E_v − E_v,des) ṙ, S eq. (60); f ≥ 0 if ``saturated``."""
+    f = -gamma_E * (vertical_energy(y, p) - E_v_des) * y[DR]
     if saturated != 0.0:
         f = max(f, 0.0)
     return f
@@ -179,11 +199,16 @@ class RaibertController(Controller):
     docstring): energy regulation (60)–(62) and body attitude (63) in stance,
     foot placement (64)–(67) in flight, and the point-to-point speed (68).
 
-    Eq. (67) is applied with the sign that swings the leg to α_TD,des,
+    Eq. (62) is applied as E_v,des = m g z_c,des + (m g)²/(2 K_r), E_v (61) at
+    the desired apex (``E_v_des_preload = 1``; the printed (62) contradicts its
+    own definition and S eq. (16), and misses S Table 9). Eq. (67) is applied
+    with the sign that swings the leg to α_TD,des,
     τ = −(K_α (α_TD,des − α) − K_α̇ α̇) (``sign_alpha = −1``): the motor's torque
-    acts −τ on the leg. Eq. (68) is applied as ẋ_c,des = clip(K_x (x_c,des − x_c),
-    −ẋ_max, ẋ_max) (``sign_x = +1``). ``sign_alpha = +1`` / ``sign_x = −1`` run
-    the printed laws (tests/test_raibert.py: the robot falls / runs away).
+    acts −τ on the leg. Eq. (68) is applied as
+    ẋ_c,des = clip(K_x (x_c,des − x_c), −ẋ_max, ẋ_max) (``sign_x = +1``).
+    ``sign_alpha = +1`` / ``sign_x = −1`` run the printed laws
+    (tests/test_raibert.py: the robot falls / runs away), ``E_v_des_preload = 0``
+    the printed (62) (it settles short of Table 9).
     """
 
     name = "raibert"
@@ -200,6 +225,7 @@ class RaibertController(Controller):
         "xd_c_max",
         "T_s0",
         "saturated",
+        "E_v_des_preload",
         "sign_alpha",
         "sign_x",
     )
@@ -233,13 +259,15 @@ class RaibertController(Controller):
         xd_c_max: float = 1.0,
         T_s0: float = 0.0,
         saturated: bool | float = True,
+        E_v_des_preload: bool | float = True,
         sign_alpha: float = -1.0,
         sign_x: float = 1.0,
     ) -> None:
         """Gains and set points (S Table 8 by default; K_x = 0: constant speed
         ``xd_c_des``; K_x > 0: go to ``x_c_des`` at most at ``xd_c_max``, eq. (68)).
         ``T_s0`` is the stance duration assumed before the first lift-off (only
-        a run that starts in flight uses it)."""
+        a run that starts in flight uses it). ``E_v_des_preload`` = False runs
+        the printed eq. (62) (module docstring)."""
         super().__init__(
             gamma_E=gamma_E,
             K_xd=K_xd,
@@ -255,6 +283,7 @@ class RaibertController(Controller):
             xd_c_max=xd_c_max,
             T_s0=T_s0,
             saturated=float(saturated),
+            E_v_des_preload=float(E_v_des_preload),
             sign_alpha=sign_alpha,
             sign_x=sign_x,
         )
@@ -300,8 +329,9 @@ class RaibertController(Controller):
             )
         if q["T_s0"] < 0.0:
             raise ParameterError(f"raibert: T_s0 must be >= 0 s, got {q['T_s0']:g}")
-        if q["saturated"] not in (0.0, 1.0):
-            raise ParameterError("raibert: saturated must be true/false (1 or 0)")
+        for k in ("saturated", "E_v_des_preload"):
+            if q[k] not in (0.0, 1.0):
+                raise ParameterError(f"raibert: {k} must be true/false (1 or 0)")
         for k, what in (("sign_alpha", "eq. (67)"), ("sign_x", "eq. (68)")):
             if q[k] not in (-1.0, 1.0):
                 raise ParameterError(
@@ -347,6 +377,9 @@ class RaibertController(Controller):
             ),
             "T_s0": q["T_s0"],
             "saturated": bool(q["saturated"]),
+            "eq_62": "E_v,des = m g z_c,des + (m g)^2/(2 K_r): E_v (61) at the desired apex"
+            if q["E_v_des_preload"]
+            else "as printed: E_v,des = m g z_c,des",
             "eq_67": "corrected: tau = -(K_alpha (alpha_des - alpha) - K_alphad alphad)"
             if q["sign_alpha"] < 0
             else "as printed: tau = K_alpha (alpha_des - alpha) - K_alphad alphad",
@@ -359,8 +392,8 @@ class RaibertController(Controller):
     def compile(self, n_plant: int, p_offset: int) -> Compiled:
         i_z, i_xd, i_al, i_ts, i_td = (n_plant + i for i in range(5))
         ix = {k: p_offset + i for i, k in enumerate(self.param_names)}
-        g_e, sat, k_ph, k_phd, ph_d = (
-            ix[k] for k in ("gamma_E", "saturated", "K_phi", "K_phid", "phi_des")
+        g_e, sat, pre, k_ph, k_phd, ph_d = (
+            ix[k] for k in ("gamma_E", "saturated", "E_v_des_preload", "K_phi", "K_phid", "phi_des")
         )
         k_al, k_ald, s_al = ix["K_alpha"], ix["K_alphad"], ix["sign_alpha"]
         k_xd, k_x, xd_d, x_d, xd_m, s_x = (
@@ -370,7 +403,8 @@ class RaibertController(Controller):
         @njit
         def law(mode, t, y, p):
             if mode == STANCE:  # eq. (60)–(63)
-                f = leg_force(y, p, p[g_e], y[i_z], p[sat])
+                E_v_des = desired_vertical_energy(y[i_z], p, p[pre])
+                f = leg_force(y, p, p[g_e], E_v_des, p[sat])
                 tau = attitude_torque(y[PH], y[DPH], p[ph_d], p[k_ph], p[k_phd])
                 return (tau, f, 0.0)
             tau = swing_torque(y[AL], y[DAL], y[i_al], p[k_al], p[k_ald], p[s_al])  # (67)
