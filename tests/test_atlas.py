@@ -135,7 +135,7 @@ def test_query_table_12_quantities(stored):
     assert len(gaits) == 2 and not any(g.stable for g in gaits)
     g = min(gaits, key=lambda g: abs(g.named()["z_c"] - 0.2003))
     d = derive_point(PitchingSLIP(), "apex", g.x)
-    assert g.named()["z_c"] == pytest.approx(0.20032, abs=5e-5)
+    assert g.named()["z_c"] == pytest.approx(0.2003, abs=5e-5)  # printed to 4 decimals
     assert d["apex_E_total"] == pytest.approx(89.6633, rel=1e-4)
     assert d["td_l_f"] == pytest.approx(-2.3757, rel=1e-3)
     assert d["td_alpha"] == pytest.approx(0.6461, abs=1e-4)
@@ -164,8 +164,8 @@ def test_bad_queries(stored, tmp_path):
     assert atlas.query(model="pitching-slip", xd_c=99.0) == []  # outside the family
 
 
-def test_cli_find_continue_query(capsys, tmp_path, stored):
-    rc, out = _run(
+def _find_table_12(capsys):
+    return _run(
         capsys,
         "gaits",
         "find",
@@ -175,9 +175,26 @@ def test_cli_find_continue_query(capsys, tmp_path, stored):
         "--hold",
         "xd_c",
     )
+
+
+def test_cli_find_multiplier_regression(capsys):
+    """Regression: our own value (the largest non-trivial multiplier 1.511702 of
+    the Table 12 gait, as `hopsim gaits find` reports it; the exact-Jacobian
+    value of tests/test_variational.py), not a thesis number: S prints no
+    multiplier for this gait. rel 1e-4 leaves room for the fixed-point tolerance
+    and catches any change of the model or the map."""
+    rc, out = _find_table_12(capsys)
+    assert rc == 0 and out["converged"]
+    assert out["max_abs_without_trivial"] == pytest.approx(1.511702, rel=1e-4)
+
+
+def test_cli_find_continue_query(capsys, tmp_path, stored):
+    """`hopsim gaits find` reaches the Table 12 gait, "unstable" with the
+    printed apex height (Stivala (2023) Table 12, to its 4-decimal rounding);
+    then `continue` and `query` on the family it spans."""
+    rc, out = _find_table_12(capsys)
     assert rc == 0 and out["converged"] and not out["stable"]
-    assert out["gait"]["z_c"] == pytest.approx(0.20032, abs=5e-5)
-    assert out["max_abs_without_trivial"] == pytest.approx(1.5117, rel=1e-3)
+    assert out["gait"]["z_c"] == pytest.approx(0.2003, abs=5e-5)
     root = tmp_path / "atlas"
     rc, out = _run(
         capsys,

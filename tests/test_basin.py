@@ -50,9 +50,31 @@ def test_categories(cols):
     assert cols["strides"][4] == 30 and not cols["converged"][4]  # ran out of strides
     assert cols["strides"][5] == 0 and cols["xd"][5] == 3.0  # nothing iterated
     assert np.all(cols["delta"][:3] <= 1e-8)
-    # S §4.1.2: from (3, 0.26) the SLIP settles on the gait (3.0918, 0.23149)
-    assert cols["xd"][0] == pytest.approx(3.0918, abs=1e-4)
-    assert cols["z"][0] == pytest.approx(0.23149, abs=1e-5)
+
+
+def test_section_4_1_2_start_settles_on_a_stable_gait(cols):
+    """Stivala (2023) §4.1.2: from the apex (ẋ, z) = (3 m/s, 0.26 m) with
+    α_TD = 0.35 rad the SLIP converges to a stable periodic gait; S §4.1.4 says
+    the unstable gait (2.26 m/s, 0.9169 m) "jumps higher while advancing at a
+    lower horizontal speed" than this one. S prints no number for the gait
+    reached. The SLIP is "energy conservative" (S §4.1.4), so the apex energy
+    per unit mass, g z + ẋ²/2, is that of the start (to 1e-9: the integrator's
+    rtol 1e-12 over 20 strides)."""
+    assert cols["converged"][0] and not cols["fell"][0]
+    assert cols["xd"][0] > 2.26 and cols["z"][0] < 0.9169
+    g = SLIP(alpha_TD=0.35).params.g
+    assert g * cols["z"][0] + 0.5 * cols["xd"][0] ** 2 == pytest.approx(
+        g * 0.26 + 0.5 * 3.0**2, abs=1e-9
+    )
+
+
+def test_section_4_1_2_start_regression(cols):
+    """Regression: our own value (the apex (3.09181, 0.231493) produced by
+    basin_batch at rtol 1e-12 from the §4.1.2 start, and equal to simulate()'s,
+    test_against_simulate), not a thesis number. Held to 1e-5: the values are
+    kept to 5–6 decimals, and the run repeats itself to 1e-9."""
+    assert cols["xd"][0] == pytest.approx(3.09181, abs=1e-5)
+    assert cols["z"][0] == pytest.approx(0.231493, abs=1e-5)
 
 
 @pytest.mark.parametrize("i", range(5))

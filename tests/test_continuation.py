@@ -46,7 +46,6 @@ def test_family_passes_the_fold_both_ways(pitching):
     folds = np.flatnonzero(fam.fold)
     assert folds.size == 1
     k = int(folds[0])
-    assert fam.points[k, 0] == pytest.approx(3.7219, abs=1e-3)
     assert fam.n_branches == 2 and fam.branch[k - 1] == 0 and fam.branch[k + 1] == 1
     # beyond the fold there is no gait: natural-parameter continuation in ẋ must stop
     assert fam.at("xd_c", fam.points[k, 0] - 0.01) == []
@@ -56,6 +55,17 @@ def test_family_passes_the_fold_both_ways(pitching):
     # one trivial multiplier 1 everywhere (a family of fixed points)
     lam1 = fam.multipliers[np.arange(len(fam)), fam.trivial]
     assert np.allclose(lam1, 1.0, atol=1e-5)
+
+
+def test_fold_speed_regression(pitching):
+    """Regression: our own value (the fold of the pitching-SLIP family at
+    ẋ = 3.72189 m/s, produced by continue_family from Table 12 and located
+    exactly by its turning-point refinement), not a thesis number: S Fig. 29
+    shows where the left branch ends but prints no speed. 1e-4 is far above the
+    continuation's 1e-10 corrector tolerance, so only a change of the model or
+    of the fold search moves it."""
+    (k,) = np.flatnonzero(pitching.fold)
+    assert pitching.points[k, 0] == pytest.approx(3.72189, abs=1e-4)
 
 
 def test_highest_apex(pitching):
@@ -85,21 +95,45 @@ def test_stable_gaits_on_one_branch(pitching):
     assert np.all(pitching.max_abs[pitching.stable] < 1.0)
 
 
+def table_gait(family, xd, z):
+    """The family's gait at apex speed xd nearest to apex height z."""
+    return min(family.at("xd_c", xd), key=lambda g: abs(g.named()["z_c"] - z))
+
+
 @pytest.mark.parametrize(
-    ("xd", "z", "alphad", "max_abs", "z_tol"),
+    ("xd", "z", "alphad", "stable", "z_tol"),
     [
-        (13.1966, 0.20032, -44.1204, 1.5117, 5e-5),  # Table 12, unstable
-        (18.1294, T13_Z_AP, -61.1917, 0.889, 1e-4),  # Table 13 (corrected z), stable
-        (3.9925, 0.5722, -9.6477, 5.58, 5e-5),  # Table 14, "very unstable"
+        (13.1966, 0.2003, -44.1199, False, 5e-5),  # Table 12, "unstable"
+        (18.1294, T13_Z_AP, -61.1913, True, 1e-4),  # Table 13 (corrected z), "stable"
+        (3.9925, 0.5722, -9.6476, False, 5e-5),  # Table 14, "very unstable"
     ],
 )
-def test_tables_12_to_14(pitching, xd, z, alphad, max_abs, z_tol):
-    gaits = pitching.at("xd_c", xd)
-    g = min(gaits, key=lambda g: abs(g.named()["z_c"] - z))
+def test_tables_12_to_14(pitching, xd, z, alphad, stable, z_tol):
+    """Stivala (2023) Tables 12–14: the family passes each table's apex (ẋ_c,
+    z_c, α̇) and its stability is the table caption's. z_c to the printed
+    4-decimal rounding, 5e-5 (1e-4 for Table 13's apex height, which is derived
+    from its lift-off column). α̇ to 1e-3: the thesis fixes it only to about
+    that, since one gait's AP and TD+ α̇ differ by up to 7e-4 in print (Table
+    12: −44.1199 and −44.1206) although α̇ is constant in flight (eq. (30));
+    ours differ from the printed AP values by 4.8e-4, 3.8e-4 and 8e-5."""
+    g = table_gait(pitching, xd, z)
     assert g.named()["z_c"] == pytest.approx(z, abs=z_tol)
     assert g.named()["alphad"] == pytest.approx(alphad, abs=1e-3)
-    assert g.max_abs == pytest.approx(max_abs, rel=5e-3)
-    assert g.stable == (max_abs < 1.0)
+    assert g.stable == stable
+    assert (g.max_abs < 1.0) == stable
+
+
+@pytest.mark.parametrize(
+    ("xd", "z", "max_abs"),
+    [(13.1966, 0.2003, 1.511702), (18.1294, T13_Z_AP, 0.889134), (3.9925, 0.5722, 5.576377)],
+)
+def test_tables_12_to_14_multipliers_regression(pitching, xd, z, max_abs):
+    """Regression: our own values (the largest non-trivial |multiplier| of the
+    continuation's gaits at Tables 12–14; the exact-Jacobian multipliers of
+    tests/test_variational.py agree to the 6 decimals kept), not thesis numbers:
+    S prints no multiplier for these gaits. rel 1e-4 leaves room for the
+    fixed-point tolerance and catches any change of the model or the map."""
+    assert table_gait(pitching, xd, z).max_abs == pytest.approx(max_abs, rel=1e-4)
 
 
 def test_body_slip_family_all_unstable(body):
@@ -150,7 +184,6 @@ def test_slip_continuation_in_alpha_td_meets_the_pitching_gait():
 def test_fixed_angle_slices_hold_the_curve(pitching):
     slices = fixed_angle_slices(pitching, angles=[0.55, 0.65], max_points=60)
     assert len(slices) == 2
-    td = touchdown_angles(pitching)
     for s in slices:
         a = s.params["alpha_TD"]
         assert s.model == "slip" and len(s) > 10
@@ -161,7 +194,15 @@ def test_fixed_angle_slices_hold_the_curve(pitching):
             xd, *np.array(sorted(zip(s.values("xd_c"), s.values("z_c"), strict=True))).T
         )
         assert near == pytest.approx(z, rel=2e-2)
-    assert np.nanmin(td) == pytest.approx(0.471, abs=1e-3)
+
+
+def test_smallest_touchdown_angle_regression(pitching):
+    """Regression: our own value (the smallest touchdown angle, 0.47092 rad,
+    over the points of the pitching-SLIP family that continue_family computes
+    from Table 12), not a thesis number: S Fig. 31 plots α_TD but prints none.
+    abs 1e-3, because it is the minimum over computed points, not a located
+    extremum, so the continuation's step size moves it a little."""
+    assert np.nanmin(touchdown_angles(pitching)) == pytest.approx(0.47092, abs=1e-3)
 
 
 def test_stop_conditions_and_bad_input():

@@ -63,17 +63,71 @@ def test_energy_rate_is_the_input_power(gait):
     assert np.max(np.abs(obs["f"][~stance])) == 0.0 and np.max(np.abs(obs["tau"][~stance])) == 0.0
 
 
+def fall_time(loop, y0):
+    """Time of the fall from y0 within 10 s (None if the run completes)."""
+    tr = simulate(loop, y0, t_end=10.0, dt_sample=0.0, disable=("contact_lost",))
+    if tr.outcome.ok:
+        return None
+    assert tr.outcome.status == Status.FELL, tr.outcome.reason
+    return tr.t_final
+
+
 def test_sign_of_eq_41(gait):
-    """τ = −D_l (l_f − l_f,des) regulates; the printed +D_l makes the momentum
-    error grow (l̇_f = m g r sin α + τ, eq. (40)) and the robot falls."""
+    """Stivala (2023) eq. (41) as printed, τ = +D_l (l_f − l_f,des), makes the
+    momentum error grow (l̇_f = m g r sin α + τ, eq. (40)); the corrected
+    τ = −D_l (l_f − l_f,des) regulates. From the same exact fixed point of Table
+    12 (unstable, so rounding alone lets it drift): the corrected sign runs the
+    full 10 s; the printed sign falls at 3.06 s, far sooner than with no momentum
+    term at all (D_l = 0: 8.57 s) or than the bare plant (9.26 s). The factor 0.5
+    leaves room on both sides (3.06 against 4.28 and 4.63 s) and fails if the
+    printed-sign branch did nothing (it would then run as D_l = 0 or complete)."""
     model, stride = gait
-    good = closed(gait)
-    bad = close_loop(model, EnergyMomentumController.for_gait(
-        model, stride, gamma_E=3.0, D_l=6.0, sign=1.0))  # fmt: skip
-    y0 = disturbed_start(good, stride, 0.0)
-    assert simulate(good, y0, t_end=10.0, dt_sample=0.0, disable=("contact_lost",)).outcome.ok
-    fell = simulate(bad, y0, t_end=10.0, dt_sample=0.0, disable=("contact_lost",))
-    assert fell.outcome.status == Status.FELL
+
+    def loop(**gains):
+        ctrl = EnergyMomentumController.for_gait(model, stride, **{"gamma_E": 3.0, **gains})
+        return close_loop(model, ctrl)
+
+    corrected, printed, no_dl = loop(D_l=6.0), loop(D_l=6.0, sign=1.0), loop(D_l=0.0)
+    y0 = disturbed_start(corrected, stride, 0.0)
+    t_printed = fall_time(printed, y0)
+    t_no_dl = fall_time(no_dl, y0)
+    bare = simulate(model, stride.y[0], t_end=10.0, dt_sample=0.0, disable=("contact_lost",))
+    assert bare.outcome.status == Status.FELL
+    assert fall_time(corrected, y0) is None
+    assert t_printed is not None and t_no_dl is not None
+    assert t_printed < 0.5 * t_no_dl
+    assert t_printed < 0.5 * bare.t_final
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_momentum_error_evolves_as_exp_of_sign_D_l_t_in_stance(gait, sign):
+    """With the tracked set point l_f,des(t̃) = l_f,nom + ∫ m g r sin α dt̃
+    (Stivala (2023) eq. (45)–(47)) the error e = l_f − l_f,des obeys
+    ė = l̇_f − m g r sin α = τ (eq. (40)) = sign · D_l · e, so over a stance
+    e(t) = e(t₀) e^{sign D_l (t − t₀)}: it grows with the printed sign of eq. (41)
+    (+1) and decays with the corrected one (−1). l_f comes from the plant's
+    observables, so this checks the plant's eq. (40) as well as the sign. rel 1e-8:
+    the integrator's rtol is 1e-11 (observed ≤ 2e-10)."""
+    model, stride = gait
+    D_l = 6.0
+    ctrl = EnergyMomentumController.for_gait(
+        model, stride, gamma_E=3.0, D_l=D_l, sign=sign, tracking=True
+    )
+    loop = close_loop(model, ctrl)
+    tr = simulate(
+        loop,
+        disturbed_start(loop, stride, -0.3),
+        t_end=0.3,
+        dt_sample=1e-4,
+        disable=("contact_lost",),
+    )
+    t_td, t_lo = tr.events_of("touchdown")[0].t, tr.events_of("liftoff")[0].t
+    st = (tr.t > t_td) & (tr.t < t_lo) & (tr.mode == 1)
+    t = tr.t[st]
+    e = tr.observables["l_f"][st] - ctrl.params["l_f_des"] - tr.x("l_int")[st]
+    assert abs(e[0]) > 1e-2  # the disturbance gives a momentum error to act on
+    np.testing.assert_allclose(e / e[0], np.exp(sign * D_l * (t - t[0])), rtol=1e-8)
+    assert (abs(e[-1]) > abs(e[0])) == (sign > 0)
 
 
 def test_memory_integral_is_reset_at_touchdown(gait):
@@ -102,7 +156,7 @@ def test_controller_bad_input():
 
 
 @pytest.fixture(scope="module")
-def control_reports(tmp_path_factory):
+def control_reports(scenario_report):
     names = [
         "pitching-slip-closed-loop",
         "pitching-slip-disturbed",
@@ -110,8 +164,7 @@ def control_reports(tmp_path_factory):
         "body-slip-closed-loop-1",
         "body-slip-closed-loop-2",
     ]
-    return {n: run_scenario(load(n), tmp_path_factory.mktemp(n), figures=False,
-                            animation=False).summary for n in names}  # fmt: skip
+    return {n: scenario_report(n).summary for n in names}
 
 
 def test_pitching_closed_loop(control_reports):
@@ -150,3 +203,31 @@ def test_body_slip_closed_loops_stay_up(control_reports, name):
     assert s["open_loop_outcome"]["status"] == "fell"
     peaks = [r["peak_abs_f"] for r in s["per_step"]]
     assert max(peaks) < 100.0 and peaks[-1] < 1e-6
+
+
+def test_readme_normal_force_down_to_minus_77_n(control_reports):
+    """README ("What reproducing the theses turned up"): the energy and
+    angular-momentum controller of Stivala (2023) §4.2.4 pulls on the ground,
+    "normal force down to −77 N after the −0.3 m/s disturbance" (the smallest
+    F_z over the stance samples the scenario reports). −77 is an integer, so the
+    value must round to it: −77.5 < F_z,min ≤ −76.5 (ours −76.62 N)."""
+    m = control_reports["pitching-slip-disturbed"]["metrics"]
+    assert -77.5 < m["min_normal_force"] <= -76.5
+
+
+def test_readme_residual_with_table_15_set_points(control_reports, tmp_path):
+    """README: in the body-SLIP closed loop of Stivala (2023) §4.3.3.1, with the
+    exact fixed point's set points the effort vanishes, "with Table 15's values a
+    residual of about 3 N remains". Run with E_des = 40.2824 J, l_f,des = −1.5896
+    kg m²/s (Table 15, as the scenario's description says): the peak |f| of each
+    of the last five steps rounds to 3 N (2.5–3.5; ours 3.04 N); and it stays,
+    where the exact set points bring it below 1e-6 N."""
+    scenario = load("body-slip-closed-loop-1").with_settings(
+        {"E_des": "40.2824", "l_f_des": "-1.5896"}
+    )
+    s = run_scenario(scenario, tmp_path, figures=False, animation=False).summary
+    assert s["outcome"]["status"] == "completed"
+    last = [r["peak_abs_f"] for r in s["per_step"][-5:]]
+    assert all(2.5 <= p < 3.5 for p in last), last
+    exact = control_reports["body-slip-closed-loop-1"]["per_step"][-1]["peak_abs_f"]
+    assert exact < 1e-6

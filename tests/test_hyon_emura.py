@@ -75,17 +75,40 @@ def thesis_b2_tau_a(T, a, da, ph, dph, a_td, da_td, K_h):
     return W / S * T * num / (4 * J_b * c * s * (c - 1))
 
 
+def thesis_b2_tau_b(T, a, da, ph, dph, a_td, da_td, K_h):
+    """S App. B.2, eq. (106) (τ_B of the triangular profile), as printed."""
+    W = math.sqrt(K_h * (1.0 / J_b + 1.0 / J_l))
+    c, s, S = math.cos(W * T / 4), math.sin(W * T / 4), math.sqrt(J_b + J_l)
+    rk = math.sqrt(K_h)
+    b3l, l3b = math.sqrt(J_b**3 * J_l), math.sqrt(J_l**3 * J_b)
+    num = (
+        (K_h * ((ph - a_td) * J_b - J_l * (a_td - a)) * S + W * T * rk * (b3l * dph + l3b * da))
+        * c**3
+        - s * rk * (b3l * (dph - da_td) + l3b * (da - da_td)) * c**2
+        + (
+            -K_h * ((ph - 0.75 * a_td - a / 4) * J_b - 0.75 * J_l * (a_td - a)) * S
+            - 0.75 * W * T * rk * (b3l * dph + l3b * da)
+        )
+        * c
+        + 0.25 * s * rk * (da - da_td) * (l3b + b3l)
+    )
+    return W / S * T * num / (4 * J_b * c * s * (c - 1))
+
+
 @pytest.mark.parametrize("plan", list(random_plans(6)))
 def test_profile_solve_matches_the_closed_forms_of_appendix_b(plan):
-    """Our exact linear solve gives App. B.1's (τ₁, τ₂) and App. B.2's τ_A (eq.
-    (105)) to rounding; the thesis prints no τ_B, so the solve is the reference."""
+    """Our exact linear solve gives Stivala (2023) App. B.1's (τ₁, τ₂) (eq.
+    (100)–(104)) and App. B.2's τ_A and τ_B (eq. (105), (106), both coded as
+    printed) to rounding (rel 1e-10: the two are algebraically the same, the
+    largest observed relative difference is 2e-14)."""
     T, a, da, ph, dph, a_td, da_td, K_h = plan
     args = (T, a, da, ph, dph, a_td, da_td, J_l, J_b, K_h)
     np.testing.assert_allclose(
         ft.solve_profile(ft.CONSTANT, *args), thesis_b1(*plan), rtol=1e-10, atol=1e-13
     )
-    tau_a, _ = ft.solve_profile(ft.TRIANGULAR, *args)
+    tau_a, tau_b = ft.solve_profile(ft.TRIANGULAR, *args)
     assert tau_a == pytest.approx(thesis_b2_tau_a(*plan), rel=1e-10)
+    assert tau_b == pytest.approx(thesis_b2_tau_b(*plan), rel=1e-10)
     # the Fourier profile (94) uses the constant profile's τ₁, τ₂
     assert ft.solve_profile(ft.FOURIER, *args) == ft.solve_profile(ft.CONSTANT, *args)
 
@@ -193,11 +216,15 @@ def adaptive():
 
 
 def test_hip_stiffness_adaptation_reaches_a_passive_gait(adaptive):
-    """S §5.3.3.3, Fig. 83, 86: K_h converges to about 1.11 N m/rad (within
-    3 %), τ₁, τ₂ → 0 (last step below 1e-4 N m), the energy settles."""
+    """Stivala (2023) §5.3.3.3, Fig. 83, 86: K_h converges to "about 1.11
+    N m/rad" (within ±0.01), τ₁, τ₂ → 0 (last step below 1e-4 N m),
+    the energy settles."""
     assert adaptive.outcome.status is Status.COMPLETED
     K = lift_offs(adaptive, "K_h")
-    assert K[-1] == pytest.approx(1.11, rel=0.03)
+    # S prints 1.11, i.e. two decimals: a value that rounds to 1.11 lies within
+    # ±0.005, and "about" widens that to ±0.01 (1.10–1.12). A relative 3 % would
+    # admit 1.077–1.143, values the thesis would have printed as 1.08 or 1.14.
+    assert K[-1] == pytest.approx(1.11, abs=0.01)
     assert abs(K[-1] - K[-20]) < 1e-3 * K[-1]
     tau_1, tau_2 = lift_offs(adaptive, "tau_1"), lift_offs(adaptive, "tau_2")
     assert max(abs(tau_1[-1]), abs(tau_2[-1])) < 1e-4

@@ -257,16 +257,36 @@ GAITS = {
                  {"xd_c": 8.6373, "z_c": 0.23016, "alpha": math.pi, "alphad": -28.938}, "xd_c"),
 }  # fmt: skip
 
-# non-trivial multipliers (the trivial 1 of a conservative model and the 0 of the
-# apex map left out): S §4.1.4 prints 3.0842; the others are read off S Fig. 23–28
-# and agree with the finite-difference multipliers of hopsim.analysis.stability
-MULTIPLIERS = {
-    "slip": ([3.0842], 5e-5),
-    "pitch-T12": ([-1.5117, -0.3969], 5e-4),
-    "pitch-T13": ([-0.10283 + 0.88317j, -0.10283 - 0.88317j], 5e-4),
-    "pitch-T14": ([-5.576, 1.180], 5e-3),
-    "body-T15": ([-5.483, -0.00627], 5e-4),
+# What Stivala (2023) says of the multipliers of these gaits. It prints one
+# number: 3.0842 for the SLIP gait (S §4.1.4, Fig. 23), given to 4 decimals, so
+# ±5e-5. Of the others it says only whether they are stable: Table 12
+# "unstable", Table 13 "stable", Table 14 "very unstable" (and S §4.2.2, Fig. 28,
+# for the same gait: besides 1 and 0, "two are located on the real axis outside
+# the unit circle"), Table 15 "unstable".
+THESIS_MULTIPLIERS = {"slip": ([3.0842], 5e-5)}
+THESIS_STABLE = {
+    "slip": False,
+    "pitch-T12": False,
+    "pitch-T13": True,
+    "pitch-T14": False,
+    "body-T15": False,
 }
+
+# Regression: our own values (the non-trivial multipliers produced by
+# hopsim.analysis.variational.exact_jacobian at the fixed points of the
+# `gaits` fixture, commit 22d9026; the finite-difference multipliers of
+# hopsim.analysis.stability agree to 5 digits), not thesis numbers: S prints no
+# multiplier of these gaits, and no figure of S can be read to these digits.
+# Rounded to 6 decimals; 1e-4 allows for the fixed-point search's tolerance and
+# still catches any change of the model, the resets or the variational equations.
+REGRESSION_MULTIPLIERS = {
+    "slip": [3.084220],
+    "pitch-T12": [-1.511702, -0.396887],
+    "pitch-T13": [-0.102826 + 0.883168j, -0.102826 - 0.883168j],
+    "pitch-T14": [-5.576377, 1.179833],
+    "body-T15": [-5.482901, -0.006269],
+}
+REGRESSION_TOL = 1e-4
 
 
 @pytest.fixture(scope="module")
@@ -300,27 +320,53 @@ def test_exact_jacobian_matches_differences_at_gaits(gaits, key, section):
     assert map_difference(J_exact, J_fd) < MAP_TOL
 
 
+def nontrivial_multipliers(rmap, x, n_expected):
+    """The multipliers of the exact Jacobian with the structural ones removed:
+    a 1 on every gait here, and a 0 on the 4-d apex map of the somersaulting
+    models; each structural one must be there to 1e-7."""
+    lam = list(np.linalg.eigvals(exact_jacobian(rmap, x)))
+    structural = [1.0] + ([0.0] if len(x) > n_expected + 1 else [])
+    for want in structural:
+        i = int(np.argmin(np.abs(np.array(lam) - want)))
+        assert abs(lam.pop(i) - want) < 1e-7, (lam, want)
+    assert len(lam) == n_expected, lam
+    return np.array(lam)
+
+
 @pytest.mark.parametrize("key", GAITS)
-def test_exact_multipliers(gaits, key):
-    """The thesis multipliers, on both sections. Every gait here has a
-    multiplier 1, exact to far better than by differences: the conservative
-    models' family of gaits, and for the body-SLIP a gait with μ_TD = 0 (eq. (52))
-    loses energy only to second order. The 4-d apex map of the somersaulting
-    models also has a multiplier 0: it factors through the 3-d TD⁺ section
-    (α, α̇, ṙ), so its rank is 3 (S §4.2)."""
-    expected, tol = MULTIPLIERS[key]
+def test_exact_multipliers_against_the_thesis(gaits, key):
+    """What Stivala (2023) says of the multipliers, on both sections: the SLIP
+    gait's 3.0842 (S §4.1.4), the stability of the gaits of Tables 12–15, and for
+    the Table 14 gait two real multipliers outside the unit circle (S §4.2.2,
+    Fig. 28). Every gait here has a multiplier 1, exact to far better than by
+    differences: the conservative models' family of gaits, and for the body-SLIP
+    a gait with μ_TD = 0 (eq. (52)) loses energy only to second order. The 4-d
+    apex map of the somersaulting models also has a multiplier 0: it factors
+    through the 3-d TD⁺ section (α, α̇, ṙ), so its rank is 3 (S §4.2)."""
+    n = len(REGRESSION_MULTIPLIERS[key])
     for section in ("apex", "touchdown"):
         rmap, x = gaits[key][section]
-        lam_all = np.linalg.eigvals(exact_jacobian(rmap, x))
-        lam = list(lam_all)
-        structural = [1.0] + ([0.0] if len(x) > len(expected) + 1 else [])
-        for want, tol_want in [(v, 1e-7) for v in structural] + [(v, tol) for v in expected]:
+        lam = nontrivial_multipliers(rmap, x, n)
+        assert (np.max(np.abs(lam)) < 1.0) == THESIS_STABLE[key], (section, lam)
+        if key in THESIS_MULTIPLIERS:
+            expected, tol = THESIS_MULTIPLIERS[key]
+            np.testing.assert_allclose(np.sort(lam.real), np.sort(expected), rtol=0, atol=tol)
+            assert np.all(lam.imag == 0.0)
+        if key == "pitch-T14":  # Fig. 28: both real, both outside the unit circle
+            assert np.all(np.abs(lam.imag) < 1e-12) and np.all(np.abs(lam) > 1.0), lam
+
+
+@pytest.mark.parametrize("key", GAITS)
+def test_exact_multipliers_regression(gaits, key):
+    """Regression, not a thesis check: the non-trivial multipliers equal our own
+    earlier values (REGRESSION_MULTIPLIERS) on both sections."""
+    expected = REGRESSION_MULTIPLIERS[key]
+    for section in ("apex", "touchdown"):
+        rmap, x = gaits[key][section]
+        lam = list(nontrivial_multipliers(rmap, x, len(expected)))
+        for want in expected:
             i = int(np.argmin(np.abs(np.array(lam) - want)))
-            assert abs(lam.pop(i) - want) < tol_want, (section, lam, want)
-        assert not lam
-        if key == "pitch-T13":  # stable: a complex pair inside the unit circle
-            pair = lam_all[np.abs(lam_all.imag) > 0.1]
-            assert len(pair) == 2 and np.all(np.abs(np.abs(pair) - 0.889) < 1e-3)
+            assert abs(lam.pop(i) - want) < REGRESSION_TOL, (section, lam, want)
 
 
 def test_apex_and_touchdown_multipliers_agree(gaits):

@@ -26,7 +26,8 @@ Profiles (``PROFILES``):
 * ``constant``: τ₁ on [0, T_f/2), τ₂ on [T_f/2, T_f] (Fig. 65; App. B.1, whose
   closed form (100)–(104) the tests compare with);
 * ``triangular``: two triangles of heights τ_A, τ_B peaking at T_f/4 and
-  3T_f/4 (eq. (92); App. B.2 prints τ_A, eq. (105));
+  3T_f/4 (eq. (92); App. B.2 prints τ_A and τ_B in closed form, eq. (105)
+  and (106), which the tests compare with);
 * ``fourier``: the square wave of the constant profile's τ₁, τ₂ expanded to
   order N (eq. (94)); not an exact solve, so the touchdown misses its target a
   little (S §5.3.4).
