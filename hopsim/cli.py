@@ -23,18 +23,20 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def _format_row(row: dict) -> str:
+    """One thesis-vs-ours row: the claim, ours, the test applied and the verdict."""
     ours = "—" if row["ours"] is None else f"{row['ours']:.6g}"
-    if row.get("bound") and row["within_bound"] is not None:
-        sign = "≤" if row["bound"] == "upper" else "≥"
-        kept = "kept" if row["within_bound"] else "BROKEN"
-        diff = f"thesis bound {sign} {row['thesis']:.6g}: {kept}"
-    elif row["rel_diff"] is not None:
-        diff = f"rel. diff {row['rel_diff']:.2%}"
-    elif row["abs_diff"] is not None:
-        diff = f"abs. diff {row['abs_diff']:.3g}"
+    if row["thesis_kind"] == "claim":
+        thesis = row["claim"]
     else:
-        diff = "no such event in this run"
-    return f"  {row['quantity']:<58} thesis {row['thesis']:>10.6g}  ours {ours:>10}  {diff}"
+        thesis = f"{row['thesis']:.6g}" + (" (derived)" if row["thesis_kind"] == "derived" else "")
+    test = row["tolerance"]
+    if row["rel_diff"] is not None and row["claim"] == "value":
+        test = f"rel. diff {row['rel_diff']:.2%}, {test}"
+    verdict = row["verdict"].upper() if row["verdict"] == "differs" else row["verdict"]
+    reason = f" ({row['reason']})" if row["reason"] else ""
+    return (
+        f"  {row['quantity']:<58} thesis {thesis:>10}  ours {ours:>10}  [{test}] {verdict}{reason}"
+    )
 
 
 def _print_gaits(summary: dict) -> None:
@@ -96,6 +98,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             )
         for row in s["comparison"]:
             print(_format_row(row))
+    counts = ", ".join(f"{n} {v}" for v, n in s["verdicts"].items())
+    print(f"  thesis rows: {counts}")
     print(f"report: {out.resolve()}")
     return 0
 

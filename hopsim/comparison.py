@@ -7,7 +7,8 @@ summary lists each variant's outcome and comparison rows under its label, and
 time for all variants in one figure each (S Fig. 89–90: K_h and the torque of
 three flight profiles; S Fig. 107: two controllers at 1.3 m/s). Top-level
 ``[[compare]]`` rows read a variant's metric as ``LABEL::EXPR`` (EXPR as in
-:mod:`hopsim.metrics`, or one of the control summary's metrics).
+:mod:`hopsim.metrics`, or one of the control summary's metrics), or the
+difference of two variants' as ``LABEL::EXPR - LABEL::EXPR``.
 """
 
 from __future__ import annotations
@@ -17,11 +18,15 @@ from typing import Any
 
 from . import metrics
 from .params import ParameterError
-from .report import Report, _compare_row, _slug, _write_summary, log, run_control_scenario
+from .report import Report, _slug, _write_summary, log, run_control_scenario
 from .scenarios import Scenario
 
 
 def _variant_value(reports: dict[str, Report], expr: str) -> float | None:
+    """``LABEL::EXPR``, or the difference ``LABEL::EXPR - LABEL::EXPR`` of two."""
+    if " - " in expr:
+        left, right = (_variant_value(reports, e.strip()) for e in expr.split(" - ", 1))
+        return None if left is None or right is None else left - right
     label, _, inner = expr.partition("::")
     if label not in reports or not inner:
         raise ParameterError(
@@ -72,7 +77,7 @@ def run_comparison_scenario(
         "kind": "comparison",
         "model": scenario.model,
         "variants": variants,
-        "comparison": [_compare_row(c, _variant_value(reports, c.ours)) for c in scenario.compare],
+        "comparison": [c.judge(_variant_value(reports, c.ours)) for c in scenario.compare],
         "files": written,
     }
     _write_summary(out, summary)

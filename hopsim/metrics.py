@@ -21,6 +21,11 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
 ``change:KIND:before|after:NAME:T0:T1``
     NAME at the last event of KIND before time T1 minus NAME at the first one
     after T0 (how much a schedule moved it).
+``abs_change:KIND:before|after:NAME:T0:T1``
+    the same for |NAME| (how much an effort grew, whatever its sign).
+``settle_time:KIND:before|after:NAME:TOL``
+    the time of the first event of KIND from which on NAME stays within TOL of
+    its value at the last one (how fast an adaptation converged).
 ``step_spread:T_s|T_f:N``
     max − min of the stance or flight time over the last N complete steps (the
     last stance of a run that ends in stance is cut short and left out).
@@ -90,15 +95,21 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
     if head == "max_abs" and len(args) == 4 and args[1] in ("before", "after"):
         vals = _last_values(traj, args[0], args[1], args[2], int(args[3]))
         return float(np.max(np.abs(vals))) if vals else None
-    if head == "change" and len(args) == 5 and args[1] in ("before", "after"):
+    if head in ("change", "abs_change") and len(args) == 5 and args[1] in ("before", "after"):
         t0, t1 = float(args[3]), float(args[4])
         inside = [e for e in traj.events_of(args[0]) if t0 <= e.t < t1]
         if len(inside) < 2:
             return None
         side = args[1] == "after"
-        return event_value(traj, inside[-1], args[2], side) - event_value(
-            traj, inside[0], args[2], side
-        )
+        first, last = (event_value(traj, e, args[2], side) for e in (inside[0], inside[-1]))
+        return abs(last) - abs(first) if head == "abs_change" else last - first
+    if head == "settle_time" and len(args) == 4 and args[1] in ("before", "after"):
+        events = traj.events_of(args[0])
+        if len(events) < 2:
+            return None
+        vals = np.array([event_value(traj, e, args[2], args[1] == "after") for e in events])
+        outside = np.flatnonzero(np.abs(vals - vals[-1]) > float(args[3]))
+        return float(events[outside[-1] + 1 if outside.size else 0].t)
     if head == "step_spread" and len(args) == 2 and args[0] in ("T_s", "T_f"):
         rows = traj.step_durations()
         if rows and traj.phase_names[traj.mode[-1]] == "stance":

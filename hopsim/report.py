@@ -20,6 +20,7 @@ import numpy as np
 
 from . import metrics
 from .analysis import ReturnMap, find_fixed_point, stability
+from .claims import count_verdicts
 from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
 from .params import ParameterError
@@ -40,35 +41,13 @@ def _finite_or_none(x: float | None) -> float | None:
     return None if x is None or not math.isfinite(x) else x
 
 
-def _compare_row(c: Compare, value: float | None) -> dict[str, Any]:
-    ours = _finite_or_none(value)
-    diff = None if ours is None else abs(ours - c.thesis)
-    rel = None if diff is None or c.thesis == 0 else diff / abs(c.thesis)
-    row = {
-        "quantity": c.quantity,
-        "thesis": c.thesis,
-        "ours": ours,
-        "abs_diff": diff,
-        "rel_diff": rel,
-        "note": c.note,
-    }
-    if c.bound:  # the thesis states a bound: report whether ours keeps it
-        row["bound"] = c.bound
-        row["within_bound"] = (
-            None if ours is None else (ours <= c.thesis if c.bound == "upper" else ours >= c.thesis)
-        )
-    return row
-
-
 def comparison_rows(
     rows: tuple[Compare, ...], traj: Trajectory, extra: dict[str, float] | None = None
 ) -> list[dict[str, Any]]:
     """Each thesis number beside ours; ``extra`` resolves names a trajectory does
     not know (a gait's reduced coordinates, its multipliers)."""
     return [
-        _compare_row(
-            c, extra[c.ours] if extra and c.ours in extra else metrics.evaluate(traj, c.ours)
-        )
+        c.judge(extra[c.ours] if extra and c.ours in extra else metrics.evaluate(traj, c.ours))
         for c in rows
     ]
 
@@ -186,7 +165,15 @@ def _write_run(
     return Report(scenario, traj, summary, out)
 
 
+def rows_of(summary: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every thesis-vs-ours row of a summary: its own, its gaits' and its variants'."""
+    nested = [*summary.get("gaits", []), *summary.get("variants", [])]
+    return [*summary.get("comparison", []), *(r for g in nested for r in g["comparison"])]
+
+
 def _write_summary(out: Path, summary: dict[str, Any]) -> None:
+    """``summary.json``, with the count of rows per verdict."""
+    summary["verdicts"] = count_verdicts(rows_of(summary))
     (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
 
 
@@ -515,7 +502,7 @@ def run_family_scenario(scenario: Scenario, out: Path, figures: bool = True) -> 
         **_summary_head(scenario, model),
         "family": fam.summary(),
         "metrics": extra,
-        "comparison": [_compare_row(c, extra[c.ours]) for c in scenario.compare],
+        "comparison": [c.judge(extra[c.ours]) for c in scenario.compare],
         "files": written,
     }
     _write_summary(out, summary)
@@ -586,7 +573,7 @@ def run_passive_gaits_scenario(scenario: Scenario, out: Path, figures: bool = Tr
         **_summary_head(scenario, model),
         **res.summary(),
         "metrics": {k: _finite_or_none(v) for k, v in extra.items()},
-        "comparison": [_compare_row(c, extra[c.ours]) for c in scenario.compare],
+        "comparison": [c.judge(extra[c.ours]) for c in scenario.compare],
         "files": written,
     }
     _write_summary(out, summary)

@@ -12,7 +12,6 @@ import pytest
 from hopsim import scenarios
 from hopsim.cli import main
 from hopsim.params import ParameterError
-from hopsim.report import run_scenario
 
 EXPECTED = {
     "slip-stable",
@@ -24,12 +23,8 @@ EXPECTED = {
 
 
 @pytest.fixture(scope="module")
-def reports(tmp_path_factory):
-    out = {}
-    for name in sorted(EXPECTED):
-        folder = tmp_path_factory.mktemp(name)
-        out[name] = run_scenario(scenarios.load(name), folder, figures=False, animation=False)
-    return out
+def reports(scenario_report):
+    return {name: scenario_report(name) for name in sorted(EXPECTED)}
 
 
 def test_every_scenario_is_listed():
@@ -63,8 +58,9 @@ def test_summary_contents(reports):
     # S §4.1.2: the SLIP converges; successive apex speeds agree to 1e-9 at the end
     assert abs(s["apex"][-1]["xd_c"] - s["apex"][-2]["xd_c"]) < 1e-9
     assert len(s["step_durations"]) >= 50
-    row = s["comparison"][0]
-    assert row["ours"] < 1e-9 and row["rel_diff"] is None and row["abs_diff"] < 1e-9
+    (row,) = s["comparison"]
+    assert row["claim"] == "settles" and row["ours"] < 1e-9 and row["verdict"] == "reproduces"
+    assert s["verdicts"] == {"reproduces": 1, "differs, explained": 0, "differs": 0}
 
 
 def test_exports_match_the_trajectory(reports):
@@ -90,9 +86,9 @@ def test_exports_match_the_trajectory(reports):
 def test_first_stride_matches_thesis_tables(reports, name, tolerance):
     for row in reports[name].summary["comparison"]:
         if row["quantity"].startswith("steps"):
-            continue  # qualitative (CONVENTIONS.md)
-        if row["rel_diff"] is None:
-            assert row["abs_diff"] < 1e-6, row
+            continue  # depends on the start's digits (CONVENTIONS.md)
+        if row["claim"] == "zero":
+            assert abs(row["ours"]) < 1e-6, row
         else:
             assert row["rel_diff"] < tolerance, row
 

@@ -7,21 +7,47 @@ import math
 
 import numpy as np
 import pytest
+from thesis_tables import COLUMNS, TABLES
 
 from hopsim import SLIP, BodySLIP, PitchingSLIP, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, stability
+from hopsim.claims import EXPLAINED, REPRODUCES
 from hopsim.params import ParameterError
-from hopsim.report import run_scenario
+from hopsim.report import gait_summary
 from hopsim.scenarios import load
 
 
 @pytest.fixture(scope="module")
-def summaries(tmp_path_factory):
+def summaries(scenario_report):
+    names = ("slip-unstable-gait", "pitching-slip-gaits", "body-slip-gaits")
+    return {name: scenario_report(name).summary for name in names}
+
+
+def our_tables(name: str) -> dict[int, dict[str, tuple[float, ...]]]:
+    """Our gaits of a gaits scenario laid out as S App. A: every state at AP,
+    TD+, BOT and LO- of one stride, keyed by the table number in the label."""
+    sc = load(name)
     out = {}
-    for name in ("slip-unstable-gait", "pitching-slip-gaits", "body-slip-gaits"):
-        folder = tmp_path_factory.mktemp(name)
-        out[name] = run_scenario(load(name), folder, figures=False).summary
+    for spec in sc.gaits:
+        _, traj = gait_summary(sc, spec)
+        first = {k: traj.events_of(k)[0] for k in ("touchdown", "bottom", "liftoff")}
+        cols = (traj.y[0], first["touchdown"].y_after, first["bottom"].y_after)
+        cols += (first["liftoff"].y_before,)
+        number = int(spec.label.split()[1])
+        out[number] = {n: tuple(float(c[i]) for c in cols) for i, n in enumerate(traj.state_names)}
     return out
+
+
+def compare_table(number, ours, tolerance, allowances):
+    """Every entry of S Table ``number`` against ours: within ``tolerance(v)``
+    of the printed v, or within the allowance listed for that entry."""
+    misses = []
+    for name, printed in TABLES[number].items():
+        for col, v, o in zip(COLUMNS, printed, ours[number][name], strict=True):
+            tol = allowances.get((number, col, name), tolerance(v))
+            if abs(o - v) > tol:
+                misses.append((number, col, name, v, o, tol))
+    return misses
 
 
 def test_slip_unstable_gait_multipliers(summaries):
@@ -35,11 +61,9 @@ def test_slip_unstable_gait_multipliers(summaries):
 
 
 def test_pitching_tables_12_to_14(summaries):
-    """Every entry of Tables 12–14 (Table 13 with its copied entries corrected,
-    CONVENTIONS.md). The tables' own gaits are converged to about 1e-4: their
-    AP, TD+ and LO⁻ α̇ differ by up to 7e-4 although eq. (30) keeps α̇ constant
-    in flight, so 'within the rounding' means 1e-4 relative (or absolute for
-    entries below 1)."""
+    """The scenario rows of Tables 12–14: the printed entries reproduce; the
+    entries Table 13 copies from Table 12 (CONVENTIONS.md) differ, explained,
+    with ours on the corrected value."""
     gaits = summaries["pitching-slip-gaits"]["gaits"]
     assert [g["stable"] for g in gaits] == [False, True, False]
     for g in gaits:
@@ -47,8 +71,35 @@ def test_pitching_tables_12_to_14(summaries):
         assert g["stability_as_thesis"]
         assert g["reduced_state"]["alpha"] == pytest.approx(math.pi, abs=1e-8)
         for row in g["comparison"]:
-            tol = 1e-4 * max(1.0, abs(row["thesis"]))
-            assert row["abs_diff"] <= tol, (g["label"], row)
+            expected = EXPLAINED if "corrected" in row else REPRODUCES
+            assert row["verdict"] == expected, (g["label"], row)
+            target = row.get("corrected", row["thesis"])
+            assert abs(row["ours"] - target) <= 1e-4 * max(1.0, abs(target)), (g["label"], row)
+
+
+def test_pitching_tables_every_entry():
+    """All 96 entries of Tables 12–14. The tables' gaits are converged to about
+    1e-4: their AP, TD+ and LO- α̇ differ by up to 7e-4 although eq. (30) keeps
+    α̇ constant in flight, so 1e-4 relative (absolute below 1) plus half a unit
+    of the printed fourth decimal. Allowed otherwise:
+    * BOT ṙ: 0 defines our bottom event; Tables 12–13 print ±0.0005 there
+      while α = 0 and ż_c = 0, which these symmetric gaits reach with ṙ = 0.
+    * Table 13 AP z_c and TD+ ẋ_c are copied from Table 12 (CONVENTIONS.md):
+      checked against the values the table's own columns give."""
+    ours = our_tables("pitching-slip-gaits")
+
+    def tolerance(v):
+        return 1e-4 * max(1.0, abs(v)) + 5e-5
+
+    allowances = {(n, "BOT", "rd"): 5e-4 + 5e-5 for n in (12, 13, 14)}
+    allowances[(13, "AP", "z_c")] = allowances[(13, "TD+", "xd_c")] = math.inf
+    misses = [m for n in (12, 13, 14) for m in compare_table(n, ours, tolerance, allowances)]
+    assert not misses, misses
+    t13, g = TABLES[13], 9.81
+    apex = t13["z_c"][1] + t13["zd_c"][1] ** 2 / (2 * g)  # the TD+ column flown to the apex
+    assert ours[13]["z_c"][0] == pytest.approx(apex, abs=2e-4)
+    assert ours[13]["xd_c"][1] == pytest.approx(t13["xd_c"][0], abs=1e-4)  # ẋ_c is ballistic
+    assert abs(ours[13]["z_c"][0] - t13["z_c"][0]) > 5e-3  # the printed copy is wrong
 
 
 def test_pitching_multipliers_fig_28(summaries):
@@ -68,15 +119,49 @@ def test_pitching_multipliers_fig_28(summaries):
 
 
 def test_body_slip_tables_15_16(summaries):
-    """All body-SLIP gaits unstable with μ_TD = 0; the tables are not fully
-    converged (CONVENTIONS.md), so their entries match to 0.5 %."""
+    """The scenario rows of Tables 15–16: every row reproduces at 1 %, except
+    the ones the tables' non-convergence or an erratum explains."""
     for g in summaries["body-slip-gaits"]["gaits"]:
         assert g["converged"] and not g["stable"]
         for row in g["comparison"]:
-            if row["thesis"] == 0.0:  # mu_TD at touchdown
-                assert row["abs_diff"] < 1e-9, row
-            else:
-                assert row["rel_diff"] < 5e-3, (g["label"], row)
+            assert row["verdict"] in (REPRODUCES, EXPLAINED), (g["label"], row)
+            if row["verdict"] == EXPLAINED:
+                assert "unconverged" in row["reason"] or "erratum" in row["reason"], row
+
+
+def test_body_slip_tables_every_entry():
+    """All 64 entries of Tables 15–16. The tables' gaits are not fully
+    converged (CONVENTIONS.md): exact fixed points at the same apex speed
+    differ by up to 0.3 %, so 0.5 % plus half a unit of the printed fourth
+    decimal. Our exact gaits are symmetric (LO- mirrors TD+, α = ṙ = 0 at the
+    bottom); the tables' are not, and where they are not the allowance is the
+    table's own asymmetry:
+    * LO- ż_c misses by 1.24 % (Table 15) and 1.38 % (Table 16): the printed
+      |ż_c| at TD+ and LO- differ by 1.2–1.3 %, which a converged passive gait
+      cannot; allowed: that difference plus the 0.5 %.
+    * BOT ṙ and BOT α (0.0235/−0.0028, 0.0359/−0.0029): ours 0; allowed: the
+      printed value.
+    * Table 15 BOT α̇ (−28.9824) is copied from its TD+ column (erratum,
+      CONVENTIONS.md); Table 16's bottom rate, not copied, reproduces."""
+    ours = our_tables("body-slip-gaits")
+
+    def tolerance(v):
+        return 5e-3 * abs(v) + 5e-5
+
+    allowances = {(15, "BOT", "alphad"): math.inf}
+    for n in (15, 16):
+        zd = TABLES[n]["zd_c"]
+        allowances[(n, "LO-", "zd_c")] = abs(abs(zd[1]) - abs(zd[3])) + tolerance(zd[3])
+        for name in ("rd", "alpha"):
+            allowances[(n, "BOT", name)] = abs(TABLES[n][name][2]) + 5e-5
+            assert abs(ours[n][name][2]) < 1e-9
+    misses = [m for n in (15, 16) for m in compare_table(n, ours, tolerance, allowances)]
+    assert not misses, misses
+    for n in (15, 16):  # the LO- ż_c misses are beyond 0.5 %, as the audit found
+        lo_miss = abs(ours[n]["zd_c"][3] / TABLES[n]["zd_c"][3] - 1.0)
+        assert 0.01 < lo_miss < 0.015
+    t15 = TABLES[15]["alphad"]
+    assert t15[2] == t15[1] and abs(ours[15]["alphad"][2] - t15[2]) > 10.0  # the copy
 
 
 def test_fixed_point_outcomes():
@@ -115,12 +200,23 @@ def test_body_slip_gaits_form_a_family():
     multiplier 1 (found to 1e-9 by the exact Jacobian), set apart as trivial."""
     m = BodySLIP()
     rm = ReturnMap(m, "apex")
-    fp = find_fixed_point(
-        rm, {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi, "alphad": -28.9829}, hold=("xd_c",)
-    )
-    st = stability(rm, fp.x, conservative=m.gait_families)
+    st = stability(rm, _table_15_gait(rm).x, conservative=m.gait_families)
     assert not m.conservative and m.gait_families
     assert abs(st.multipliers[st.trivial] - 1.0) < 1e-9
+    assert st.max_abs > 1.0  # S §4.3.2: all body-SLIP gaits are unstable
+
+
+def _table_15_gait(rm: ReturnMap):
+    guess = {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi, "alphad": -28.9829}
+    return find_fixed_point(rm, guess, hold=("xd_c",))
+
+
+def test_body_slip_table_15_multiplier_regression():
+    """Regression, not a thesis number (S prints no multiplier of the
+    body-SLIP): our own max |λ| of the Table 15 gait from the exact Jacobian,
+    5.4829 as computed at the commit that added the variational equations."""
+    rm = ReturnMap(BodySLIP(), "apex")
+    st = stability(rm, _table_15_gait(rm).x, conservative=True)
     assert st.max_abs == pytest.approx(5.4829, abs=1e-4)
 
 

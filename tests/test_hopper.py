@@ -22,8 +22,6 @@ from hopsim.control import EnergyRegulator, close_loop
 from hopsim.mechanics import euler_lagrange, impact_map, lambdify_expr, lambdify_rhs
 from hopsim.models import hopper1d as H
 from hopsim.models.hopper1d import DQ, DZB, FLIGHT, STANCE, ZB, Hopper1D, Q
-from hopsim.report import run_scenario
-from hopsim.scenarios import load
 
 # parameter symbols in the order of the flat array p = model.pack()
 PARAMS = sp.symbols("m0 m1 m2 K_r C_q r0 l g")
@@ -405,15 +403,15 @@ def test_backends_agree(kind, saturated, damped):
     assert dt < 1e-9 and dy < 1e-7
 
 
-def test_scenarios_list_apex_heights_against_targets(tmp_path):
-    s = run_scenario(load("hopper-controlled"), tmp_path, figures=False, animation=False).summary
+def test_scenarios_list_apex_heights_against_targets(scenario_report):
+    s = scenario_report("hopper-controlled").summary
     assert s["outcome"]["status"] == "completed" and s["outcome_as_thesis"]
     rows = s["apex_targets"]
     assert [r["z_des"] for r in rows] == [0.35, 0.35, 0.30, 0.40, 0.40, 0.40, 0.40]
     assert all(abs(r["rel_error"]) < 1e-2 for r in rows)
     assert all(c["rel_diff"] < 1e-2 for c in s["comparison"])
     assert s["per_step"][0]["work"] > 0.0 and s["controller"]["variant"] == "saturated"
-    d = run_scenario(load("hopper-damped"), tmp_path / "d", figures=False, animation=False).summary
+    d = scenario_report("hopper-damped").summary
     assert d["outcome"]["status"] == "completed"
     assert d["comparison"][0]["rel_diff"] < 5e-3  # eq. (12) at the first touchdown
 

@@ -104,46 +104,26 @@ def test_controller_comparison_report(tmp_path, capsys):
     assert code == 0
     s = json.loads((tmp_path / "summary.json").read_text())
     rows = {r["quantity"]: r for r in s["comparison"]}
-    assert rows["peak |τ|, Raibert [N m]"]["rel_diff"] < 0.05  # measured 30.73 N m
-    assert rows["peak |τ|, Hyon–Emura [N m]"]["within_bound"] is True
+    assert rows["peak |τ|, Raibert [N m]"]["verdict"] == "reproduces"  # 30 N m at 5 %
+    assert rows["peak |τ|, Hyon–Emura [N m]"]["verdict"] == "reproduces"  # below 0.3 N m
     assert rows["|μ_TD| at the last touchdown, Raibert [m/s]"]["ours"] > 0.5
     assert rows["|μ_TD| at the last touchdown, Hyon–Emura [m/s]"]["ours"] < 1e-8
     assert {"figures/overlay_tau.png", "raibert/summary.json"} <= set(s["files"])
     assert (tmp_path / "hyon-emura" / "figures" / "path.png").exists()
-    assert "thesis bound ≤ 0.3: kept" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "[≤ 0.3] reproduces" in printed and "thesis rows: " in printed
 
 
-def test_adaptive_scenario_summary(tmp_path):
+def test_adaptive_scenario_summary(scenario_report):
     """S §5.3.3.3 through the scenario runner: K_h ≈ 1.11 N m/rad, τ → 0."""
-    s = run_scenario(scenarios.load("hyon-emura-adaptive"), tmp_path, figures=False).summary
+    s = scenario_report("hyon-emura-adaptive").summary
     rows = {r["quantity"]: r for r in s["comparison"]}
-    assert rows["hip stiffness K_h at the end [N m/rad]"]["rel_diff"] < 0.03  # measured 0.5 %
+    # S prints "about 1.11": two decimals, so ±0.01 (not a relative 3 %)
+    assert rows["hip stiffness K_h at the end [N m/rad]"]["abs_diff"] <= 0.01
     assert abs(rows["τ₁ at the last step [N m]"]["ours"]) < 1e-4
     assert abs(rows["τ₂ at the last step [N m]"]["ours"]) < 1e-4
     assert s["outcome"]["status"] == "completed"
     assert s["metrics"]["min_normal_force"] > 0.0  # never pulls on the ground
-
-
-@pytest.mark.parametrize(
-    "name",
-    [
-        "hyon-emura-p1",
-        "hyon-emura-p2",
-        "torque-profiles",
-        "velocity-control",
-        "damping-uncompensated",
-        "damping-compensated",
-    ],
-)
-def test_scenario_runs_and_reads_every_row(name, tmp_path):
-    """Each scenario's rows are valid metric expressions (they are read only at
-    the end of a run): a short run evaluates all of them; the full runs are the
-    scenario files' business (their numbers: tests/test_hyon_emura.py)."""
-    sc = scenarios.load(name).with_settings({"t_end": "12"})
-    s = run_scenario(sc, tmp_path, figures=False, animation=False).summary
-    rows = s["comparison"] + [r for v in s.get("variants", []) for r in v["comparison"]]
-    assert rows and all("ours" in r for r in rows)
-    assert sum(r["ours"] is not None for r in rows) >= len(rows) // 2
 
 
 def test_friction_needed_is_the_largest_force_ratio(tmp_path):

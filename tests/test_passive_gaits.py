@@ -40,8 +40,10 @@ def test_three_parameter_error_is_far_below_the_approximate_one(sets):
     for approx, three in zip(sets["approximate"], sets["three-parameter"], strict=True):
         assert 0.01 < approx.error < 1.0
         assert three.error < 0.02 * approx.error
-        # ż0 of the approximate gait is eq. (74) at every speed
-        assert approx.zd_c == pytest.approx(Monopod().approximate_touchdown_speed(), abs=1e-12)
+        # ż0 of the approximate gait is eq. (74), which does not depend on the
+        # speed: the −0.887 m/s S prints (§5.3.1, three decimals) at every speed
+        assert approx.zd_c == pytest.approx(-0.887, abs=5e-4)
+        assert approx.zd_c == pytest.approx(sets["approximate"][0].zd_c, abs=1e-12)
 
 
 def test_exact_gaits_are_fixed_points_and_unstable(sets):
@@ -115,7 +117,7 @@ def test_scenario_on_a_small_grid(tmp_path):
     assert rows["three-parameter:alpha@1.53"]["rel_diff"] < 5e-3
     assert rows["exact:zd_c@1.53"]["rel_diff"] < 5e-3
     assert rows["exact:all_unstable"]["ours"] == 1.0
-    assert rows["exact:min_max_abs"]["within_bound"]  # S Fig. 62: max |λ| ≥ 1 everywhere
+    assert rows["exact:min_max_abs"]["verdict"] == "reproduces"  # S Fig. 62: max |λ| ≥ 1
     # S Fig. 61: the approximate gait falls within a few steps, the numerical one
     # runs longer (the counts depend on the digits kept, CONVENTIONS.md)
     flights = s["flights"]

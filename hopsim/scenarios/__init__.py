@@ -2,8 +2,9 @@
 
 A scenario is a TOML file beside this module: the model and its parameters, the
 initial state, run options, the outcome the thesis reports, and ``[[compare]]``
-rows that put each number the thesis quotes beside ours (see
-:mod:`hopsim.metrics` for the ``ours`` expressions).
+rows that put each claim of the thesis — a printed number, a bound or a
+qualitative statement — beside ours and judge it (:mod:`hopsim.claims` for the
+row's keys and verdicts, :mod:`hopsim.metrics` for the ``ours`` expressions).
 
 A scenario of ``kind = "control"`` finds the nominal passive ``[gait]`` first,
 takes its energy and angular momentum as set points of the ``[controller]``
@@ -39,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from ..claims import Compare
 from ..models import get_model
 from ..models.base import Model
 from ..params import ParameterError
@@ -53,16 +55,6 @@ RUN_OPTIONS = {
 }
 DEFAULT_RUN = {"t_end": 10.0, "dt_sample": 1e-3}
 STATUSES = {"completed", "fell", "no_touchdown", "chattering", "contact_lost", "any"}
-
-
-@dataclasses.dataclass(frozen=True)
-class Compare:
-    quantity: str
-    thesis: float
-    ours: str
-    note: str = ""
-    # "" compares values; "upper" / "lower": the thesis number is a bound ("below 0.3 N m")
-    bound: str = ""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -183,25 +175,10 @@ def load(name: str) -> Scenario:
 
 
 def _compare_rows(rows: list[dict[str, Any]], where: str) -> tuple[Compare, ...]:
-    out = []
-    for i, row in enumerate(rows):
-        missing = {"quantity", "thesis", "ours"} - set(row)
-        if missing:
-            raise ParameterError(f"{where}: [[compare]] row {i + 1} lacks {sorted(missing)}")
-        if row.get("bound", "") not in ("", "upper", "lower"):
-            raise ParameterError(
-                f"{where}: [[compare]] row {i + 1}: bound must be 'upper' or 'lower'"
-            )
-        out.append(
-            Compare(
-                str(row["quantity"]),
-                float(row["thesis"]),
-                str(row["ours"]),
-                str(row.get("note", "")),
-                str(row.get("bound", "")),
-            )
-        )
-    return tuple(out)
+    """The ``[[compare]]`` rows: claims of the thesis (:mod:`hopsim.claims`)."""
+    return tuple(
+        Compare.parse(row, f"{where}: [[compare]] row {i + 1}") for i, row in enumerate(rows)
+    )
 
 
 MERGED_TABLES = ("params", "run", "controller")  # a variant's entries update the base's
