@@ -72,7 +72,7 @@ def run_scenario_sweep(
     for axis, values in axes.items():  # bad names and values fail here, not in a worker
         for v in values:
             changed = sc.with_settings({axis: repr(float(v))})
-            changed.initial_state(changed.build_model())
+            changed.check_initial(changed.build_model())
     sweep_kw.setdefault("chunk_size", 1)
     sweep_kw.setdefault("label", name)
     return run_sweep(

@@ -159,3 +159,22 @@ def test_friction_needed_is_the_largest_force_ratio(tmp_path):
     ratio = np.abs(obs["F_x"][stance]) / obs["F_z"][stance]
     assert rep.summary["metrics"]["friction_needed"] == pytest.approx(ratio.max(), rel=1e-12)
     assert 0.1 < ratio.max() < 2.0
+
+
+def test_loading_computes_no_start(monkeypatch, capsys):
+    """Loading (and ``hopsim list``) checks a [start] table's names but leaves
+    the start, here a passive-gait search, to the run."""
+    from hopsim.cli import main
+    from hopsim.models import Monopod
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a start was computed at load")
+
+    monkeypatch.setattr(Monopod, "passive_gait", refuse)
+    monkeypatch.setattr(Monopod, "approximate_passive_gait", refuse)
+    sc = scenarios.load("damping-compensated")
+    assert sc.start["method"] == "passive_gait"
+    assert main(["list"]) == 0
+    assert "damping-compensated" in capsys.readouterr().out
+    with pytest.raises(AssertionError, match="computed at load"):
+        sc.initial_state(sc.build_model())

@@ -32,7 +32,9 @@ without the trivial multiplier).
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import tomllib
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -101,15 +103,35 @@ class Scenario:
         return get_model(self.model)(**self.params)
 
     def initial_state(self, model: Model) -> np.ndarray:
-        """The plant's initial state: ``[start]`` (a named start of the model)
-        or ``[initial]``."""
+        """The plant's initial state: ``[start]`` (a named start of the model,
+        computed now: it may search a gait) or ``[initial]``."""
         if not self.start:
             return model.state(**self.initial)
+        method, args = self._start_call(model)
+        return np.asarray(method(**args), dtype=float)
+
+    def check_initial(self, model: Model) -> None:
+        """Raise on unknown names or values in ``[initial]`` or ``[start]``
+        without computing a start (loading a scenario stays cheap)."""
+        if self.start:
+            self._start_call(model)
+        else:
+            model.state(**self.initial)
+
+    def _start_call(self, model: Model) -> tuple[Callable[..., Any], dict[str, Any]]:
+        """The ``[start]`` method of ``model`` and its arguments, checked
+        against the method's signature."""
+        method = getattr(model, self.start["method"])
         args = {k: v for k, v in self.start.items() if k != "method"}
+        signature = inspect.signature(method)
         try:
-            return np.asarray(getattr(model, self.start["method"])(**args), dtype=float)
+            signature.bind(**args)
         except TypeError as err:
-            raise ParameterError(f"{self.name}: [start] {self.start['method']}: {err}") from None
+            raise ParameterError(
+                f"{self.name}: [start] {self.start['method']} given "
+                f"{', '.join(args) or 'nothing'}: {err}; it takes {', '.join(signature.parameters)}"
+            ) from None
+        return method, args
 
     def with_settings(self, settings: dict[str, str]) -> Scenario:
         """Apply ``--set name=value`` overrides to parameters, initial state, run
@@ -363,6 +385,6 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         start=start,
         variants=variants,
     )
-    if kind != "comparison":  # unknown names and bad values fail here
-        scenario.initial_state(scenario.build_model())
+    if kind != "comparison":  # unknown names and bad values fail here; starts run later
+        scenario.check_initial(scenario.build_model())
     return scenario
