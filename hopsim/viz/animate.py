@@ -4,27 +4,42 @@ Frames are taken at real-time speed from the samples of the run (linear
 interpolation between samples; the phase of the sample interval); a long run is
 sped up so that the animation keeps at most ``max_frames`` frames (and at most
 ``max_seconds`` of playing time).
+
+The figure is drawn once without its moving parts (leg, body, COM trail,
+label; and the ground's tick marks and the x axis when the camera follows the
+model); each frame restores that background and draws only the moving parts
+(blitting), and the GIF's frames share one palette, so a frame costs a few
+milliseconds instead of a full figure draw and a palette search.
 """
 
 from __future__ import annotations
 
 import math
 import shutil
+import subprocess
 import warnings
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.animation import AbstractMovieWriter, FFMpegWriter, PillowWriter
+from matplotlib import rcParams
+from matplotlib.artist import Artist
 from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+from matplotlib.font_manager import FontProperties, findfont
 from matplotlib.patches import Circle
+from PIL import Image, ImageDraw, ImageFont
 
-from .plots import GROUND_COLOR, _data, _figure, _leg_scale, _phase_color
+from .plots import GROUND_COLOR, _Data, _data, _figure, _leg_scale, _phase_color
 
 if TYPE_CHECKING:
     from ..hybrid.trajectory import Trajectory
 
 MAX_FRAMES = 300
+TRAIL_STEPS = 8  # COM trail points per frame interval
+PALETTE_FRAMES = 6  # frames (besides the first of each phase) the GIF's palette is taken from
 
 
 def frame_times(
@@ -68,6 +83,218 @@ def _gif_path(traj: Trajectory, path: str | Path) -> Path:
     return path if path.suffix.lower() == ".gif" else path.with_suffix(".gif")
 
 
+@dataclass(frozen=True)
+class _Text:
+    """A text drawn onto a frame's image with Pillow (a matplotlib text would
+    cost more than the rest of the frame): ``xy`` in pixels from the top left,
+    ``anchor`` as Pillow's (e.g. ``"lt"``: left, top)."""
+
+    xy: tuple[float, float]
+    text: str
+    anchor: str
+    font: ImageFont.FreeTypeFont
+
+
+@dataclass
+class _Scene:
+    """An animation's figure: ``update(k)`` sets the ``moving`` artists to frame
+    ``k`` and returns the texts and the tick marks (pixel segments) of that
+    frame; everything else is the same in every frame."""
+
+    fig: Figure
+    moving: list[Artist]
+    update: Callable[[int], tuple[list[_Text], list[tuple[float, float, float, float]]]]
+
+
+def _font(props: FontProperties, dpi: int) -> ImageFont.FreeTypeFont:
+    """matplotlib's font ``props`` for Pillow at ``dpi``."""
+    return ImageFont.truetype(findfont(props), round(props.get_size_in_points() * dpi / 72))
+
+
+def _pixel(fig: Figure, ax, xy: tuple[float, float]) -> tuple[float, float]:
+    """Data point ``xy`` of ``ax`` as a pixel of the frame image (from the top left)."""
+    x, y = ax.transData.transform(xy)
+    return float(x), float(fig.bbox.height - y)
+
+
+def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int) -> _Scene:
+    """The model at ``times`` (leg, COM, ground, trailing COM path, time and
+    phase): a fixed view of the whole run, or a camera following the COM in x
+    when the run is wider than the view."""
+    model = traj.model
+    ys, modes = sample_at(d.t, d.y, d.mode, times)
+    frames = [model.drawing(ys[k], int(modes[k])) for k in range(times.size)]
+    trail_t = np.linspace(times[0], times[-1], TRAIL_STEPS * (times.size - 1) + 1)
+    trail_y, trail_modes = sample_at(d.t, d.y, d.mode, trail_t)
+    trail_pts = [model.drawing(trail_y[i], int(trail_modes[i])) for i in range(trail_t.size)]
+    com_path = np.array([p["com"] for p in trail_pts])
+    L = _leg_scale(traj, trail_pts)
+    radius = 0.08 * L
+
+    # view: fixed height over the whole run; the camera follows the COM in x
+    xy = np.vstack([np.array(list(p.values())).reshape(-1, 2) for p in frames] + [com_path])
+    xy = xy[np.all(np.isfinite(xy), axis=1)]  # a failed run may end in NaN
+    if xy.size == 0:
+        raise ValueError("the trajectory has no finite states to animate")
+    z0 = min(0.0, float(xy[:, 1].min())) - 0.2 * L
+    z1 = max(float(xy[:, 1].max()), L) + 2 * radius + 0.15 * L
+    height = z1 - z0
+    width = max(1.8 * height, 5.0 * L)
+    x_lo, x_hi = float(xy[:, 0].min()) - 2 * radius, float(xy[:, 0].max()) + 2 * radius
+    follow = x_hi - x_lo > width
+    fig_w = 6.4
+    fig = _figure((fig_w, fig_w * height / width + 0.55))
+    fig.set_dpi(dpi)
+    ax = fig.subplots()
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_ylim(z0, z1)
+    if not follow:
+        mid = 0.5 * (x_lo + x_hi)
+        ax.set_xlim(mid - width / 2, mid + width / 2)
+    ax.set_xlabel("$x$ [m]")
+    ax.set_ylabel("$z$ [m]")
+    fig.suptitle(model.title, fontsize=10)
+
+    # ground with tick marks so that motion shows when the camera follows
+    g0, g1 = x_lo - width, x_hi + width
+    ax.axhspan(z0 - L, 0.0, color=GROUND_COLOR, lw=0, zorder=0)
+    ax.axhline(0.0, color="k", lw=1.0, zorder=1)
+    xs = np.arange(math.floor(g0 / (0.5 * L)), math.ceil(g1 / (0.5 * L)) + 1) * 0.5 * L
+    hatch = np.array([[(x, 0.0), (x - 0.12 * L, -0.12 * L)] for x in xs])
+    ground = ax.add_collection(LineCollection(hatch, colors="0.45", lw=0.7, zorder=1))
+
+    (trail,) = ax.plot([], [], color="tab:blue", lw=1.0, alpha=0.7, zorder=2)
+    (leg,) = ax.plot([], [], color="k", lw=2.0, solid_capstyle="round", zorder=4)
+    (foot,) = ax.plot([], [], "o", color="k", ms=3, zorder=4)
+    (extra,) = ax.plot([], [], color="0.3", lw=1.2, zorder=4)
+    body = Circle((0.0, 0.0), radius, facecolor="tab:blue", edgecolor="k", lw=0.6, zorder=6)
+    ax.add_patch(body)
+    speed_note = f"  (×{speed:.2g} speed)" if speed > 1.01 else ""
+    fell = not traj.outcome.ok
+
+    def caption(k: int) -> str:
+        phase = d.phases[int(modes[k])] if int(modes[k]) < len(d.phases) else str(modes[k])
+        if fell and k == times.size - 1:
+            phase += " - fell"
+        return f"t = {times[k]:6.3f} s  {phase}{speed_note}"
+
+    # the caption's box, drawn once around the widest caption (its text by Pillow)
+    box = {"facecolor": "w", "alpha": 0.8, "lw": 0}
+    widest = max((caption(k) for k in range(times.size)), key=len)
+    ax.text(0.02, 0.96, widest, transform=ax.transAxes, ha="left", va="top", fontsize=9,
+            family="monospace", color="none", bbox=box)  # fmt: skip
+    caption_font = _font(FontProperties(family=["monospace"], size=9), dpi)
+    tick_font = _font(FontProperties(size=rcParams["xtick.labelsize"]), dpi)
+    tick_length = rcParams["xtick.major.size"] * dpi / 72
+    tick_pad = tick_length + rcParams["xtick.major.pad"] * dpi / 72
+    ticks = ax.xaxis.get_major_locator()
+    labels = ax.xaxis.get_major_formatter()
+
+    def update(k: int) -> tuple[list[_Text], list[tuple[float, float, float, float]]]:
+        p = frames[k]
+        c = p["com"]
+        color = _phase_color(d.phases, int(modes[k]))
+        if "foot" in p:
+            leg.set_data([p["foot"][0], c[0]], [p["foot"][1], c[1]])
+            foot.set_data([p["foot"][0]], [p["foot"][1]])
+        leg.set_color(color)
+        others = [v for key, v in p.items() if key not in ("com", "foot")]
+        if others:
+            ex = [v for o in others for v in (c, o, (np.nan, np.nan))]
+            extra.set_data([e[0] for e in ex], [e[1] for e in ex])
+        body.center = (c[0], c[1])
+        body.set_facecolor(color)
+        m = TRAIL_STEPS * k + 1
+        trail.set_data(com_path[:m, 0], com_path[:m, 1])
+        left, top = ax.transAxes.transform((0.02, 0.96))  # the caption's corner
+        texts = [_Text((left, fig.bbox.height - top), caption(k), "lt", caption_font)]
+        if not follow:
+            return texts, []
+        # the camera follows: the x axis (ticks by Pillow) and the ground's marks move
+        lo, hi = c[0] - width / 2, c[0] + width / 2
+        ax.set_xlim(lo, hi)
+        i, j = np.searchsorted(xs, [lo - L, hi + L])
+        ground.set_segments(hatch[i:j])
+        values = [v for v in ticks.tick_values(lo, hi) if lo <= v <= hi]
+        marks = []
+        for v, text in zip(values, labels.format_ticks(values), strict=True):
+            x, y = _pixel(fig, ax, (v, z0))
+            marks.append((x, y, x, y + tick_length))
+            texts.append(_Text((x, y + tick_pad), text, "mt", tick_font))
+        return texts, marks
+
+    moving: list[Artist] = [trail, leg, foot, extra, body]
+    if follow:
+        moving.append(ground)
+    for a in moving:
+        a.set_animated(True)
+    # lay out once (at the last frame), then freeze: a layout per frame would
+    # cost more than drawing it
+    update(times.size - 1)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
+    if follow:  # keep the axis label where the layout put it; ticks come per frame
+        label = ax.xaxis.label.get_window_extent(fig.canvas.get_renderer())
+        ax.xaxis.set_label_coords(0.5, ax.transAxes.inverted().transform((0, label.y1))[1])
+        ax.xaxis.label.set_va("top")
+        ax.tick_params(axis="x", bottom=False, labelbottom=False)
+    return _Scene(fig, sorted(moving, key=lambda a: a.get_zorder()), update)
+
+
+def _render(scene: _Scene, indices: Iterable[int]) -> Iterator[np.ndarray]:
+    """RGB images of the frames ``indices``: the background (the figure without
+    its moving artists) is drawn once, each frame restores it and draws the
+    moving artists on top."""
+    canvas = scene.fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(scene.fig.bbox)
+    for k in indices:
+        canvas.restore_region(background)
+        texts, marks = scene.update(k)
+        for artist in scene.moving:
+            scene.fig.draw_artist(artist)
+        image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
+        draw = ImageDraw.Draw(image)
+        for mark in marks:
+            draw.line(mark, fill="black", width=1)
+        for t in texts:
+            draw.text(t.xy, t.text, fill="black", font=t.font, anchor=t.anchor)
+        yield np.asarray(image)
+
+
+def _palette(images: Sequence[np.ndarray]) -> Image.Image:
+    """One 255-colour palette (median cut) for frames like ``images``."""
+    return Image.fromarray(np.vstack(images)).quantize(255, method=Image.Quantize.MEDIANCUT)
+
+
+def _write_gif(frames: Iterable[np.ndarray], palette: Image.Image, path: Path, fps: int) -> None:
+    """``frames`` mapped onto ``palette`` (no dithering: flat colours stay
+    flat) as an endlessly looping GIF."""
+    images = [
+        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE) for f in frames
+    ]
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+
+
+def _write_mp4(frames: Iterable[np.ndarray], path: Path, fps: int) -> None:
+    """``frames`` piped to ffmpeg as raw RGB and encoded as H.264 (padded to
+    even sizes, as yuv420p needs); raises if ffmpeg fails."""
+    frames = iter(frames)
+    first = next(frames)
+    h, w, _ = first.shape
+    cmd = ["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"]
+    cmd += ["-s", f"{w}x{h}", "-r", str(fps), "-i", "-", "-c:v", "libx264"]
+    cmd += ["-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(path)]
+    with subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
+        assert proc.stdin is not None and proc.stderr is not None
+        for f in (first, *frames):
+            proc.stdin.write(f.tobytes())
+        proc.stdin.close()
+        err = proc.stderr.read().decode(errors="replace")
+    if proc.returncode:
+        raise RuntimeError(f"ffmpeg exited with {proc.returncode}: {err.strip()}")
+
+
 def animate(
     traj: Trajectory,
     path: str | Path,
@@ -86,110 +313,19 @@ def animate(
         raise ValueError("the trajectory has no samples to animate")
     gif = _gif_path(traj, path)
     gif.parent.mkdir(parents=True, exist_ok=True)
-    model = traj.model
-
     times, speed = frame_times(float(d.t[0]), float(d.t[-1]), fps, max_seconds, max_frames)
-    ys, modes = sample_at(d.t, d.y, d.mode, times)
-    frames = [model.drawing(ys[k], int(modes[k])) for k in range(times.size)]
-    all_pts = [model.drawing(d.y[i], int(d.mode[i])) for i in range(d.t.size)]
-    com_path = np.array([p["com"] for p in all_pts])
-    L = _leg_scale(traj, all_pts)
-    radius = 0.08 * L
-
-    # view: fixed height over the whole run; the camera follows the COM in x
-    xy = np.vstack([np.array(list(p.values())).reshape(-1, 2) for p in frames] + [com_path])
-    xy = xy[np.all(np.isfinite(xy), axis=1)]  # a failed run may end in NaN
-    if xy.size == 0:
-        raise ValueError("the trajectory has no finite states to animate")
-    z0 = min(0.0, float(xy[:, 1].min())) - 0.2 * L
-    z1 = max(float(xy[:, 1].max()), L) + 2 * radius + 0.15 * L
-    height = z1 - z0
-    width = max(1.8 * height, 5.0 * L)
-    x_lo, x_hi = float(xy[:, 0].min()) - 2 * radius, float(xy[:, 0].max()) + 2 * radius
-    follow = x_hi - x_lo > width
-    fig_w = 6.4
-    fig = _figure((fig_w, fig_w * height / width + 0.55))
-    ax = fig.subplots()
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_ylim(z0, z1)
-    if not follow:
-        mid = 0.5 * (x_lo + x_hi)
-        ax.set_xlim(mid - width / 2, mid + width / 2)
-    ax.set_xlabel("$x$ [m]")
-    ax.set_ylabel("$z$ [m]")
-    fig.suptitle(model.title, fontsize=10)
-
-    # ground with tick marks so that motion shows when the camera follows
-    g0, g1 = x_lo - width, x_hi + width
-    ax.axhspan(z0 - L, 0.0, color=GROUND_COLOR, lw=0, zorder=0)
-    ax.axhline(0.0, color="k", lw=1.0, zorder=1)
-    xs = np.arange(math.floor(g0 / (0.5 * L)), math.ceil(g1 / (0.5 * L)) + 1) * 0.5 * L
-    hatch = [[(x, 0.0), (x - 0.12 * L, -0.12 * L)] for x in xs]
-    ax.add_collection(LineCollection(hatch, colors="0.45", lw=0.7, zorder=1))
-
-    (trail,) = ax.plot([], [], color="tab:blue", lw=1.0, alpha=0.7, zorder=2)
-    (leg,) = ax.plot([], [], color="k", lw=2.0, solid_capstyle="round", zorder=4)
-    (foot,) = ax.plot([], [], "o", color="k", ms=3, zorder=4)
-    (extra,) = ax.plot([], [], color="0.3", lw=1.2, zorder=4)
-    body = Circle((0.0, 0.0), radius, facecolor="tab:blue", edgecolor="k", lw=0.6, zorder=6)
-    ax.add_patch(body)
-    label = ax.text(
-        0.02,
-        0.96,
-        "",
-        transform=ax.transAxes,
-        ha="left",
-        va="top",
-        fontsize=9,
-        family="monospace",
-        bbox={"facecolor": "w", "alpha": 0.8, "lw": 0},
-    )
-    speed_note = f"  (×{speed:.2g} speed)" if speed > 1.01 else ""
-    n_trail = np.searchsorted(d.t, times, side="right")
-    fell = not traj.outcome.ok
-
-    def update(k: int):
-        p = frames[k]
-        c = p["com"]
-        color = _phase_color(d.phases, int(modes[k]))
-        if "foot" in p:
-            leg.set_data([p["foot"][0], c[0]], [p["foot"][1], c[1]])
-            foot.set_data([p["foot"][0]], [p["foot"][1]])
-        leg.set_color(color)
-        others = [v for key, v in p.items() if key not in ("com", "foot")]
-        if others:
-            ex = [v for o in others for v in (c, o, (np.nan, np.nan))]
-            extra.set_data([e[0] for e in ex], [e[1] for e in ex])
-        body.center = (c[0], c[1])
-        body.set_facecolor(color)
-        m = int(n_trail[k])
-        trail.set_data(com_path[:m, 0], com_path[:m, 1])
-        if follow:
-            ax.set_xlim(c[0] - width / 2, c[0] + width / 2)
-        phase = d.phases[int(modes[k])] if int(modes[k]) < len(d.phases) else str(modes[k])
-        if fell and k == times.size - 1:
-            phase += " - fell"
-        label.set_text(f"t = {times[k]:6.3f} s  {phase}{speed_note}")
-        return trail, leg, foot, extra, body, label
-
-    # lay out once (with the widest label), then freeze: a layout per frame
-    # would cost more than drawing it
-    update(int(np.argmax(np.abs(times))))
-    fig.canvas.draw()
-    fig.set_layout_engine("none")
-
-    def write(writer: AbstractMovieWriter, out: Path) -> None:
-        with writer.saving(fig, str(out), dpi):
-            for k in range(times.size):
-                update(k)
-                writer.grab_frame()
-
-    write(PillowWriter(fps=fps), gif)
+    scene = _scene(traj, d, times, speed, dpi)
+    n = times.size
+    _, modes = sample_at(d.t, d.y, d.mode, times)
+    first_of_each_phase = [int(np.argmax(modes == m)) for m in np.unique(modes)]
+    samples = sorted({*np.linspace(0, n - 1, PALETTE_FRAMES).astype(int), *first_of_each_phase})
+    palette = _palette(list(_render(scene, samples)))
+    _write_gif(_render(scene, range(n)), palette, gif, fps)
     written = [gif]
     if shutil.which("ffmpeg"):
         mp4 = gif.with_suffix(".mp4")
         try:
-            write(FFMpegWriter(fps=fps, codec="h264"), mp4)
+            _write_mp4(_render(scene, range(n)), mp4, fps)
             written.append(mp4)
         except Exception as exc:  # ffmpeg present but unusable: keep the GIF
             warnings.warn(f"could not write {mp4}: {exc}", RuntimeWarning, stacklevel=2)
