@@ -14,6 +14,8 @@ from .cli_args import assignments
 from .hybrid.simulate import BACKENDS
 from .params import ParameterError
 
+log = logging.getLogger("hopsim")
+
 
 def cmd_list(args: argparse.Namespace) -> int:
     for name in scenarios.names():
@@ -58,7 +60,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     sc = scenarios.load(args.name).with_settings(assignments(args.set, "--set"))
     out = Path(args.out) if args.out else Path("reports") / sc.name
     print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
-    rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)
+    rep = run_scenario(
+        sc, out, backend=args.backend, figures=not args.no_figures, animation=not args.no_animation
+    )
     s = rep.summary
     if s.get("kind") == "gaits":
         _print_gaits(s)
@@ -97,6 +101,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         for row in s["comparison"]:
             print(_format_row(row))
     print(f"report: {out.resolve()}")
+    log.info("done in %.1f s", time.perf_counter() - args.started)
     return 0
 
 
@@ -114,6 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME=VALUE",
         help="override a parameter, an initial coordinate or a run option",
     )
+    run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
     run.set_defaults(func=cmd_run)
     cli_gaits.register(sub)
@@ -142,7 +148,6 @@ class _Stderr(logging.Handler):
 def _announce_stages() -> None:
     """Print the report's stages (the ``hopsim`` logger) to stderr, timed from
     now; one handler however often ``main`` runs in a process."""
-    log = logging.getLogger("hopsim")
     handler = next((h for h in log.handlers if isinstance(h, _Stderr)), None)
     if handler is None:
         handler = _Stderr()
@@ -153,6 +158,7 @@ def _announce_stages() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    args.started = time.perf_counter()
     _announce_stages()
     try:
         return args.func(args)

@@ -128,6 +128,26 @@ def test_cli_run_with_settings(tmp_path, capsys):
     # the stages, timed, on stderr
     stages = [line for line in printed.err.splitlines() if line.startswith("[")]
     assert "simulating 1.5 s" in stages[0] and any("figures" in line for line in stages)
+    assert "done in" in stages[-1]  # the total
+    assert (tmp_path / "figures" / "states.png").is_file()
+    assert not (tmp_path / "animation.gif").exists() and "animation.gif" not in s["files"]
+
+
+def test_cli_run_without_figures_and_animation(tmp_path, capsys):
+    argv = ["run", "slip-stable", "--out", str(tmp_path), "--set", "t_end=0.5"]
+    assert main([*argv, "--no-figures", "--no-animation"]) == 0
+    assert not (tmp_path / "figures").exists() and not (tmp_path / "animation.gif").exists()
+    stages = capsys.readouterr().err
+    assert "figures" not in stages and "animation" not in stages
+    assert main([*argv, "--no-figures"]) == 0  # the animation alone
+    assert (tmp_path / "animation.gif").is_file() and not (tmp_path / "figures").exists()
+
+
+def test_cli_help_lists_the_skips(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    out = capsys.readouterr().out
+    assert "--no-figures" in out and "--no-animation" in out
 
 
 @pytest.mark.parametrize(
