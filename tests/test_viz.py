@@ -6,7 +6,9 @@ from __future__ import annotations
 import ast
 import dataclasses
 import math
+import os
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -144,9 +146,12 @@ def test_animate_gif(tmp_path):
     gif = tmp_path / "anim" / "slip.gif"
     assert paths[0] == gif and gif.is_file()
     with Image.open(gif) as im:
-        assert im.format == "GIF"
-        n = sum(1 for _ in ImageSequence.Iterator(im))
-    assert 10 < n <= 16  # 0.5 s at 30 fps: the run is sped up to fit
+        assert im.format == "GIF" and im.info["loop"] == 0
+        images = [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(im)]
+    # 0.5 s at 30 fps: the run is sped up to fit, one frame per frame time
+    assert len(images) == frame_times(tr.t[0], tr.t[-1], fps=30, max_seconds=0.5)[0].size == 16
+    assert all(f.shape == images[0].shape for f in images)
+    assert not np.array_equal(images[0], images[len(images) // 2])  # the model moves
     if shutil.which("ffmpeg"):
         assert paths[1] == gif.with_suffix(".mp4") and paths[1].stat().st_size > 0
     else:
@@ -220,3 +225,31 @@ def test_non_finite_samples_still_plot(tmp_path):
     bad = dataclasses.replace(tr, y=y)
     assert {p.name for p in save_all(bad, tmp_path, dpi=50)} == EXPECTED
     assert animate(bad, tmp_path / "nan.gif", max_seconds=0.2)[0].is_file()
+
+
+def _fake_ffmpeg(folder: Path, exit_code: int) -> None:
+    """An ``ffmpeg`` on the PATH that writes the byte count of its input to its
+    last argument (the output file) and exits with ``exit_code``."""
+    script = folder / "ffmpeg"
+    script.write_text(
+        f"#!{sys.executable}\n"
+        "import sys\n"
+        "n = len(sys.stdin.buffer.read())\n"
+        "open(sys.argv[-1], 'w').write(str(n))\n"
+        f"sys.exit({exit_code})\n"
+    )
+    script.chmod(0o755)
+
+
+def test_animate_pipes_raw_frames_to_ffmpeg(tmp_path, monkeypatch):
+    tr = run("slip", t_end=0.3)
+    _fake_ffmpeg(tmp_path, 0)
+    monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}{os.environ['PATH']}")
+    gif, mp4 = animate(tr, tmp_path / "a.gif", fps=10)
+    with Image.open(gif) as im:
+        w, h = im.size
+        n = im.n_frames
+    assert int(mp4.read_text()) == n * w * h * 3  # every frame, RGB
+    _fake_ffmpeg(tmp_path, 1)
+    with pytest.warns(RuntimeWarning, match="could not write"):
+        assert animate(tr, tmp_path / "b.gif", fps=10) == [tmp_path / "b.gif"]

@@ -5,20 +5,21 @@ interpolation between samples; the phase of the sample interval); a long run is
 sped up so that the animation keeps at most ``max_frames`` frames (and at most
 ``max_seconds`` of playing time).
 
-The figure is drawn once without its moving parts (leg, body, COM trail,
-label; and the ground's tick marks and the x axis when the camera follows the
-model); each frame restores that background and draws only the moving parts
-(blitting), and the GIF's frames share one palette, so a frame costs a few
-milliseconds instead of a full figure draw and a palette search.
+The figure is drawn once without its moving parts (leg, body, COM trail; and
+the ground's marks and the x ticks when the camera follows the model); each
+frame restores that background and draws only the moving parts (blitting).
+The texts that change (the caption, moving tick labels) are drawn by Pillow
+with matplotlib's fonts, and the GIF's frames share one palette
+(:mod:`hopsim.viz.movie`), so a frame costs a few milliseconds instead of a
+full figure draw and a palette search.
 """
 
 from __future__ import annotations
 
 import math
 import shutil
-import subprocess
 import warnings
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -32,6 +33,7 @@ from matplotlib.font_manager import FontProperties, findfont
 from matplotlib.patches import Circle
 from PIL import Image, ImageDraw, ImageFont
 
+from . import movie
 from .plots import GROUND_COLOR, _Data, _data, _figure, _leg_scale, _phase_color
 
 if TYPE_CHECKING:
@@ -99,11 +101,13 @@ class _Text:
 class _Scene:
     """An animation's figure: ``update(k)`` sets the ``moving`` artists to frame
     ``k`` and returns the texts and the tick marks (pixel segments) of that
-    frame; everything else is the same in every frame."""
+    frame; everything else is the same in every frame. ``modes``: the phase
+    of each frame."""
 
     fig: Figure
     moving: list[Artist]
     update: Callable[[int], tuple[list[_Text], list[tuple[float, float, float, float]]]]
+    modes: np.ndarray
 
 
 def _font(props: FontProperties, dpi: int) -> ImageFont.FreeTypeFont:
@@ -238,7 +242,7 @@ def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int
         ax.xaxis.set_label_coords(0.5, ax.transAxes.inverted().transform((0, label.y1))[1])
         ax.xaxis.label.set_va("top")
         ax.tick_params(axis="x", bottom=False, labelbottom=False)
-    return _Scene(fig, sorted(moving, key=lambda a: a.get_zorder()), update)
+    return _Scene(fig, sorted(moving, key=lambda a: a.get_zorder()), update, modes)
 
 
 def _render(scene: _Scene, indices: Iterable[int]) -> Iterator[np.ndarray]:
@@ -262,39 +266,6 @@ def _render(scene: _Scene, indices: Iterable[int]) -> Iterator[np.ndarray]:
         yield np.asarray(image)
 
 
-def _palette(images: Sequence[np.ndarray]) -> Image.Image:
-    """One 255-colour palette (median cut) for frames like ``images``."""
-    return Image.fromarray(np.vstack(images)).quantize(255, method=Image.Quantize.MEDIANCUT)
-
-
-def _write_gif(frames: Iterable[np.ndarray], palette: Image.Image, path: Path, fps: int) -> None:
-    """``frames`` mapped onto ``palette`` (no dithering: flat colours stay
-    flat) as an endlessly looping GIF."""
-    images = [
-        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE) for f in frames
-    ]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
-
-
-def _write_mp4(frames: Iterable[np.ndarray], path: Path, fps: int) -> None:
-    """``frames`` piped to ffmpeg as raw RGB and encoded as H.264 (padded to
-    even sizes, as yuv420p needs); raises if ffmpeg fails."""
-    frames = iter(frames)
-    first = next(frames)
-    h, w, _ = first.shape
-    cmd = ["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"]
-    cmd += ["-s", f"{w}x{h}", "-r", str(fps), "-i", "-", "-c:v", "libx264"]
-    cmd += ["-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(path)]
-    with subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
-        assert proc.stdin is not None and proc.stderr is not None
-        for f in (first, *frames):
-            proc.stdin.write(f.tobytes())
-        proc.stdin.close()
-        err = proc.stderr.read().decode(errors="replace")
-    if proc.returncode:
-        raise RuntimeError(f"ffmpeg exited with {proc.returncode}: {err.strip()}")
-
-
 def animate(
     traj: Trajectory,
     path: str | Path,
@@ -316,16 +287,15 @@ def animate(
     times, speed = frame_times(float(d.t[0]), float(d.t[-1]), fps, max_seconds, max_frames)
     scene = _scene(traj, d, times, speed, dpi)
     n = times.size
-    _, modes = sample_at(d.t, d.y, d.mode, times)
-    first_of_each_phase = [int(np.argmax(modes == m)) for m in np.unique(modes)]
+    first_of_each_phase = [int(np.argmax(scene.modes == m)) for m in np.unique(scene.modes)]
     samples = sorted({*np.linspace(0, n - 1, PALETTE_FRAMES).astype(int), *first_of_each_phase})
-    palette = _palette(list(_render(scene, samples)))
-    _write_gif(_render(scene, range(n)), palette, gif, fps)
+    palette = movie.palette(list(_render(scene, samples)))
+    movie.write_gif(_render(scene, range(n)), palette, gif, fps)
     written = [gif]
     if shutil.which("ffmpeg"):
         mp4 = gif.with_suffix(".mp4")
         try:
-            _write_mp4(_render(scene, range(n)), mp4, fps)
+            movie.write_mp4(_render(scene, range(n)), mp4, fps)
             written.append(mp4)
         except Exception as exc:  # ffmpeg present but unusable: keep the GIF
             warnings.warn(f"could not write {mp4}: {exc}", RuntimeWarning, stacklevel=2)
