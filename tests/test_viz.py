@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.collections import PolyCollection
 from PIL import Image, ImageSequence
 
 from hopsim import SLIP, BodySLIP, PitchingSLIP, Status, simulate
@@ -79,7 +80,8 @@ def test_states_figure_labels_events_and_shading():
     legend = {t.get_text() for t in fig.legends[0].get_texts()}
     assert {"stance", r"TD$^+$", r"LO$^-$", "AP", "BOT"} <= legend
     n_stance = len(tr.phase_intervals("stance"))
-    assert n_stance >= 2 and len(axes[0].patches) == n_stance  # one grey span each
+    (bands,) = [c for c in axes[0].collections if isinstance(c, PolyCollection)]
+    assert n_stance >= 2 and len(bands.get_paths()) == n_stance  # one grey band each
 
 
 def test_energy_skips_zero_parts():

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
@@ -264,11 +265,23 @@ def _message(ax: Axes, text: str) -> None:
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", color="0.4")
 
 
+def _bands(
+    ax: Axes, intervals: list[tuple[float, float]], color: str, alpha: float = 1.0, zorder=0
+) -> None:
+    """Full-height bands over the time ``intervals``: one collection, as a patch
+    per band (``axvspan``) costs more than the rest of a long run's figure."""
+    if intervals:
+        rects = [[(a, 0.0), (a, 1.0), (b, 1.0), (b, 0.0)] for a, b in intervals]
+        bands = PolyCollection(rects, facecolors=color, alpha=alpha, lw=0, zorder=zorder)
+        bands.set_transform(ax.get_xaxis_transform())
+        ax.add_collection(bands, autolim=False)
+
+
 def _shade(ax: Axes, d: _Data, phase: str = "stance") -> None:
-    for a, b in d.intervals(phase):
-        if b > a:
-            ax.axvspan(a, b, color=STANCE_SHADE, lw=0, zorder=0)
-        else:
+    spans = d.intervals(phase)
+    _bands(ax, [(a, b) for a, b in spans if b > a], STANCE_SHADE)
+    for a, b in spans:
+        if b <= a:
             ax.axvline(a, color=STANCE_SHADE, lw=1.0, zorder=0)
 
 
@@ -513,8 +526,7 @@ def plot_energy(traj: Trajectory) -> Figure:
         and np.isfinite(d.obs[k]).any()
         and np.nanmax(np.abs(d.obs[k])) > 1e-12 * max(scale, 1.0)
     ]
-    for a, b in d.intervals("stance"):  # on top of the areas, translucent
-        ax.axvspan(a, b, color="0.35", alpha=0.2, lw=0, zorder=3)
+    _bands(ax, d.intervals("stance"), "0.35", alpha=0.2, zorder=3)  # on the areas, translucent
     _shade(ax_d, d)
     if parts:
         ax.stackplot(
