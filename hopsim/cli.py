@@ -11,7 +11,6 @@ from pathlib import Path
 
 from . import cli_gaits, cli_sweep, scenarios
 from .cli_args import assignments
-from .hybrid.simulate import BACKENDS
 from .params import ParameterError
 
 log = logging.getLogger("hopsim")
@@ -19,8 +18,8 @@ log = logging.getLogger("hopsim")
 
 def cmd_list(args: argparse.Namespace) -> int:
     for name in scenarios.names():
-        sc = scenarios.load(name)
-        print(f"{name:<28} {sc.title}  [{sc.source}]")
+        title, source = scenarios.heading(name)
+        print(f"{name:<28} {title}  [{source}]")
     return 0
 
 
@@ -55,8 +54,13 @@ def _print_gaits(summary: dict) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from .hybrid.simulate import BACKENDS
     from .report import run_scenario
 
+    if args.backend not in BACKENDS:
+        raise ParameterError(
+            f"--backend must be one of {', '.join(BACKENDS)}, got {args.backend!r}"
+        )
     sc = scenarios.load(args.name).with_settings(assignments(args.set, "--set"))
     out = Path(args.out) if args.out else Path("reports") / sc.name
     print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
@@ -112,7 +116,9 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario and write its report")
     run.add_argument("name", help="scenario name (see 'hopsim list')")
     run.add_argument("--out", help="report folder (default: reports/NAME)")
-    run.add_argument("--backend", choices=BACKENDS, default="compiled")
+    run.add_argument(  # checked in cmd_run: importing the backends would slow every command
+        "--backend", default="compiled", help="compiled (default) or reference (scipy's solve_ivp)"
+    )
     run.add_argument(
         "--set",
         action="append",

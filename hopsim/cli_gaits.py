@@ -24,6 +24,7 @@ import math
 import operator
 import sys
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -371,6 +372,26 @@ def _query_names() -> list[str]:
     return names
 
 
+class _Parser(argparse.ArgumentParser):
+    """A sub-command parser that runs ``before_parse`` (once) when it is used:
+    the query's options for every model's names import the models, which
+    other commands (``hopsim list``) need not wait for."""
+
+    before_parse: Callable[[], None] | None = None
+
+    def parse_known_args(self, args=None, namespace=None):
+        if self.before_parse is not None:
+            self.before_parse()
+            self.before_parse = None
+        return super().parse_known_args(args, namespace)
+
+
+def _add_query_names(q: argparse.ArgumentParser) -> None:
+    for name in _query_names():  # a name that clashes with an option needs --where
+        with contextlib.suppress(argparse.ArgumentError):
+            q.add_argument(f"--{name}", dest=f"q_{name}", metavar="V", help=argparse.SUPPRESS)
+
+
 def register(subparsers) -> None:
     """Add ``gaits`` (with ``find``, ``continue``, ``query``, ``list``) to the
     argparse ``subparsers`` of the main CLI; each sets ``func(args) -> int``."""
@@ -379,7 +400,7 @@ def register(subparsers) -> None:
         help="periodic gaits: find, continue into families, query the atlas",
         description=__doc__.split("\n\n")[0],
     )
-    sub = gp.add_subparsers(dest="gaits_command", required=True)
+    sub = gp.add_subparsers(dest="gaits_command", required=True, parser_class=_Parser)
 
     def common(p, model=True):
         if model:
@@ -466,9 +487,7 @@ def register(subparsers) -> None:
     q.add_argument(
         "--where", action="append", metavar="C=V", help="any stored column, e.g. td_alpha=0.6"
     )
-    for name in _query_names():  # a name that clashes with an option needs --where
-        with contextlib.suppress(argparse.ArgumentError):
-            q.add_argument(f"--{name}", dest=f"q_{name}", metavar="V", help=argparse.SUPPRESS)
+    q.before_parse = lambda: _add_query_names(q)
     q.add_argument("--family", help="only this stored family")
     q.add_argument(
         "--no-refine",

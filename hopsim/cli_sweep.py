@@ -11,8 +11,6 @@ import json
 import logging
 from pathlib import Path
 
-import pyarrow.csv as pacsv
-
 from .cli_args import assignments
 from .params import ParameterError
 
@@ -92,6 +90,8 @@ def cmd_scenario(args: argparse.Namespace) -> int:
         progress=not args.quiet,
     )
     csv = out / "results.csv"
+    import pyarrow.csv as pacsv  # only here: it slows every command's start
+
     pacsv.write_csv(res.table, csv)
     summary = {"sweep": f"scenario {args.name}", **res.summary(), "results": str(csv)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")

@@ -182,3 +182,22 @@ def test_console_script_exit_code():
     )
     assert proc.returncode == 2
     assert "unknown scenario 'nope'" in proc.stderr
+
+
+def test_list_imports_no_model_numba_or_scipy():
+    """``hopsim list`` reads the scenario files only: a fresh process lists
+    every scenario without importing the models, numba, scipy or matplotlib."""
+    code = (
+        "import sys; from hopsim.cli import main; main(['list']); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('numba', 'scipy', 'matplotlib') or m.startswith('hopsim.models')))"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    *listed, imported = proc.stdout.splitlines()
+    assert imported == "[]"
+    assert len(listed) == len(scenarios.names()) and "slip-stable" in proc.stdout
+
+
+def test_bad_backend_is_an_error(capsys, tmp_path):
+    assert main(["run", "slip-stable", "--backend", "fast", "--out", str(tmp_path)]) == 2
+    assert "--backend must be one of compiled, reference" in capsys.readouterr().err

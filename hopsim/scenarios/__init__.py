@@ -37,13 +37,14 @@ import tomllib
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..models import get_model
-from ..models.base import Model
 from ..params import ParameterError
+
+if TYPE_CHECKING:
+    from ..models.base import Model
 
 RUN_OPTIONS = {
     "t_end": float,
@@ -100,7 +101,7 @@ class Scenario:
     variants: tuple[tuple[str, Scenario], ...] = ()
 
     def build_model(self) -> Model:
-        return get_model(self.model)(**self.params)
+        return _model_class(self.model)(**self.params)
 
     def initial_state(self, model: Model) -> np.ndarray:
         """The plant's initial state: ``[start]`` (a named start of the model,
@@ -139,7 +140,7 @@ class Scenario:
         A comparison passes each name to the variants that know it."""
         if self.variants:
             return self._with_variant_settings(settings)
-        cls = get_model(self.model)
+        cls = _model_class(self.model)
         params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
         controller, start = dict(self.controller), dict(self.start)
         state_names = cls.system.state_names
@@ -188,6 +189,14 @@ class Scenario:
         return dataclasses.replace(self, variants=tuple(variants.items()))
 
 
+def _model_class(name: str) -> type[Model]:
+    """The model class ``name``, imported here: reading the scenario files
+    (``hopsim list``) needs no model, numba or scipy."""
+    from ..models import get_model
+
+    return get_model(name)
+
+
 def _path(name: str) -> Path:
     return Path(str(resources.files(__package__) / f"{name}.toml"))
 
@@ -195,6 +204,13 @@ def _path(name: str) -> Path:
 def names() -> list[str]:
     folder = Path(str(resources.files(__package__)))
     return sorted(p.stem for p in folder.glob("*.toml"))
+
+
+def heading(name: str) -> tuple[str, str]:
+    """The title and the source of scenario ``name``, read from its file
+    without checking or building anything."""
+    data = tomllib.loads(_path(name).read_text())
+    return str(data.get("title", data.get("name", name))), str(data.get("source", ""))
 
 
 def load(name: str) -> Scenario:
@@ -276,7 +292,7 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
 
     name = need("name", str)
     model = need("model", str)
-    cls = get_model(model)
+    cls = _model_class(model)
     params = dict(data.get("params", {}))
     initial = dict(data.get("initial", {}))
     phase = str(initial.pop("phase", cls.initial_phase))
