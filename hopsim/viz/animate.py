@@ -39,7 +39,8 @@ from .plots import GROUND_COLOR, _Data, _data, _figure, _leg_scale, _phase_color
 if TYPE_CHECKING:
     from ..hybrid.trajectory import Trajectory
 
-MAX_FRAMES = 300
+FPS = 25  # GIF frame delays are whole centiseconds: 30 fps would play at 33.3
+MAX_FRAMES = 250  # 10 s of playing at FPS; a longer run is sped up
 TRAIL_STEPS = 8  # COM trail points per frame interval
 PALETTE_FRAMES = 6  # frames (besides the first of each phase) the GIF's palette is taken from
 
@@ -269,7 +270,7 @@ def _render(scene: _Scene, indices: Iterable[int]) -> Iterator[np.ndarray]:
 def animate(
     traj: Trajectory,
     path: str | Path,
-    fps: int = 30,
+    fps: int = FPS,
     max_seconds: float | None = None,
     *,
     max_frames: int = MAX_FRAMES,
