@@ -36,6 +36,14 @@ def test_every_scenario_is_listed():
     assert set(scenarios.names()) >= EXPECTED
 
 
+def test_every_scenario_file_passes_the_load_checks():
+    """``hopsim list`` reads only titles; loading checks each file (cheaply:
+    no start is computed)."""
+    for name in scenarios.names():
+        sc = scenarios.load(name)
+        assert (sc.title, sc.source) == scenarios.heading(name)
+
+
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_outcome_as_in_thesis(reports, name):
     s = reports[name].summary

@@ -14,7 +14,9 @@ apex-height targets) and the run starts from ``[initial]``.
 
 A ``[start]`` table instead of ``[initial]`` builds the initial state with one
 of the model's named starts (``method`` plus its arguments, e.g. the monopod's
-``approximate_passive_gait`` with ``xd_c`` and ``alpha``, S eq. (69)–(78)).
+``approximate_passive_gait`` with ``xd_c`` and ``alpha``, S eq. (69)–(78)),
+computed when the scenario runs: loading only checks the arguments against
+the method's signature, so that reading every scenario stays cheap.
 
 ``kind = "family"`` continues a gait into its family (``[family]``: start,
 along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
