@@ -19,11 +19,19 @@ def palette(images: Sequence[np.ndarray]) -> Image.Image:
 
 def write_gif(frames: Iterable[np.ndarray], palette: Image.Image, path: Path, fps: int) -> None:
     """``frames`` mapped onto ``palette`` (no dithering: flat colours stay
-    flat) as an endlessly looping GIF."""
+    flat) as an endlessly looping GIF. Pillow's palette optimisation is off:
+    it would cost a third of the writing for a tenth of the size."""
     images = [
         Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE) for f in frames
     ]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+    images[0].save(
+        path,
+        save_all=True,
+        append_images=images[1:],
+        duration=int(1000 / fps),
+        loop=0,
+        optimize=False,
+    )
 
 
 def write_mp4(frames: Iterable[np.ndarray], path: Path, fps: int) -> None:
