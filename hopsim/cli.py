@@ -11,14 +11,15 @@ from pathlib import Path
 
 from . import cli_gaits, cli_sweep, scenarios
 from .cli_args import assignments
-from .hybrid.simulate import BACKENDS
 from .params import ParameterError
+
+log = logging.getLogger("hopsim")
 
 
 def cmd_list(args: argparse.Namespace) -> int:
     for name in scenarios.names():
-        sc = scenarios.load(name)
-        print(f"{name:<28} {sc.title}  [{sc.source}]")
+        title, source = scenarios.heading(name)
+        print(f"{name:<28} {title}  [{source}]")
     return 0
 
 
@@ -55,12 +56,19 @@ def _print_gaits(summary: dict) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from .hybrid.simulate import BACKENDS
     from .report import run_scenario
 
+    if args.backend not in BACKENDS:
+        raise ParameterError(
+            f"--backend must be one of {', '.join(BACKENDS)}, got {args.backend!r}"
+        )
     sc = scenarios.load(args.name).with_settings(assignments(args.set, "--set"))
     out = Path(args.out) if args.out else Path("reports") / sc.name
     print(f"{sc.name}: {sc.title} ({sc.source})", flush=True)
-    rep = run_scenario(sc, out, backend=args.backend, animation=not args.no_animation)
+    rep = run_scenario(
+        sc, out, backend=args.backend, figures=not args.no_figures, animation=not args.no_animation
+    )
     s = rep.summary
     if s.get("kind") == "gaits":
         _print_gaits(s)
@@ -101,6 +109,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     counts = ", ".join(f"{n} {v}" for v, n in s["verdicts"].items())
     print(f"  thesis rows: {counts}")
     print(f"report: {out.resolve()}")
+    log.info("done in %.1f s", time.perf_counter() - args.started)
     return 0
 
 
@@ -111,13 +120,16 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario and write its report")
     run.add_argument("name", help="scenario name (see 'hopsim list')")
     run.add_argument("--out", help="report folder (default: reports/NAME)")
-    run.add_argument("--backend", choices=BACKENDS, default="compiled")
+    run.add_argument(  # checked in cmd_run: importing the backends would slow every command
+        "--backend", default="compiled", help="compiled (default) or reference (scipy's solve_ivp)"
+    )
     run.add_argument(
         "--set",
         action="append",
         metavar="NAME=VALUE",
         help="override a parameter, an initial coordinate or a run option",
     )
+    run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     run.add_argument("--no-animation", action="store_true", help="skip the GIF/MP4")
     run.set_defaults(func=cmd_run)
     cli_gaits.register(sub)
@@ -146,7 +158,6 @@ class _Stderr(logging.Handler):
 def _announce_stages() -> None:
     """Print the report's stages (the ``hopsim`` logger) to stderr, timed from
     now; one handler however often ``main`` runs in a process."""
-    log = logging.getLogger("hopsim")
     handler = next((h for h in log.handlers if isinstance(h, _Stderr)), None)
     if handler is None:
         handler = _Stderr()
@@ -157,6 +168,7 @@ def _announce_stages() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    args.started = time.perf_counter()
     _announce_stages()
     try:
         return args.func(args)

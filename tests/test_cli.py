@@ -31,6 +31,14 @@ def test_every_scenario_is_listed():
     assert set(scenarios.names()) >= EXPECTED
 
 
+def test_every_scenario_file_passes_the_load_checks():
+    """``hopsim list`` reads only titles; loading checks each file (cheaply:
+    no start is computed)."""
+    for name in scenarios.names():
+        sc = scenarios.load(name)
+        assert (sc.title, sc.source) == scenarios.heading(name)
+
+
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_outcome_as_in_thesis(reports, name):
     s = reports[name].summary
@@ -124,6 +132,26 @@ def test_cli_run_with_settings(tmp_path, capsys):
     # the stages, timed, on stderr
     stages = [line for line in printed.err.splitlines() if line.startswith("[")]
     assert "simulating 1.5 s" in stages[0] and any("figures" in line for line in stages)
+    assert "done in" in stages[-1]  # the total
+    assert (tmp_path / "figures" / "states.png").is_file()
+    assert not (tmp_path / "animation.gif").exists() and "animation.gif" not in s["files"]
+
+
+def test_cli_run_without_figures_and_animation(tmp_path, capsys):
+    argv = ["run", "slip-stable", "--out", str(tmp_path), "--set", "t_end=0.5"]
+    assert main([*argv, "--no-figures", "--no-animation"]) == 0
+    assert not (tmp_path / "figures").exists() and not (tmp_path / "animation.gif").exists()
+    stages = capsys.readouterr().err
+    assert "figures" not in stages and "animation" not in stages
+    assert main([*argv, "--no-figures"]) == 0  # the animation alone
+    assert (tmp_path / "animation.gif").is_file() and not (tmp_path / "figures").exists()
+
+
+def test_cli_help_lists_the_skips(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    out = capsys.readouterr().out
+    assert "--no-figures" in out and "--no-animation" in out
 
 
 @pytest.mark.parametrize(
@@ -158,3 +186,22 @@ def test_console_script_exit_code():
     )
     assert proc.returncode == 2
     assert "unknown scenario 'nope'" in proc.stderr
+
+
+def test_list_imports_no_model_numba_or_scipy():
+    """``hopsim list`` reads the scenario files only: a fresh process lists
+    every scenario without importing the models, numba, scipy or matplotlib."""
+    code = (
+        "import sys; from hopsim.cli import main; main(['list']); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('numba', 'scipy', 'matplotlib') or m.startswith('hopsim.models')))"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    *listed, imported = proc.stdout.splitlines()
+    assert imported == "[]"
+    assert len(listed) == len(scenarios.names()) and "slip-stable" in proc.stdout
+
+
+def test_bad_backend_is_an_error(capsys, tmp_path):
+    assert main(["run", "slip-stable", "--backend", "fast", "--out", str(tmp_path)]) == 2
+    assert "--backend must be one of compiled, reference" in capsys.readouterr().err

@@ -15,7 +15,9 @@ apex-height targets) and the run starts from ``[initial]``.
 
 A ``[start]`` table instead of ``[initial]`` builds the initial state with one
 of the model's named starts (``method`` plus its arguments, e.g. the monopod's
-``approximate_passive_gait`` with ``xd_c`` and ``alpha``, S eq. (69)–(78)).
+``approximate_passive_gait`` with ``xd_c`` and ``alpha``, S eq. (69)–(78)),
+computed when the scenario runs: loading only checks the arguments against
+the method's signature, so that reading every scenario stays cheap.
 
 ``kind = "family"`` continues a gait into its family (``[family]``: start,
 along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
@@ -33,17 +35,20 @@ without the trivial multiplier).
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import tomllib
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..claims import Compare
-from ..models import get_model
-from ..models.base import Model
 from ..params import ParameterError
+
+if TYPE_CHECKING:
+    from ..models.base import Model
 
 RUN_OPTIONS = {
     "t_end": float,
@@ -90,18 +95,38 @@ class Scenario:
     variants: tuple[tuple[str, Scenario], ...] = ()
 
     def build_model(self) -> Model:
-        return get_model(self.model)(**self.params)
+        return _model_class(self.model)(**self.params)
 
     def initial_state(self, model: Model) -> np.ndarray:
-        """The plant's initial state: ``[start]`` (a named start of the model)
-        or ``[initial]``."""
+        """The plant's initial state: ``[start]`` (a named start of the model,
+        computed now: it may search a gait) or ``[initial]``."""
         if not self.start:
             return model.state(**self.initial)
+        method, args = self._start_call(model)
+        return np.asarray(method(**args), dtype=float)
+
+    def check_initial(self, model: Model) -> None:
+        """Raise on unknown names or values in ``[initial]`` or ``[start]``
+        without computing a start (loading a scenario stays cheap)."""
+        if self.start:
+            self._start_call(model)
+        else:
+            model.state(**self.initial)
+
+    def _start_call(self, model: Model) -> tuple[Callable[..., Any], dict[str, Any]]:
+        """The ``[start]`` method of ``model`` and its arguments, checked
+        against the method's signature."""
+        method = getattr(model, self.start["method"])
         args = {k: v for k, v in self.start.items() if k != "method"}
+        signature = inspect.signature(method)
         try:
-            return np.asarray(getattr(model, self.start["method"])(**args), dtype=float)
+            signature.bind(**args)
         except TypeError as err:
-            raise ParameterError(f"{self.name}: [start] {self.start['method']}: {err}") from None
+            raise ParameterError(
+                f"{self.name}: [start] {self.start['method']} given "
+                f"{', '.join(args) or 'nothing'}: {err}; it takes {', '.join(signature.parameters)}"
+            ) from None
+        return method, args
 
     def with_settings(self, settings: dict[str, str]) -> Scenario:
         """Apply ``--set name=value`` overrides to parameters, initial state, run
@@ -109,7 +134,7 @@ class Scenario:
         A comparison passes each name to the variants that know it."""
         if self.variants:
             return self._with_variant_settings(settings)
-        cls = get_model(self.model)
+        cls = _model_class(self.model)
         params, initial, run = dict(self.params), dict(self.initial), dict(self.run)
         controller, start = dict(self.controller), dict(self.start)
         state_names = cls.system.state_names
@@ -158,6 +183,14 @@ class Scenario:
         return dataclasses.replace(self, variants=tuple(variants.items()))
 
 
+def _model_class(name: str) -> type[Model]:
+    """The model class ``name``, imported here: reading the scenario files
+    (``hopsim list``) needs no model, numba or scipy."""
+    from ..models import get_model
+
+    return get_model(name)
+
+
 def _path(name: str) -> Path:
     return Path(str(resources.files(__package__) / f"{name}.toml"))
 
@@ -165,6 +198,13 @@ def _path(name: str) -> Path:
 def names() -> list[str]:
     folder = Path(str(resources.files(__package__)))
     return sorted(p.stem for p in folder.glob("*.toml"))
+
+
+def heading(name: str) -> tuple[str, str]:
+    """The title and the source of scenario ``name``, read from its file
+    without checking or building anything."""
+    data = tomllib.loads(_path(name).read_text())
+    return str(data.get("title", data.get("name", name))), str(data.get("source", ""))
 
 
 def load(name: str) -> Scenario:
@@ -231,7 +271,7 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
 
     name = need("name", str)
     model = need("model", str)
-    cls = get_model(model)
+    cls = _model_class(model)
     params = dict(data.get("params", {}))
     initial = dict(data.get("initial", {}))
     phase = str(initial.pop("phase", cls.initial_phase))
@@ -340,6 +380,6 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         start=start,
         variants=variants,
     )
-    if kind != "comparison":  # unknown names and bad values fail here
-        scenario.initial_state(scenario.build_model())
+    if kind != "comparison":  # unknown names and bad values fail here; starts run later
+        scenario.check_initial(scenario.build_model())
     return scenario
