@@ -1,7 +1,8 @@
 """Run a scenario and write its report folder.
 
 ``DIR/summary.json``, ``DIR/trajectory.parquet``, ``DIR/events.csv``,
-``DIR/figures/*.png`` and ``DIR/animation.gif`` (MP4 too when ffmpeg exists).
+``DIR/figures/*.png``, ``DIR/animation.gif`` (MP4 too when ffmpeg exists) and
+``DIR/report.html`` (:mod:`hopsim.html_report`).
 
 Each stage of a run is announced on the ``hopsim`` logger (INFO), which the
 command line prints with the time elapsed, so a long run shows where it is.
@@ -21,6 +22,7 @@ import numpy as np
 from . import metrics
 from .analysis import ReturnMap, find_fixed_point, stability
 from .claims import count_verdicts
+from .html_report import PAGE, write_report
 from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
 from .params import ParameterError
@@ -172,9 +174,11 @@ def rows_of(summary: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def _write_summary(out: Path, summary: dict[str, Any]) -> None:
-    """``summary.json``, with the count of rows per verdict."""
+    """``summary.json``, with the count of rows per verdict, and ``report.html``."""
     summary["verdicts"] = count_verdicts(rows_of(summary))
+    summary["files"] = [*summary.get("files", []), PAGE]
     (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    write_report(out)
 
 
 def _slug(text: str) -> str:
