@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import cli_gaits, cli_sweep, scenarios
+from . import cli_gaits, cli_reproduce, cli_sweep, scenarios
 from .cli_args import assignments
 from .hybrid.simulate import BACKENDS
 from .params import ParameterError
@@ -122,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=cmd_run)
     cli_gaits.register(sub)
     cli_sweep.register(sub)
+    cli_reproduce.register(sub)
     return ap
 
 

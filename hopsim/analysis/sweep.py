@@ -343,9 +343,10 @@ class Progress:
         enabled: bool = True,
         width: int = 24,
         every: float = 0.2,
+        unit: str = "points",
     ) -> None:
         self.total, self.done, self.start_done = total, done, done
-        self.label, self.width, self.every = label, width, every
+        self.label, self.width, self.every, self.unit = label, width, every, unit
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled
         self.t0 = time.perf_counter()
@@ -366,10 +367,15 @@ class Progress:
         if self.done >= self.total:
             eta = 0.0
         # slow points (whole runs of a scenario scan) read better as seconds per point
-        speed = f"{rate:,.0f} points/s" if rate >= 1.0 or rate == 0.0 else f"{1 / rate:.1f} s/point"
+        one = self.unit.removesuffix("s")
+        speed = (
+            f"{rate:,.0f} {self.unit}/s"
+            if rate >= 1.0 or rate == 0.0
+            else f"{1 / rate:.1f} s/{one}"
+        )
         return (
             f"{self.label} [{'#' * filled}{'.' * (self.width - filled)}] "
-            f"{self.done}/{self.total} points {100 * frac:5.1f}%  "
+            f"{self.done}/{self.total} {self.unit} {100 * frac:5.1f}%  "
             f"{speed}  elapsed {_hms(dt)}  ETA {_hms(eta)}"
         )
 
