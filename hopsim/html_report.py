@@ -74,8 +74,9 @@ def thesis_cell(row: dict[str, Any]) -> str:
 
 
 def difference_cell(row: dict[str, Any]) -> str:
-    """The relative difference where there is one, else the absolute one."""
-    if row["rel_diff"] is not None:
+    """The relative difference from a printed value; the absolute one from a
+    bound (its margin); none for a qualitative claim."""
+    if row["claim"] == "value" and row["rel_diff"] is not None:
         return percent(row["rel_diff"])
     return number(row["abs_diff"])
 
@@ -139,10 +140,15 @@ def name_value_tables(
             tables.append((heading, value))
         elif value not in (None, "", {}):
             tables.append((heading, {key: value}))
-    for g in summary.get("gaits", []):
-        held = ", ".join(g["held"]) or "nothing"
-        tables.append((f"Gait “{g['label']}” (held: {held})", g["reduced_state"]))
     return tables
+
+
+def gait_starts(summary: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
+    """Each gait's reduced state, with the coordinates its search held."""
+    return [
+        (f"Gait “{g['label']}” (held: {', '.join(g['held']) or 'nothing'})", g["reduced_state"])
+        for g in summary.get("gaits", [])
+    ]
 
 
 def basin_rows(summary: dict[str, Any]) -> list[dict[str, Any]]:
@@ -198,8 +204,8 @@ def context(folder: Path) -> dict[str, Any]:
         "outcome": outcome_lines(summary),
         "groups": row_groups(summary),
         "basin": basin_rows(summary),
-        "settings": name_value_tables(summary, SETTINGS),
-        "results": name_value_tables({k: summary.get(k) for k, _ in RESULTS}, RESULTS),
+        "settings": name_value_tables(summary, SETTINGS) + gait_starts(summary),
+        "results": name_value_tables(summary, RESULTS),
         "figures": [(g, [(f, caption(f)) for f in fs]) for g, fs in figure_groups(files)],
         "animations": [f for f in files if f.endswith(".gif")],
         "data": data_links(folder, files),

@@ -100,9 +100,9 @@ def entry_of(name: str, summary: dict[str, Any], seconds: float) -> dict[str, An
     from .report import rows_of
 
     rows = rows_of(summary)
-    worst = max(
-        (r for r in rows if r["rel_diff"] is not None), key=lambda r: r["rel_diff"], default=None
-    )
+    # over rows that compare with a value (a bound's relative margin is no difference)
+    valued = [r for r in rows if r["claim"] == "value" and r["rel_diff"] is not None]
+    worst = max(valued, key=lambda r: r["rel_diff"], default=None)
     return _entry(
         name,
         status_of(rows),
