@@ -494,12 +494,12 @@ def test_a_replaced_system_compiles_its_own_kernel():
     integrated instead of in closed form) must not reuse the original's kernel."""
     import dataclasses
 
-    from hopsim.hybrid.compiled import build_section_map
+    from hopsim.hybrid.compiled import build_kernel, build_section_map
     from hopsim.models.monopod import STANCE, SYSTEM, Monopod
 
     phases = tuple(dataclasses.replace(ph, closed_form=False) for ph in SYSTEM.phases)
     other = dataclasses.replace(SYSTEM, phases=phases, flow=None, event_time=None)
-    assert other._kernel_cache is not SYSTEM._kernel_cache and not other._kernel_cache
+    assert build_kernel(other) is not build_kernel(SYSTEM)
     model = Monopod()
     y0, p = model.approximate_passive_gait(1.3, 0.17), model.pack()
     a = build_section_map(SYSTEM, "touchdown")(y0, STANCE, p, 60.0, 1e-11, 1e-12)[3]

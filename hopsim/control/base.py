@@ -3,14 +3,16 @@
 Every controller of the theses has this shape (DESIGN.md): the energy
 regulator's E_des, the set points of the angular-momentum regulator, Raibert's
 stance time, Hyon–Emura's torques ... are parameters of a continuous law that
-change only at events. A :class:`Controller` provides, as jitted functions
-bound to where its slots sit in the closed-loop arrays:
+change only at events. A :class:`Controller` names, in :attr:`Controller.functions`,
+three module-level jitted functions (so compiled closed loops can bind them by
+import and be cached on disk, :mod:`hopsim.hybrid.kernel_cache`); ``at`` is the
+pair (first controller state in ``y``, first controller parameter in ``p``):
 
-``law(mode, t, y, p) -> u``
+``law(mode, t, y, p, at) -> u``
     the inputs (a tuple, one entry per model input) in phase ``mode``;
-``memory_rates(mode, t, y, p, u, dy)``
+``memory_rates(mode, t, y, p, u, dy, at)``
     time derivatives of the controller's own states (set-point integrals ...);
-``update(k, t, y, p)``
+``update(k, t, y, p, at)``
     the update at event ``k`` (after the model's reset): writes the
     controller's states in ``y``.
 
@@ -23,7 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -31,8 +33,10 @@ from ..params import ParameterError
 
 
 @dataclass(frozen=True)
-class Compiled:
-    """The jitted pieces of a controller bound to its slot offsets."""
+class ControlFunctions:
+    """A controller's module-level jitted law, memory rates and update;
+    ``acts_in_flight``: the law gives inputs in flight (then the closed-form
+    flight of the plant no longer holds)."""
 
     law: Callable
     memory_rates: Callable
@@ -41,14 +45,15 @@ class Compiled:
 
 
 class Controller:
-    """Base class: subclasses set ``name``, ``input_names``, ``state_names`` and
-    ``param_names`` and implement :meth:`compile`."""
+    """Base class: subclasses set ``name``, ``input_names``, ``state_names``,
+    ``param_names`` and ``functions``."""
 
     name: str = "controller"
     input_names: tuple[str, ...] = ()
     state_names: tuple[str, ...] = ()
     param_names: tuple[str, ...] = ()
     uses_time: bool = False  # the law reads t (then observables need the sample times)
+    functions: ClassVar[ControlFunctions]
 
     def __init__(self, **params: float) -> None:
         unknown = sorted(set(params) - set(self.param_names))
@@ -71,11 +76,6 @@ class Controller:
         """Starting values of the controller's states for the plant's start
         ``plant_state``; ``plant`` is the plant :class:`~hopsim.models.base.Model`."""
         return dict.fromkeys(self.state_names, 0.0)
-
-    def compile(self, n_plant: int, p_offset: int) -> Compiled:
-        """Jitted law, memory rates and update, with the controller's states at
-        ``y[n_plant:]`` and its parameters at ``p[p_offset:]``."""
-        raise NotImplementedError
 
     def describe(self) -> dict[str, Any]:
         return {"controller": self.name, **self.params}

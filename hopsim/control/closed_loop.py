@@ -2,9 +2,11 @@
 
 The closed-loop state is the model state followed by the controller's states;
 the parameter array is the model's followed by the controller's. The vector
-field, the guards (the ground force depends on the inputs) and the resets are
-composed once, as jitted closures, so the engine runs a controlled robot exactly
-like a passive one.
+field, the guards (the ground force depends on the inputs) and the event
+update are composed by rendering :mod:`.closed_loop_template` with the plant's
+and the controller's module-level functions (:mod:`hopsim.hybrid.kernel_cache`),
+so the engine runs a controlled robot exactly like a passive one and its
+kernels compile once per machine.
 """
 
 from __future__ import annotations
@@ -12,59 +14,50 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from numba import njit
 
+from ..hybrid import kernel_cache
 from ..hybrid.system import HybridSystem
 from ..models.base import Model
 from ..params import ParameterError
+from . import closed_loop_template
 from .base import Controller
 
-# Compiled closed loops by (plant system, controller type): the jitted closures read
-# every value from the parameter array, so one compilation serves all gains and
-# all plant parameters (numba compiles a closed loop in a few seconds).
-_COMPILED: dict[tuple, tuple] = {}
+
+def _closed_module(plant: Model, ctrl: Controller):
+    """The rendered closed loop of ``plant`` under ``ctrl``'s functions."""
+    fns = ctrl.functions
+    return kernel_cache.load(
+        closed_loop_template,
+        {
+            "DYN": plant.dynamics,
+            "ACT_GUARD": plant.actuated_guard,
+            "LAW": fns.law,
+            "RATES": fns.memory_rates,
+            "UPDATE": fns.update,
+            "AT": (len(plant.state_names), len(plant.pack())),
+            "GUARD_MODE": plant.system.tables()["g_phase"],
+            "N_U": len(ctrl.input_names),
+        },
+    )
 
 
-def _closed_system(plant: Model, ctrl: Controller) -> HybridSystem:
+def _closed_system(plant: Model, ctrl: Controller, module) -> HybridSystem:
     sysm = plant.system
-    n = sysm.n
-    c = ctrl.compile(n, len(plant.pack()))
-    law, rates, update = c.law, c.memory_rates, c.update
-    dyn, aguard, mreset = plant.dynamics, plant.actuated_guard, sysm.reset
-    guard_mode = sysm.tables()["g_phase"]
-
-    @njit
-    def vector_field(mode, t, y, p, dy):
-        u = law(mode, t, y, p)
-        dyn(mode, t, y, p, u, dy)
-        rates(mode, t, y, p, u, dy)
-
-    @njit
-    def guard(k, t, y, p):
-        return aguard(k, t, y, p, law(guard_mode[k], t, y, p))
-
-    @njit
-    def reset(k, t, y, p, out):
-        mreset(k, t, y, p, out)  # copies every slot, then jumps the model's
-
-    @njit
-    def on_event(k, t, y, p):
-        update(k, t, y, p)
-
+    acts_in_flight = ctrl.functions.acts_in_flight
     phases = sysm.phases
-    if c.acts_in_flight:  # inputs in flight: the closed-form flight no longer holds
+    if acts_in_flight:  # inputs in flight: the closed-form flight no longer holds
         phases = tuple(dataclasses.replace(ph, closed_form=False) for ph in phases)
     return HybridSystem(
         name=f"{sysm.name}+{ctrl.name}",
         state_names=sysm.state_names + ctrl.state_names,
         phases=phases,
         guards=sysm.guards,
-        vector_field=vector_field,
-        guard=guard,
-        reset=reset,
-        on_event=on_event,
-        flow=None if c.acts_in_flight else sysm.flow,
-        event_time=None if c.acts_in_flight else sysm.event_time,
+        vector_field=module.vector_field,
+        guard=module.guard,
+        reset=sysm.reset,  # copies every slot, then jumps the model's
+        on_event=module.on_event,
+        flow=None if acts_in_flight else sysm.flow,
+        event_time=None if acts_in_flight else sysm.event_time,
         max_step=sysm.max_step,
     )
 
@@ -86,11 +79,9 @@ class ClosedLoop(Model):
         self.source = f"{plant.source}; {controller.source}"
         self.conservative = False
         self.initial_phase = plant.initial_phase
-        key = (plant.system.name, type(controller))
-        if key not in _COMPILED:
-            n, n_p = len(plant.state_names), len(plant.pack())
-            _COMPILED[key] = (_closed_system(plant, controller), _input_sampler(controller, n, n_p))
-        self.system, self._observe_inputs = _COMPILED[key]
+        module = _closed_module(plant, controller)
+        self.system = _closed_system(plant, controller, module)
+        self._observe_inputs = module.inputs
         self._p = np.concatenate([plant.pack(), controller.pack()])
 
     def pack(self) -> np.ndarray:
@@ -154,22 +145,6 @@ class ClosedLoop(Model):
 
     def sections(self):  # the plant's sections do not fix the controller's states
         return {}
-
-
-def _input_sampler(ctrl: Controller, n_plant: int, p_offset: int):
-    law = ctrl.compile(n_plant, p_offset).law
-    n_u = len(ctrl.input_names)
-
-    @njit
-    def sample(y, mode, t, p):
-        out = np.empty((y.shape[0], n_u))
-        for i in range(y.shape[0]):
-            u = law(mode[i], t[i], y[i], p)
-            for j in range(n_u):
-                out[i, j] = u[j]
-        return out
-
-    return sample
 
 
 def close_loop(plant: Model, controller: Controller) -> ClosedLoop:

@@ -36,9 +36,48 @@ from numba import njit
 
 from ..models.hopper1d import APEX, DQ, P_G, P_M2, STANCE, energy, spring_force
 from ..params import ParameterError
-from .base import Compiled, Controller
+from .base import ControlFunctions, Controller
 
 VARIANTS = ("plain", "saturated", "force-margin")  # eq. (13), (20), (22)
+
+
+# The compiled pieces; ``at`` = (first controller state, first controller
+# parameter): states (z_des, E_des, jump), parameters (gamma_E, variant, beta,
+# number of targets, targets..., energies...).
+
+
+@njit
+def law(mode, t, y, p, at):
+    """Stance: eq. (13), (20)–(21) or (22) by the variant code; flight: 0."""
+    if mode != STANCE:
+        return (0.0,)
+    i_e, q = at[0] + 1, at[1]
+    f = -p[q] * (energy(y, p) - y[i_e]) * y[DQ]  # eq. (13)
+    if p[q + 1] == 1.0:  # eq. (20)–(21)
+        f = max(f, 0.0)
+    elif p[q + 1] == 2.0:  # eq. (22)
+        f = max(f, -p[q + 2] * (p[P_M2] * p[P_G] - spring_force(y, p)))
+    return (f,)
+
+
+@njit
+def memory_rates(mode, t, y, p, u, dy, at):
+    """The targets change only at events."""
+    for i in range(at[0], at[0] + 3):
+        dy[i] = 0.0
+
+
+@njit
+def update(k, t, y, p, at):
+    """At an apex: the next jump's target, the last one held."""
+    if k == APEX:
+        i_z, i_e, i_jump = at[0], at[0] + 1, at[0] + 2
+        y[i_jump] += 1.0
+        n = int(p[at[1] + 3])
+        j = min(int(y[i_jump]), n - 1)
+        z0 = at[1] + 4
+        y[i_z] = p[z0 + j]
+        y[i_e] = p[z0 + n + j]
 
 
 class EnergyRegulator(Controller):
@@ -51,6 +90,7 @@ class EnergyRegulator(Controller):
     state_units: ClassVar[dict[str, str]] = {"z_des": "m", "E_des": "J", "jump": "-"}
     # controller state -> the quantity it is the target of (S Fig. 9, 10)
     target_of: ClassVar[dict[str, str]] = {"z_des": "z_c", "E_des": "E_total"}
+    functions = ControlFunctions(law, memory_rates, update)
 
     def __init__(
         self,
@@ -122,36 +162,3 @@ class EnergyRegulator(Controller):
             "targets": self.targets.tolist(),
             "E_targets": self.E_targets.tolist(),
         }
-
-    def compile(self, n_plant: int, p_offset: int) -> Compiled:
-        i_z, i_e, i_jump = n_plant, n_plant + 1, n_plant + 2
-        g_e, var, beta, n_t = p_offset, p_offset + 1, p_offset + 2, p_offset + 3
-        z0 = p_offset + 4
-
-        @njit
-        def law(mode, t, y, p):
-            if mode != STANCE:
-                return (0.0,)
-            f = -p[g_e] * (energy(y, p) - y[i_e]) * y[DQ]  # eq. (13)
-            if p[var] == 1.0:  # eq. (20)–(21)
-                f = max(f, 0.0)
-            elif p[var] == 2.0:  # eq. (22)
-                f = max(f, -p[beta] * (p[P_M2] * p[P_G] - spring_force(y, p)))
-            return (f,)
-
-        @njit
-        def memory_rates(mode, t, y, p, u, dy):
-            dy[i_z] = 0.0
-            dy[i_e] = 0.0
-            dy[i_jump] = 0.0
-
-        @njit
-        def update(k, t, y, p):
-            if k == APEX:  # the next jump's target, the last one held
-                y[i_jump] += 1.0
-                n = int(p[n_t])
-                j = min(int(y[i_jump]), n - 1)
-                y[i_z] = p[z0 + j]
-                y[i_e] = p[z0 + n + j]
-
-        return Compiled(law, memory_rates, update)

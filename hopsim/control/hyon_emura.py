@@ -58,7 +58,7 @@ from ..models.monopod import (
     energy,
 )
 from ..params import ParameterError
-from .base import Compiled, Controller
+from .base import ControlFunctions, Controller
 from .flight_torque import PROFILES, profile_value, solve_profile
 
 STATES = (
@@ -81,6 +81,107 @@ STATES = (
 )
 
 
+# The compiled pieces; ``at`` = (first controller state, first controller
+# parameter). Positions relative to ``at``: states (order of STATES) and
+# parameters (order of ``param_names``, then the schedule's length, times and
+# values).
+(S_JUMP, S_TLO, S_TF, S_C1, S_C2, S_ADES, S_DADES, S_LO0, S_LO1, S_LO2, S_ERR, S_INT, S_KH,
+ S_F, S_EDES, S_XDES) = range(len(STATES))  # fmt: skip
+Q_P, Q_PROFILE, Q_ORDER, Q_G_OMEGA, Q_G_F, Q_T_ADAPT, Q_G_E, Q_K_P, Q_K_I, Q_N = range(10)
+Q_TIMES = 10
+
+
+@njit
+def law(mode, t, y, p, at):
+    """Flight: the planned torque profile; stance: the adapted leg force with
+    the energy regulator of eq. (13); always the hip stiffness change."""
+    s, q = at
+    dK = y[s + S_KH] - p[P_KH]
+    if mode == FLIGHT:
+        tau = profile_value(
+            int(p[q + Q_PROFILE]),
+            y[s + S_C1],
+            y[s + S_C2],
+            y[s + S_TF],
+            t - y[s + S_TLO],
+            int(p[q + Q_ORDER]),
+        )
+        return (tau, 0.0, dK)
+    f = y[s + S_F]
+    if p[q + Q_G_E] > 0.0:  # eq. (13) with the total energy
+        f -= p[q + Q_G_E] * (energy(mode, y, p, dK) - y[s + S_EDES]) * y[DR]
+    return (0.0, f, dK)
+
+
+@njit
+def memory_rates(mode, t, y, p, u, dy, at):
+    """Only the speed-error integral of eq. (97) runs, in flight."""
+    s = at[0]
+    for i in range(s + S_JUMP, s + S_XDES + 1):
+        dy[i] = 0.0
+    if mode == FLIGHT:
+        dy[s + S_INT] = y[DXC] - y[s + S_XDES]
+
+
+@njit
+def scheduled_error(t, p, q):
+    """α_err of the time schedule (eq. (96)): the value of the last time ≤ t;
+    ``q`` is the first controller parameter."""
+    n = int(p[q + Q_N])
+    value = 0.0
+    for j in range(n):
+        if t >= p[q + Q_TIMES + j]:
+            value = p[q + Q_TIMES + n + j]
+    return value
+
+
+@njit
+def update(k, t, y, p, at):
+    """At lift-off: adapt (eq. (89)–(91)), choose the touchdown angle and rate
+    (eq. (79), (85)–(88), (95)–(97)) and solve the flight profile."""
+    if k != LIFTOFF:
+        return
+    s, q = at
+    y[s + S_JUMP] += 1.0
+    jump = y[s + S_JUMP]
+    y[s + S_LO2], y[s + S_LO1], y[s + S_LO0] = y[s + S_LO1], y[s + S_LO0], y[AL]
+    kappa = 1.0 / p[P_JL] + 1.0 / p[P_JB]
+    if jump > 1.0 and t >= p[q + Q_T_ADAPT]:  # eq. (89)–(91) with Δτ(k − 1)
+        d_tau = y[s + S_C2] - y[s + S_C1]
+        omega = math.sqrt(y[s + S_KH] * kappa) + p[q + Q_G_OMEGA] * d_tau
+        y[s + S_KH] = omega * omega / kappa
+        y[s + S_F] = p[q + Q_G_F] * abs(d_tau)
+    pp = int(p[q + Q_P])
+    lo0 = y[s + S_LO0]
+    past = lo0 if pp == 0 else (y[s + S_LO1] if pp == 1 else y[s + S_LO2])
+    a_td = -0.5 * (lo0 + past) if jump > pp else -lo0  # eq. (79)
+    err = scheduled_error(t, p, q)  # eq. (96)
+    err += p[q + Q_K_P] * (y[DXC] - y[s + S_XDES]) + p[q + Q_K_I] * y[s + S_INT]  # eq. (97)
+    y[s + S_ERR] = err
+    a_td += err  # eq. (95)
+    g, r0 = p[P_G], p[P_R0]
+    dz = y[DZC]
+    disc = dz * dz - 2.0 * g * r0 * (math.cos(a_td) - math.cos(y[AL]))
+    dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
+    T_f = 2.0 * dz / g + dt  # eq. (85)
+    da_td = -(y[DXC] * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
+    y[s + S_TLO], y[s + S_TF], y[s + S_ADES], y[s + S_DADES] = t, T_f, a_td, da_td
+    c1, c2 = solve_profile(
+        int(p[q + Q_PROFILE]),
+        T_f,
+        y[AL],
+        y[DAL],
+        y[PH],
+        y[DPH],
+        a_td,
+        da_td,
+        p[P_JL],
+        p[P_JB],
+        y[s + S_KH],
+    )
+    y[s + S_C1], y[s + S_C2] = c1, c2
+
+
 class HyonEmuraController(Controller):
     name = "hyon-emura"
     title = "non-dissipative touchdown control"
@@ -99,6 +200,7 @@ class HyonEmuraController(Controller):
         "K_p_alpha",
         "K_i_alpha",
     )
+    functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "tau_1": "N m",
         "tau_2": "N m",
@@ -227,101 +329,3 @@ class HyonEmuraController(Controller):
             "alpha_err_times": self.schedule_t.tolist(),
             "alpha_err_values": self.schedule_v.tolist(),
         }
-
-    def compile(self, n_plant: int, p_offset: int) -> Compiled:
-        (
-            i_jump,
-            i_tlo,
-            i_tf,
-            i_c1,
-            i_c2,
-            i_ades,
-            i_dades,
-            i_lo0,
-            i_lo1,
-            i_lo2,
-            i_err,
-            i_int,
-            i_kh,
-            i_f,
-            i_edes,
-            i_xdes,
-        ) = (n_plant + i for i in range(len(STATES)))
-        q_p, q_prof, q_ord, q_gom, q_gf, q_tad, q_ge, q_kp, q_ki, q_n = (
-            p_offset + i for i in range(10)
-        )
-        q_times = p_offset + 10
-
-        @njit
-        def law(mode, t, y, p):
-            dK = y[i_kh] - p[P_KH]
-            if mode == FLIGHT:
-                tau = profile_value(
-                    int(p[q_prof]), y[i_c1], y[i_c2], y[i_tf], t - y[i_tlo], int(p[q_ord])
-                )
-                return (tau, 0.0, dK)
-            f = y[i_f]
-            if p[q_ge] > 0.0:  # eq. (13) with the total energy
-                f -= p[q_ge] * (energy(mode, y, p, dK) - y[i_edes]) * y[DR]
-            return (0.0, f, dK)
-
-        @njit
-        def memory_rates(mode, t, y, p, u, dy):
-            for i in range(i_jump, i_xdes + 1):
-                dy[i] = 0.0
-            if mode == FLIGHT:
-                dy[i_int] = y[DXC] - y[i_xdes]
-
-        @njit
-        def scheduled_error(t, p):
-            """α_err of the time schedule (eq. (96)): the value of the last time ≤ t."""
-            n = int(p[q_n])
-            value = 0.0
-            for j in range(n):
-                if t >= p[q_times + j]:
-                    value = p[q_times + n + j]
-            return value
-
-        @njit
-        def update(k, t, y, p):
-            if k != LIFTOFF:
-                return
-            y[i_jump] += 1.0
-            jump = y[i_jump]
-            y[i_lo2], y[i_lo1], y[i_lo0] = y[i_lo1], y[i_lo0], y[AL]
-            kappa = 1.0 / p[P_JL] + 1.0 / p[P_JB]
-            if jump > 1.0 and t >= p[q_tad]:  # eq. (89)–(91) with Δτ(k − 1)
-                d_tau = y[i_c2] - y[i_c1]
-                omega = math.sqrt(y[i_kh] * kappa) + p[q_gom] * d_tau
-                y[i_kh] = omega * omega / kappa
-                y[i_f] = p[q_gf] * abs(d_tau)
-            pp = int(p[q_p])
-            past = y[i_lo0] if pp == 0 else (y[i_lo1] if pp == 1 else y[i_lo2])
-            a_td = -0.5 * (y[i_lo0] + past) if jump > pp else -y[i_lo0]  # eq. (79)
-            err = scheduled_error(t, p)  # eq. (96)
-            err += p[q_kp] * (y[DXC] - y[i_xdes]) + p[q_ki] * y[i_int]  # eq. (97)
-            y[i_err] = err
-            a_td += err  # eq. (95)
-            g, r0 = p[P_G], p[P_R0]
-            dz = y[DZC]
-            disc = dz * dz - 2.0 * g * r0 * (math.cos(a_td) - math.cos(y[AL]))
-            dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
-            T_f = 2.0 * dz / g + dt  # eq. (85)
-            da_td = -(y[DXC] * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
-            y[i_tlo], y[i_tf], y[i_ades], y[i_dades] = t, T_f, a_td, da_td
-            c1, c2 = solve_profile(
-                int(p[q_prof]),
-                T_f,
-                y[AL],
-                y[DAL],
-                y[PH],
-                y[DPH],
-                a_td,
-                da_td,
-                p[P_JL],
-                p[P_JB],
-                y[i_kh],
-            )
-            y[i_c1], y[i_c2] = c1, c2
-
-        return Compiled(law, memory_rates, update, acts_in_flight=True)

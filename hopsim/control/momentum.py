@@ -25,7 +25,38 @@ from numba import njit
 
 from ..models.slip import AL, DR, P_G, P_M, STANCE, TOUCHDOWN, R, energy, foot_momentum
 from ..params import ParameterError
-from .base import Compiled, Controller
+from .base import ControlFunctions, Controller
+
+# The compiled pieces; ``at`` = (first controller state, first controller
+# parameter): state l_int, parameters as ``param_names``.
+
+
+@njit
+def law(mode, t, y, p, at):
+    """Stance: eq. (41) (sign by ``sign``) and (42), with the tracked target
+    of eq. (45)–(47) when ``tracking``; flight: no inputs."""
+    if mode != STANCE:
+        return (0.0, 0.0)
+    i_int = at[0]
+    q = at[1]
+    g_e, d_l, e_des, l_des, track, sgn = q, q + 1, q + 2, q + 3, q + 4, q + 5
+    target = p[l_des] + y[i_int] if p[track] != 0.0 else p[l_des]
+    tau = p[sgn] * p[d_l] * (foot_momentum(mode, y, p) - target)
+    f = -p[g_e] * (energy(mode, y, p) - p[e_des]) * y[DR]
+    return (f, tau)
+
+
+@njit
+def memory_rates(mode, t, y, p, u, dy, at):
+    """Eq. (45): the passive rate of l_f, m g r sin α, integrated over stance."""
+    dy[at[0]] = p[P_M] * p[P_G] * y[R] * math.sin(y[AL]) if mode == STANCE else 0.0
+
+
+@njit
+def update(k, t, y, p, at):
+    """t̃ = 0 at the start of every stance, eq. (46)."""
+    if k == TOUCHDOWN:
+        y[at[0]] = 0.0
 
 
 class EnergyMomentumController(Controller):
@@ -35,6 +66,7 @@ class EnergyMomentumController(Controller):
     input_names = ("f", "tau")
     state_names = ("l_int",)
     param_names = ("gamma_E", "D_l", "E_des", "l_f_des", "tracking", "sign")
+    functions = ControlFunctions(law, memory_rates, update)
 
     def __init__(
         self,
@@ -75,28 +107,3 @@ class EnergyMomentumController(Controller):
             raise ParameterError("gamma_E and D_l must be >= 0 (S eq. (41)–(42): positive gains)")
         if self.params["sign"] not in (-1.0, 1.0):
             raise ParameterError("sign must be -1 (regulating) or +1 (eq. (41) as printed)")
-
-    def compile(self, n_plant: int, p_offset: int) -> Compiled:
-        i_int = n_plant
-        g_e, d_l, e_des, l_des, track, sgn = (p_offset + i for i in range(6))
-
-        @njit
-        def law(mode, t, y, p):
-            if mode != STANCE:
-                return (0.0, 0.0)
-            target = p[l_des] + y[i_int] if p[track] != 0.0 else p[l_des]
-            tau = p[sgn] * p[d_l] * (foot_momentum(mode, y, p) - target)
-            f = -p[g_e] * (energy(mode, y, p) - p[e_des]) * y[DR]
-            return (f, tau)
-
-        @njit
-        def memory_rates(mode, t, y, p, u, dy):
-            # eq. (45): the passive rate of l_f, m g r sin α, integrated over stance
-            dy[i_int] = p[P_M] * p[P_G] * y[R] * math.sin(y[AL]) if mode == STANCE else 0.0
-
-        @njit
-        def update(k, t, y, p):
-            if k == TOUCHDOWN:
-                y[i_int] = 0.0  # t̃ = 0 at the start of every stance, eq. (46)
-
-        return Compiled(law, memory_rates, update)

@@ -95,7 +95,7 @@ from ..models.monopod import (
     R,
 )
 from ..params import ParameterError
-from .base import Compiled, Controller
+from .base import ControlFunctions, Controller
 
 # S Table 8 (the constant-speed run of §5.2.2.1); K_x = 0: constant speed mode
 TABLE_8: dict[str, float] = {
@@ -174,6 +174,51 @@ def swing_torque(alpha, alphad, alpha_des, K_alpha, K_alphad, sign_alpha):
 # --------------------------------------------------------------------------- controller
 
 
+# The compiled pieces; ``at`` = (first controller state, first controller
+# parameter). Positions relative to ``at``: states (order of ``state_names``)
+# and parameters (order of ``param_names``).
+S_Z, S_XD, S_AL, S_TS, S_TD = range(5)
+(Q_GAMMA_E, Q_K_XD, Q_K_PHI, Q_K_PHID, Q_K_ALPHA, Q_K_ALPHAD, Q_K_X, Q_Z_DES, Q_PHI_DES,
+ Q_XD_DES, Q_X_DES, Q_XD_MAX, Q_T_S0, Q_SATURATED, Q_SIGN_ALPHA, Q_SIGN_X) = range(16)  # fmt: skip
+
+
+@njit
+def law(mode, t, y, p, at):
+    """Stance: eq. (60)–(63); flight: the swing torque of eq. (67)."""
+    s, q = at
+    if mode == STANCE:  # eq. (60)–(63)
+        f = leg_force(y, p, p[q + Q_GAMMA_E], y[s + S_Z], p[q + Q_SATURATED])
+        tau = attitude_torque(y[PH], y[DPH], p[q + Q_PHI_DES], p[q + Q_K_PHI], p[q + Q_K_PHID])
+        return (tau, f, 0.0)
+    tau = swing_torque(
+        y[AL], y[DAL], y[s + S_AL], p[q + Q_K_ALPHA], p[q + Q_K_ALPHAD], p[q + Q_SIGN_ALPHA]
+    )  # (67)
+    return (tau, 0.0, 0.0)
+
+
+@njit
+def memory_rates(mode, t, y, p, u, dy, at):
+    """The targets change only at events."""
+    for i in range(at[0] + S_Z, at[0] + S_TD + 1):
+        dy[i] = 0.0
+
+
+@njit
+def update(k, t, y, p, at):
+    """Touchdown: its time; lift-off: the flight's targets, eq. (64)–(66), (68)."""
+    s, q = at
+    if k == TOUCHDOWN:
+        y[s + S_TD] = t
+    elif k == LIFTOFF:
+        y[s + S_TS] = t - y[s + S_TD]
+        y[s + S_XD] = desired_speed(
+            y[XC], p[q + Q_XD_DES], p[q + Q_K_X], p[q + Q_X_DES], p[q + Q_XD_MAX],
+            p[q + Q_SIGN_X],
+        )  # fmt: skip
+        x_bar = foot_offset(y[DXC], y[s + S_XD], y[s + S_TS], p[q + Q_K_XD])
+        y[s + S_AL] = touchdown_angle(x_bar, p[P_R0])
+
+
 class RaibertController(Controller):
     """Raibert's three-part controller of S §5.2.1 for the monopod (module
     docstring): energy regulation (60)–(62) and body attitude (63) in stance,
@@ -203,6 +248,7 @@ class RaibertController(Controller):
         "sign_alpha",
         "sign_x",
     )
+    functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "z_des": "m",
         "xd_des": "m/s",
@@ -354,41 +400,3 @@ class RaibertController(Controller):
             if q["sign_x"] > 0
             else "as printed: min(K_x (x_c - x_c_des), xd_c_max)",
         }
-
-    # ------------------------------------------------------------------ compiled
-    def compile(self, n_plant: int, p_offset: int) -> Compiled:
-        i_z, i_xd, i_al, i_ts, i_td = (n_plant + i for i in range(5))
-        ix = {k: p_offset + i for i, k in enumerate(self.param_names)}
-        g_e, sat, k_ph, k_phd, ph_d = (
-            ix[k] for k in ("gamma_E", "saturated", "K_phi", "K_phid", "phi_des")
-        )
-        k_al, k_ald, s_al = ix["K_alpha"], ix["K_alphad"], ix["sign_alpha"]
-        k_xd, k_x, xd_d, x_d, xd_m, s_x = (
-            ix[k] for k in ("K_xd", "K_x", "xd_c_des", "x_c_des", "xd_c_max", "sign_x")
-        )
-
-        @njit
-        def law(mode, t, y, p):
-            if mode == STANCE:  # eq. (60)–(63)
-                f = leg_force(y, p, p[g_e], y[i_z], p[sat])
-                tau = attitude_torque(y[PH], y[DPH], p[ph_d], p[k_ph], p[k_phd])
-                return (tau, f, 0.0)
-            tau = swing_torque(y[AL], y[DAL], y[i_al], p[k_al], p[k_ald], p[s_al])  # (67)
-            return (tau, 0.0, 0.0)
-
-        @njit
-        def memory_rates(mode, t, y, p, u, dy):
-            for i in range(i_z, i_td + 1):
-                dy[i] = 0.0
-
-        @njit
-        def update(k, t, y, p):
-            if k == TOUCHDOWN:
-                y[i_td] = t
-            elif k == LIFTOFF:  # the flight's targets, eq. (64)–(66) and (68)
-                y[i_ts] = t - y[i_td]
-                y[i_xd] = desired_speed(y[XC], p[xd_d], p[k_x], p[x_d], p[xd_m], p[s_x])
-                x_bar = foot_offset(y[DXC], y[i_xd], y[i_ts], p[k_xd])
-                y[i_al] = touchdown_angle(x_bar, p[P_R0])
-
-        return Compiled(law, memory_rates, update, acts_in_flight=True)

@@ -5,8 +5,11 @@ The tableau is the one scipy's ``DOP853`` uses (Hairer, Nørsett & Wanner,
 reference paths integrate with the same method. This module only steps and
 interpolates: it knows nothing about guards, phases or resets.
 
-Every function takes the vector field ``f(mode, t, y, p, dy)`` as its first
-argument; numba specialises them per model.
+The functions that evaluate the vector field take it, ``f(mode, t, y, p, dy)``,
+as their first argument and are inlined into their caller (numba IR), so the
+field is a call on a known function there: a function *value* would be lowered
+as a process-specific address, and the caller's compiled code could not be
+cached on disk (:mod:`.kernel_cache`).
 """
 
 from __future__ import annotations
@@ -58,7 +61,7 @@ def _rms(v: np.ndarray) -> float:
     return np.sqrt(np.mean(v * v))
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     """Starting step size of Hairer, Nørsett & Wanner §II.4 (as scipy's
     ``select_initial_step``); called after every reset so that step-size
@@ -96,7 +99,7 @@ def _combine(start, col, val, row, K, y, h, out):
         out[i] = y[i] + h * out[i]
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
     """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
     last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;
@@ -142,7 +145,7 @@ def error_norm(K, h, y, y_new, rtol, atol):
     return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
     """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of
     the step just taken (three extra stages, as scipy's ``_dense_output_impl``);

@@ -16,13 +16,18 @@ import numpy as np
 from numba import njit
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def first_downcrossing(height, y0, p, m_low, m_up, tau_max, scale):
     """Earliest τ > 0 at which ``height(τ, y0, p) -> (h, h')`` crosses zero
     downwards by the half-open rule (a guard at or below zero at τ = 0 must
     rise first), given h'' ∈ [−m_low, m_up] (m_low > 0, m_up ≥ 0); ``inf``
     when no crossing comes before ``tau_max``. ``scale`` (a length) sets the
-    tolerance of "strictly above zero", 1e-16 of it."""
+    tolerance of "strictly above zero", 1e-16 of it.
+
+    Inlined into its caller (numba IR): ``height`` then is a call on a known
+    function, not a function value, which would make the caller's compiled
+    code impossible to cache on disk (a function value is lowered as a
+    process-specific address)."""
     tau = 0.0
     h, dh = height(tau, y0, p)
     tol = 1e-16 * scale

@@ -35,7 +35,7 @@ guard declared first.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -127,9 +127,6 @@ class HybridSystem:
     flow: Callable | None = None
     event_time: Callable | None = None
     max_step: Callable | None = None
-    # compiled kernels of this system; init=False, so dataclasses.replace() of a
-    # system (other phases, another flow) starts with an empty cache of its own
-    _kernel_cache: dict = field(default_factory=dict, compare=False, repr=False, init=False)
 
     def __post_init__(self) -> None:
         names = [ph.name for ph in self.phases]

@@ -371,7 +371,7 @@ def _body_ground_time(y0, p):
     return tau if tau > 0.0 else np.inf
 
 
-@njit(error_model="numpy")  # not cached: it compiles the shared root finder in
+@njit(error_model="numpy")  # cached within the kernels that bind it
 def event_time(k, y0, p):
     """Exact firing times of the flight guards from the closed-form flight."""
     g, r0 = p[P_G], p[P_R0]

@@ -194,7 +194,7 @@ def _first_touchdown(y0, p):
     return first_downcrossing(_foot_height, y0, p, g + m, max(m - g, 0.0), tau_max, r0)
 
 
-@njit(error_model="numpy")  # not cached: it compiles the shared root finder in
+@njit(error_model="numpy")  # cached within the kernels that bind it
 def event_time(k, y0, p):
     """Exact firing times of the flight guards from the closed-form flight."""
     g = p[P_G]

@@ -1,0 +1,52 @@
+"""Template of a closed loop: a plant's dynamics and guards driven by a
+controller's law (see :mod:`hopsim.hybrid.kernel_cache`).
+
+Rendered by :class:`hopsim.control.closed_loop.ClosedLoop`. Bound names: the
+plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``) and ``ACT_GUARD``
+(``actuated_guard(k, t, y, p, u)``), the controller's ``LAW``, ``RATES`` and
+``UPDATE`` (:mod:`hopsim.control.base`), ``AT`` (its slot offsets),
+``GUARD_MODE`` (the phase each guard watches), ``N_U`` (inputs) and ``CACHE``.
+"""
+
+import numpy as np
+from numba import njit
+
+# --- bindings (placeholders; rendering replaces this block)
+DYN = ACT_GUARD = LAW = RATES = UPDATE = None
+AT = (0, 0)
+GUARD_MODE = None
+N_U = 0
+CACHE = False
+# --- end of bindings
+
+
+@njit(cache=CACHE)
+def vector_field(mode, t, y, p, dy):
+    """The plant under the law, with the controller's memory rates."""
+    u = LAW(mode, t, y, p, AT)
+    DYN(mode, t, y, p, u, dy)
+    RATES(mode, t, y, p, u, dy, AT)
+
+
+@njit(cache=CACHE)
+def guard(k, t, y, p):
+    """Guard ``k`` with the inputs of the phase it watches (the ground force
+    depends on them)."""
+    return ACT_GUARD(k, t, y, p, LAW(GUARD_MODE[k], t, y, p, AT))
+
+
+@njit(cache=CACHE)
+def on_event(k, t, y, p):
+    """The controller's update at event ``k``."""
+    UPDATE(k, t, y, p, AT)
+
+
+@njit(cache=CACHE)
+def inputs(y, mode, t, p):
+    """The inputs at every sample (rows of ``y``, phases ``mode``, times ``t``)."""
+    out = np.empty((y.shape[0], N_U))
+    for i in range(y.shape[0]):
+        u = LAW(mode[i], t[i], y[i], p, AT)
+        for j in range(N_U):
+            out[i, j] = u[j]
+    return out

@@ -1,0 +1,58 @@
+"""Template of a first-return map: one kernel run up to a section event.
+
+Rendered by :func:`hopsim.hybrid.compiled.build_section_map` (see
+:mod:`.kernel_cache`). Bound names: ``KERNEL`` (a rendered
+:mod:`.kernel_template` kernel), ``STOP`` (the section's guard), ``ENABLED``
+(guards watched), ``CAP`` (event log length), ``N`` (state size), ``CACHE``.
+"""
+
+import numpy as np
+from numba import njit
+
+from hopsim.hybrid.outcomes import Status
+
+_NO_RETURN = int(Status.NO_RETURN)
+
+# --- bindings (placeholders; rendering replaces this block)
+KERNEL = None
+STOP = CAP = N = 0
+ENABLED = None
+CACHE = False
+# --- end of bindings
+
+
+@njit(cache=CACHE, error_model="numpy")
+def section_map(y0, mode0, p, t_max, rtol, atol):
+    """(status, return time, state before, state after the section event)."""
+    s_t, s_y, s_mode = np.empty(1), np.empty((1, N)), np.empty(1, np.int64)
+    e_t, e_k = np.empty(CAP), np.empty(CAP, np.int64)
+    e_yb, e_ya, y1 = np.empty((CAP, N)), np.empty((CAP, N)), np.empty(N)
+    status, k_end, _, n_e, t, _ = KERNEL(
+        0.0,
+        y0,
+        mode0,
+        p,
+        t_max,
+        CAP - 2,
+        STOP,
+        1,
+        ENABLED,
+        rtol,
+        atol,
+        100000,
+        0.0,
+        10,
+        1e-4,
+        s_t,
+        s_y,
+        s_mode,
+        e_t,
+        e_k,
+        e_yb,
+        e_ya,
+        y1,
+    )
+    if status == 0 and k_end != STOP:
+        status = _NO_RETURN
+    y_before = e_yb[n_e - 1].copy() if n_e > 0 else y1.copy()
+    return status, t, y_before, y1
