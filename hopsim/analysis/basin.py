@@ -21,7 +21,6 @@ stride). It repeats exactly what :class:`~.return_map.ReturnMap` does per call
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -29,12 +28,13 @@ from typing import Any
 
 import numpy as np
 import pyarrow as pa
-from numba import njit
 
+from ..hybrid import kernel_cache
 from ..models.slip import DXC as _XD
 from ..models.slip import SLIP
 from ..models.slip import ZC as _Z
 from ..params import ParameterError
+from . import basin_template
 from .return_map import ReturnMap
 from .sweep import Grid, SweepResult, batched, run_sweep
 
@@ -74,69 +74,10 @@ class Iteration:
         return self.status > 0
 
 
-_LOOPS: dict[int, tuple[Any, Any]] = {}
-
-
 def _loop_for(section_map):
-    """The jitted point × stride loop around ``section_map`` (compiled once per process)."""
-    key = id(section_map)
-    if key in _LOOPS:
-        return _LOOPS[key][1]
-    two_pi = 2.0 * math.pi
-
-    @njit
-    def loop(
-        Y0,
-        mode0,
-        P,
-        idx,
-        is_angle,
-        use_after,
-        max_strides,
-        tol,
-        t_max,
-        rtol,
-        atol,
-        X,
-        st,
-        ns,
-        conv,
-        delta,
-        T,
-    ):
-        n_pts, d = Y0.shape[0], idx.shape[0]
-        for i in range(n_pts):
-            y = Y0[i].copy()
-            st[i], ns[i], conv[i], delta[i], T[i] = 0, 0, False, np.nan, np.nan
-            k = 0
-            while k < max_strides[i]:
-                status, t, y_before, y_after = section_map(
-                    y, mode0, P[i].copy(), t_max[i], rtol[i], atol[i]
-                )
-                if status != 0:
-                    st[i] = status
-                    break
-                ye = y_after if use_after else y_before
-                k += 1
-                T[i] = t
-                step = 0.0
-                for j in range(d):
-                    c = idx[j]
-                    v = ye[c]
-                    if is_angle[j]:
-                        v -= two_pi * round((v - y[c]) / two_pi)
-                    step = max(step, abs(v - y[c]))
-                    y[c] = v
-                delta[i] = step
-                if step <= tol[i]:
-                    conv[i] = True
-                    break
-            ns[i] = k
-            for j in range(d):
-                X[i, j] = y[idx[j]]
-
-    _LOOPS[key] = (section_map, loop)
-    return loop
+    """The jitted point × stride loop around ``section_map``
+    (:mod:`.basin_template`, compiled once per machine)."""
+    return kernel_cache.load(basin_template, {"SECTION_MAP": section_map}).loop
 
 
 def _per_point(value: Any, n: int, name: str, dtype) -> np.ndarray:
@@ -221,20 +162,13 @@ def iterate_return_map(
 
 # --------------------------------------------------------------------------- the sweep task
 
-_MAPS: dict[tuple, tuple[SLIP, ReturnMap, np.ndarray, np.ndarray]] = {}
-
 
 def _slip(alpha: float, params: tuple[tuple[str, float], ...]):
-    """(model, return map, packed parameters, apex lift template) per process."""
-    key = (alpha, params)
-    if key not in _MAPS:
-        if len(_MAPS) > 4096:
-            _MAPS.clear()
-        model = SLIP(alpha_TD=alpha, **dict(params))
-        rm = ReturnMap(model, "apex")
-        assert rm.coords == ("xd_c", "z_c"), rm.coords  # the columns xd, z below
-        _MAPS[key] = (model, rm, model.pack(), rm.lift(np.zeros(len(rm.coords))))
-    return _MAPS[key]
+    """(model, return map, packed parameters, apex lift template)."""
+    model = SLIP(alpha_TD=alpha, **dict(params))
+    rm = ReturnMap(model, "apex")
+    assert rm.coords == ("xd_c", "z_c"), rm.coords  # the columns xd, z below
+    return model, rm, model.pack(), rm.lift(np.zeros(len(rm.coords)))
 
 
 def _check_point(pt: Mapping[str, Any]) -> None:
@@ -266,10 +200,13 @@ def basin_batch(points: Sequence[Mapping[str, Any]]) -> dict[str, np.ndarray]:
     p = np.empty((n, 8))
     opts = {k: np.empty(n, dtype=np.int64 if k == "strides" else float) for k in DEFAULTS}
     invalid = np.zeros(n, dtype=np.bool_)
+    slips: dict[tuple, tuple] = {}  # one model per (alpha_TD, parameters) in this batch
     for i, pt in enumerate(points):
         _check_point(pt)
-        params = tuple((k, float(pt[k])) for k in MODEL_PARAMS if k in pt)
-        model, rm, packed, template = _slip(float(pt["alpha_TD"]), params)
+        key = (float(pt["alpha_TD"]), tuple((k, float(pt[k])) for k in MODEL_PARAMS if k in pt))
+        if key not in slips:
+            slips[key] = _slip(*key)
+        model, rm, packed, template = slips[key]
         if first is None:
             first = rm
         y = template.copy()
