@@ -178,3 +178,19 @@ def test_a_usable_folder_gets_the_module_file(tmp_path, monkeypatch, tiny):
     assert path.parent == tmp_path / "k" and path.name.startswith(kernel_cache.MODULE_PREFIX)
     assert module.CACHE and "from hopsim.hybrid.compiled import no_event_time" in path.read_text()
     assert kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 7.0}) is module
+
+
+def test_functions_without_a_source_file_compile_in_memory(tmp_path, monkeypatch, tiny):
+    """A function defined where no file backs it (a notebook's ``__main__``)
+    binds, without a cache file and without a warning."""
+    import types
+
+    notebook = types.ModuleType("notebook_cell")
+    exec("from numba import njit\n@njit\ndef f(k, y, p):\n    return 2.0 * k\n", vars(notebook))
+    monkeypatch.setitem(sys.modules, "notebook_cell", notebook)
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(tmp_path / "k"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        module = kernel_cache.load(tiny, {"F": notebook.f, "SCALE": 0.5})
+    assert module.apply(3, np.zeros(1), np.zeros(1)) == 3.0
+    assert not hasattr(module, "__file__") and not (tmp_path / "k").exists()

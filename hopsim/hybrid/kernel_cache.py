@@ -29,6 +29,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import importlib.util
+import itertools
 import os
 import sys
 import tempfile
@@ -236,6 +237,7 @@ def _hashable(value) -> object:
 
 
 _LOADED: dict[tuple, types.ModuleType] = {}  # this process's modules by binding
+_IN_MEMORY = itertools.count()  # names of the modules compiled in memory
 
 
 def load(template: types.ModuleType, bindings: Mapping[str, object]) -> types.ModuleType:
@@ -248,16 +250,27 @@ def load(template: types.ModuleType, bindings: Mapping[str, object]) -> types.Mo
     return _LOADED[frozen]
 
 
+def _on_disk(bindings: Mapping[str, object]) -> bool:
+    """Whether every bound function comes from a source file (not from a
+    notebook, nor from a module generated in memory)."""
+    return all(
+        getattr(sys.modules[getattr(v, "py_func", v).__module__], "__file__", None) is not None
+        for v in bindings.values()
+        if callable(v)
+    )
+
+
 def _generate(template: types.ModuleType, bindings: Mapping[str, object]) -> types.ModuleType:
-    folder = cache_folder()
+    folder = cache_folder() if _on_disk(bindings) else None
     text = render(template, bindings, cache=folder is not None)
-    key = key_of(text, _bound_modules(template, bindings))
+    if folder is None:  # nothing to key on across processes
+        return _exec_in_memory(f"{MODULE_PREFIX}in_memory_{next(_IN_MEMORY)}", text)
+    modules = _bound_modules(template, bindings)
+    key = key_of(text, modules)
     name = f"{MODULE_PREFIX}{key[:32]}"
     if name in sys.modules:
         return sys.modules[name]
     header = f"# hopsim kernel {key}\n"
-    if folder is None:
-        return _exec_in_memory(name, header + text)
     path = folder / f"{name}.py"
     _write_once(path, header + text)
     return _import_file(name, path)
