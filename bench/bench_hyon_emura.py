@@ -4,11 +4,12 @@ The monopod (S Table 6) under the non-dissipative touchdown control with hip
 stiffness adaptation (S §5.3.3.3: p = 1, γ_Ω = 0.5, from the approximate gait
 α0 = 0.155 rad, ẋ0 = 1.3 m/s), 60 s (about 250 steps), rtol = 1e-11,
 atol = 1e-12 on both paths. The compiled path runs the whole event loop in
-numba (compiled once per process, timed separately); the reference integrates
-each phase with scipy's solve_ivp (DOP853) and the same guards, resets and
-controller updates. Reported: wall time per run (best of N) with and without
-dense sampling, the ratio, and how far the two paths' final states and K_h lie
-apart. Results go to bench/results/hyon_emura.json with the date and machine.
+numba (compiled once per machine or loaded from the kernel cache; timed
+separately); the reference integrates each phase with scipy's solve_ivp
+(DOP853) and the same guards, resets and controller updates. Reported: wall
+time per run (best of N) with and without dense sampling, the ratio, and how
+far the two paths' final states and K_h lie apart. Results go to
+bench/results/hyon_emura.json with the date and machine.
 
     python bench/bench_hyon_emura.py [--repeat 3] [--t-end 60]
 """

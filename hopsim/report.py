@@ -152,7 +152,7 @@ def run_scenario(
     model = scenario.build_model()
     y0 = scenario.initial_state(model)
     log.info(
-        "simulating %g s (%s path; the first run in a process compiles)",
+        "simulating %g s (%s path; the first run on a machine compiles)",
         scenario.run["t_end"],
         backend,
     )
@@ -382,7 +382,7 @@ def run_control_scenario(
         y_plant[model.state_names.index(name)] += delta
     run = dict(scenario.run)
     log.info(
-        "closed loop %s, %g s (the first run of a closed loop in a process compiles it)",
+        "closed loop %s, %g s (the first run of a closed loop on a machine compiles it)",
         loop.name,
         run["t_end"],
     )

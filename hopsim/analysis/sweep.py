@@ -11,7 +11,8 @@ The points are cut into chunks of ``chunk_size`` (the last one shorter) that run
 
 * serially in this process (``workers=1``),
 * on local worker processes (``workers=N``; a ``spawn`` process pool: numba and
-  ``fork`` do not mix; every worker compiles once and keeps its compiled code),
+  ``fork`` do not mix; every worker loads the compiled kernels from the kernel
+  cache, :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
 * on a Dask cluster (``scheduler="tcp://host:port"``; ``hopsim`` must be
   importable on the workers),
 * or on any ``concurrent.futures.Executor`` passed as ``executor``.
