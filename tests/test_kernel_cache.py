@@ -16,19 +16,55 @@ import pytest
 
 from hopsim.hybrid import compiled, kernel_cache, kernel_template
 
-# A new process: run the SLIP for 1 s and report the kernel's cache statistics.
+# A model module of its own (so that a test can edit it): a ball falling from
+# 1 m onto the ground, with gravity G.
+BALL = """
+from numba import njit
+from hopsim.hybrid.system import Guard, HybridSystem, Phase
+
+G = 9.81
+
+
+@njit
+def vector_field(mode, t, y, p, dy):
+    dy[0] = y[1]
+    dy[1] = -G
+
+
+@njit
+def guard(k, t, y, p):
+    return y[0]
+
+
+@njit
+def reset(k, t, y, p, out):
+    out[0] = 0.0
+    out[1] = -0.5 * y[1]
+
+
+SYSTEM = HybridSystem(
+    name="ball", state_names=("z", "v"), phases=(Phase("air"),),
+    guards=(Guard("impact", "air", -1, "air"),),
+    vector_field=vector_field, guard=guard, reset=reset,
+)
+"""
+
+# A new process: the ball's first-return map to its impact, and the cache
+# statistics of the kernel and the map.
 CHILD = """
-import json
-from hopsim import SLIP, simulate
-from hopsim.hybrid.compiled import build_kernel
-model = SLIP()
-tr = simulate(model, t_end=1.0)
-stats = build_kernel(model.system).stats
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from ball_model import SYSTEM
+from hopsim.hybrid.compiled import build_kernel, build_section_map
+section_map = build_section_map(SYSTEM, "impact")
+status, t, _, y = section_map(np.array([1.0, 0.0]), 0, np.zeros(1), 10.0, 1e-10, 1e-12)
+stats = [f.stats for f in (build_kernel(SYSTEM), section_map)]
 print(json.dumps({
-    "hits": sum(stats.cache_hits.values()),
-    "misses": sum(stats.cache_misses.values()),
-    "t": tr.t_final,
-    "y": tr.y[-1].tolist(),
+    "hits": sum(sum(s.cache_hits.values()) for s in stats),
+    "misses": sum(sum(s.cache_misses.values()) for s in stats),
+    "t": t,
+    "y": y.tolist(),
 }))
 """
 
@@ -49,10 +85,13 @@ def apply(k, y, p):
 """
 
 
-def _child(folder: Path) -> subprocess.Popen:
+def _child(folder: Path, model_dir: Path) -> subprocess.Popen:
     env = {**os.environ, kernel_cache.ENV_VAR: str(folder)}
     return subprocess.Popen(
-        [sys.executable, "-c", CHILD], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        [sys.executable, "-c", CHILD, str(model_dir)],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
     )
 
 
@@ -73,18 +112,39 @@ def tiny(tmp_path, monkeypatch):
     sys.modules.pop("tiny_template", None)
 
 
-def test_racing_processes_fill_one_entry_and_a_third_loads_it(tmp_path):
+def test_kernels_compile_once_per_machine(tmp_path):
     """Two processes compiling the same kernel at once both succeed; a later
     process compiles nothing (every signature comes from the cache)."""
-    racers = [_child(tmp_path), _child(tmp_path)]
+    cache, model_dir = tmp_path / "cache", tmp_path / "model"
+    model_dir.mkdir()
+    (model_dir / "ball_model.py").write_text(BALL)
+    racers = [_child(cache, model_dir), _child(cache, model_dir)]
     first = [_result(p) for p in racers]
     assert all(r["misses"] >= 1 for r in first)
-    later = _result(_child(tmp_path))
+    later = _result(_child(cache, model_dir))
     assert later["hits"] >= 1 and later["misses"] == 0
-    assert first[0]["y"] == first[1]["y"] == later["y"]  # same numbers from the cache
-    generated = list(tmp_path.glob(f"{kernel_cache.MODULE_PREFIX}*.py"))
-    assert len(generated) == 1
-    assert not list(tmp_path.glob("*.tmp"))  # no temporary file left behind
+    assert all((r["t"], r["y"]) == (later["t"], later["y"]) for r in first)  # same numbers
+    assert abs(later["t"] - (2.0 / 9.81) ** 0.5) < 1e-12
+    assert len(list(cache.glob(f"{kernel_cache.MODULE_PREFIX}*.py"))) == 2  # kernel, map
+    assert not list(cache.glob(".*.tmp"))  # no temporary file left behind
+
+
+def test_editing_a_model_file_gives_new_kernels(tmp_path, monkeypatch):
+    """The key follows the model's source file (numba alone would not notice
+    an edit of a callee in another file)."""
+    (tmp_path / "ball_model.py").write_text(BALL)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "ball_model", raising=False)
+    import ball_model
+
+    bindings = {"VF": ball_model.vector_field, "GUARD": ball_model.guard}
+    text = kernel_cache.render(kernel_template, bindings, cache=True)
+    modules = kernel_cache._bound_modules(kernel_template, bindings)
+    assert "ball_model" in kernel_cache.source_files(modules)
+    key = kernel_cache.key_of(text, modules)
+    (tmp_path / "ball_model.py").write_text(BALL.replace("G = 9.81", "G = 9.0"))
+    assert kernel_cache.key_of(text, modules) != key
+    sys.modules.pop("ball_model")
 
 
 def test_the_key_covers_every_bound_source_file(monkeypatch):
