@@ -254,3 +254,21 @@ def test_functions_without_a_source_file_compile_in_memory(tmp_path, monkeypatch
         module = kernel_cache.load(tiny, {"F": notebook.f, "SCALE": 0.5})
     assert module.apply(3, np.zeros(1), np.zeros(1)) == 3.0
     assert not hasattr(module, "__file__") and not (tmp_path / "k").exists()
+
+
+def test_the_key_follows_user_modules_but_not_installed_packages(tmp_path, monkeypatch):
+    """A user model's own helper module is keyed; numpy and numba are keyed by
+    their versions, not their files."""
+    (tmp_path / "user_helpers.py").write_text("def h():\n    return 2.0\n")
+    (tmp_path / "user_model.py").write_text("import numpy as np\nfrom user_helpers import h\n")
+    (tmp_path / "user_main.py").write_text("import user_model\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    for name in ("user_helpers", "user_model", "user_main"):
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    import user_main  # noqa: F401
+
+    files = kernel_cache.source_files({"user_main"})
+    assert {"user_main", "user_model", "user_helpers"} <= set(files)
+    assert not any(name.startswith(("numpy", "numba")) for name in files)
+    for name in ("user_helpers", "user_model", "user_main"):
+        sys.modules.pop(name)

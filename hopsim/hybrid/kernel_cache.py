@@ -11,9 +11,10 @@ later process.
 
 numba does not notice edits in callees from other files, so the module's name
 carries its own key: a sha256 over the rendered text, the source of every
-hopsim module the template and the bound functions reach (their imports,
-followed through the package), and the Python, numba, NumPy and hopsim
-versions. An edit anywhere in that set gives a new module.
+module the template and the bound functions reach through their globals
+(hopsim's and the user's, not those of the standard library or of installed
+packages), and the Python, numba, NumPy and hopsim versions. An edit anywhere
+in that set gives a new module.
 
 The folder is ``$HOPSIM_CACHE_DIR``, by default ``$XDG_CACHE_HOME/hopsim/kernels``
 (``~/.cache/hopsim/kernels``). Files are written to a temporary name and moved
@@ -32,6 +33,7 @@ import importlib.util
 import itertools
 import os
 import sys
+import sysconfig
 import tempfile
 import types
 import warnings
@@ -88,27 +90,45 @@ def cache_folder() -> Path | None:
 # --------------------------------------------------------------------------- the key
 
 
-def _hopsim_module(name: str | None) -> bool:
-    return bool(name) and (name == "hopsim" or name.startswith("hopsim."))
+_INSTALLED = tuple(
+    str(Path(sysconfig.get_paths()[k]).resolve()) for k in ("stdlib", "purelib", "platlib")
+)
+
+
+def _followed(name: str | None) -> bool:
+    """Whether the key follows module ``name``: hopsim's modules and the
+    user's (not the standard library's nor installed packages', whose
+    versions stand for them), never packages (an ``__init__`` would pull in
+    everything)."""
+    module = sys.modules.get(name) if name else None
+    path = getattr(module, "__file__", None)
+    if path is None or hasattr(module, "__path__") or name.startswith(MODULE_PREFIX):
+        return False
+    if name.startswith("hopsim."):
+        return True
+    return not str(Path(path).resolve()).startswith(_INSTALLED)
 
 
 def _referenced_modules(module: types.ModuleType) -> set[str]:
-    """Names of the hopsim modules ``module``'s globals come from (not packages:
-    a package's ``__init__`` would pull in everything)."""
+    """Names of the followed modules ``module``'s globals come from: modules,
+    and the modules that define its functions, dispatchers and classes (a
+    number imported alone carries no module; hopsim's modules import
+    functions along with their constants)."""
     found = set()
     for value in vars(module).values():
         if isinstance(value, types.ModuleType):
-            name = value.__name__ if not hasattr(value, "__path__") else None
+            name = value.__name__
         else:
             name = getattr(getattr(value, "py_func", value), "__module__", None)
-        if _hopsim_module(name) and not hasattr(sys.modules.get(name), "__path__"):
+        if isinstance(name, str) and _followed(name):
             found.add(name)
     return found
 
 
 def source_files(module_names: set[str]) -> dict[str, Path]:
-    """Module name → source file of ``module_names`` and of every hopsim module
-    they reach through their globals (the set a kernel's key must cover)."""
+    """Module name → source file of ``module_names`` and of every hopsim or
+    user module they reach through their globals (the set a kernel's key
+    must cover)."""
     files: dict[str, Path] = {}
     todo = sorted(module_names)
     while todo:
