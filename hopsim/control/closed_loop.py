@@ -42,6 +42,8 @@ def _closed_module(plant: Model, ctrl: Controller):
 
 
 def _closed_system(plant: Model, ctrl: Controller, module) -> HybridSystem:
+    """The plant's phases and guards with the rendered closed loop's functions
+    (``module``); a law acting in flight gives up the closed-form flight."""
     sysm = plant.system
     acts_in_flight = ctrl.functions.acts_in_flight
     phases = sysm.phases
