@@ -27,7 +27,7 @@ M, G, K_R, R0, J_L = 1.007, 9.81, 2000.0, 0.23124, 0.002
 TABLE_9 = {"alpha": 0.1672, "alphad": -4.2451, "phi": -0.2363, "phid": -0.0023, "rd": -1.3493}
 TABLE_9_DIGIT = 5e-5  # half a unit of Table 9's fourth decimal: its printed precision
 # The test_regression_* pins (and the counts in test_summaries) are values of our
-# own runs, hopsim at commit 22d9026 with E_v,des = m g z_c,des + (m g)²/(2 K_r)
+# own runs, hopsim as of the commit that added E_v,des = m g z_c,des + (m g)²/(2 K_r)
 # (eq. (62), hopsim.control.raibert), not thesis values.
 
 

@@ -1,0 +1,274 @@
+"""The kernel cache (hopsim.hybrid.kernel_cache): kernels compile once per
+machine, keys follow every bound source file, concurrent fills and unusable
+folders are harmless."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hopsim.hybrid import compiled, kernel_cache, kernel_template
+
+# A model module of its own (so that a test can edit it): a ball falling from
+# 1 m onto the ground, with gravity G.
+BALL = """
+from numba import njit
+from hopsim.hybrid.system import Guard, HybridSystem, Phase
+
+G = 9.81
+
+
+@njit
+def vector_field(mode, t, y, p, dy):
+    dy[0] = y[1]
+    dy[1] = -G
+
+
+@njit
+def guard(k, t, y, p):
+    return y[0]
+
+
+@njit
+def reset(k, t, y, p, out):
+    out[0] = 0.0
+    out[1] = -0.5 * y[1]
+
+
+SYSTEM = HybridSystem(
+    name="ball", state_names=("z", "v"), phases=(Phase("air"),),
+    guards=(Guard("impact", "air", -1, "air"),),
+    vector_field=vector_field, guard=guard, reset=reset,
+)
+"""
+
+# A new process: the ball's first-return map to its impact, and the cache
+# statistics of the kernel and the map.
+CHILD = """
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from ball_model import SYSTEM
+from hopsim.hybrid.compiled import build_kernel, build_section_map
+section_map = build_section_map(SYSTEM, "impact")
+status, t, _, y = section_map(np.array([1.0, 0.0]), 0, np.zeros(1), 10.0, 1e-10, 1e-12)
+stats = [f.stats for f in (build_kernel(SYSTEM), section_map)]
+print(json.dumps({
+    "hits": sum(sum(s.cache_hits.values()) for s in stats),
+    "misses": sum(sum(s.cache_misses.values()) for s in stats),
+    "t": t,
+    "y": y.tolist(),
+}))
+"""
+
+# A tiny template: compiles in a fraction of a second.
+TINY = """
+from numba import njit
+
+# --- bindings
+F = None
+SCALE = 1.0
+CACHE = False
+# --- end of bindings
+
+
+@njit(cache=CACHE)
+def apply(k, y, p):
+    return SCALE * F(k, y, p)
+"""
+
+
+def _child(folder: Path, model_dir: Path) -> subprocess.Popen:
+    env = {**os.environ, kernel_cache.ENV_VAR: str(folder)}
+    return subprocess.Popen(
+        [sys.executable, "-c", CHILD, str(model_dir)],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+
+
+def _result(proc: subprocess.Popen) -> dict:
+    out, err = proc.communicate(timeout=900)
+    assert proc.returncode == 0, err.decode()
+    return json.loads(out.decode().strip().splitlines()[-1])
+
+
+@pytest.fixture
+def tiny(tmp_path, monkeypatch):
+    """The tiny template as an importable module."""
+    (tmp_path / "tiny_template.py").write_text(TINY)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import tiny_template
+
+    yield tiny_template
+    sys.modules.pop("tiny_template", None)
+
+
+def test_kernels_compile_once_per_machine(tmp_path):
+    """Two processes compiling the same kernel at once both succeed; a later
+    process compiles nothing (every signature comes from the cache)."""
+    cache, model_dir = tmp_path / "cache", tmp_path / "model"
+    model_dir.mkdir()
+    (model_dir / "ball_model.py").write_text(BALL)
+    racers = [_child(cache, model_dir), _child(cache, model_dir)]
+    first = [_result(p) for p in racers]
+    assert all(r["misses"] >= 1 for r in first)
+    later = _result(_child(cache, model_dir))
+    assert later["hits"] >= 1 and later["misses"] == 0
+    assert all((r["t"], r["y"]) == (later["t"], later["y"]) for r in first)  # same numbers
+    assert abs(later["t"] - (2.0 / 9.81) ** 0.5) < 1e-12
+    assert len(list(cache.glob(f"{kernel_cache.MODULE_PREFIX}*.py"))) == 2  # kernel, map
+    assert not list(cache.glob(".*.tmp"))  # no temporary file left behind
+
+
+def test_editing_a_model_file_gives_new_kernels(tmp_path, monkeypatch):
+    """The key follows the model's source file (numba alone would not notice
+    an edit of a callee in another file)."""
+    (tmp_path / "ball_model.py").write_text(BALL)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "ball_model", raising=False)
+    import ball_model
+
+    bindings = {"VF": ball_model.vector_field, "GUARD": ball_model.guard}
+    text = kernel_cache.render(kernel_template, bindings, cache=True)
+    modules = kernel_cache._bound_modules(kernel_template, bindings)
+    assert "ball_model" in kernel_cache.source_files(modules)
+    key = kernel_cache.key_of(text, modules)
+    (tmp_path / "ball_model.py").write_text(BALL.replace("G = 9.81", "G = 9.0"))
+    assert kernel_cache.key_of(text, modules) != key
+    sys.modules.pop("ball_model")
+
+
+def test_the_key_covers_every_bound_source_file(monkeypatch):
+    """The slip kernel's key covers the model, the template, the stepper and
+    the root finder, and changes when any of them (or a version) changes."""
+    from hopsim.models import slip
+
+    bindings = {"VF": slip.vector_field, "EVENT_TIME": slip.event_time}
+    text = kernel_cache.render(kernel_template, bindings, cache=True)
+    modules = kernel_cache._bound_modules(kernel_template, bindings)
+    files = kernel_cache.source_files(modules)
+    for name in ("slip", "kernel_template", "dop853", "roots", "system"):
+        assert any(m.endswith(f".{name}") for m in files), name
+    key = kernel_cache.key_of(text, modules)
+    assert kernel_cache.key_of(text, modules) == key
+
+    read = kernel_cache.read_source
+    for edited in ("hopsim.hybrid.roots", "hopsim.hybrid.dop853", "hopsim.models.slip"):
+        path = files[edited]
+        monkeypatch.setattr(
+            kernel_cache, "read_source", lambda p, path=path: read(p) + (b"#" if p == path else b"")
+        )
+        assert kernel_cache.key_of(text, modules) != key, edited
+    monkeypatch.setattr(kernel_cache, "read_source", read)
+    monkeypatch.setattr(kernel_cache, "versions", lambda: "numba 0.0")
+    assert kernel_cache.key_of(text, modules) != key
+
+
+def test_a_rendered_module_binds_by_import_and_constants():
+    """Callables become imports, arrays literals that round-trip exactly."""
+    from hopsim.models import slip
+
+    table = np.array([0.1, np.inf, 1 / 3])
+    text = kernel_cache.render(
+        kernel_template, {"VF": slip.vector_field, "PH_MAX_DURATION": table}, cache=True
+    )
+    assert "from hopsim.models.slip import vector_field as VF" in text
+    assert "CACHE = True" in text
+    namespace: dict = {}
+    line = next(ln for ln in text.splitlines() if ln.startswith("PH_MAX_DURATION"))
+    exec("import numpy as np\ninf = float('inf')\n" + line, namespace)
+    assert np.array_equal(namespace["PH_MAX_DURATION"], table)
+
+
+def test_a_closure_cannot_be_bound(tiny):
+    def make():
+        from numba import njit
+
+        @njit
+        def f(k, y, p):
+            return 1.0
+
+        return f
+
+    with pytest.raises(ValueError, match="module-level"):
+        kernel_cache.load(tiny, {"F": make(), "SCALE": 2.0})
+
+
+def test_an_unusable_folder_compiles_in_memory_with_one_warning(tmp_path, monkeypatch, tiny):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(blocker / "kernels"))  # cannot be created
+    with pytest.warns(kernel_cache.KernelCacheWarning, match="compiling kernels in memory"):
+        first = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 3.0})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no second warning for the same folder
+        second = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": -1.0})
+    y = np.zeros(2)
+    assert first.apply(0, y, y) == np.inf and second.apply(0, y, y) == -np.inf
+    assert not first.CACHE and not hasattr(first, "__file__")
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
+def test_a_read_only_folder_compiles_in_memory(tmp_path, monkeypatch, tiny):
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o500)
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(folder))
+    try:
+        with pytest.warns(kernel_cache.KernelCacheWarning):
+            module = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 5.0})
+        assert module.apply(0, np.zeros(1), np.zeros(1)) == np.inf
+    finally:
+        folder.chmod(0o700)
+
+
+def test_a_usable_folder_gets_the_module_file(tmp_path, monkeypatch, tiny):
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(tmp_path / "k"))
+    module = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 7.0})
+    path = Path(module.__file__)
+    assert path.parent == tmp_path / "k" and path.name.startswith(kernel_cache.MODULE_PREFIX)
+    assert module.CACHE and "from hopsim.hybrid.compiled import no_event_time" in path.read_text()
+    assert kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 7.0}) is module
+
+
+def test_functions_without_a_source_file_compile_in_memory(tmp_path, monkeypatch, tiny):
+    """A function defined where no file backs it (a notebook's ``__main__``)
+    binds, without a cache file and without a warning."""
+    import types
+
+    notebook = types.ModuleType("notebook_cell")
+    exec("from numba import njit\n@njit\ndef f(k, y, p):\n    return 2.0 * k\n", vars(notebook))
+    monkeypatch.setitem(sys.modules, "notebook_cell", notebook)
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(tmp_path / "k"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        module = kernel_cache.load(tiny, {"F": notebook.f, "SCALE": 0.5})
+    assert module.apply(3, np.zeros(1), np.zeros(1)) == 3.0
+    assert not hasattr(module, "__file__") and not (tmp_path / "k").exists()
+
+
+def test_the_key_follows_user_modules_but_not_installed_packages(tmp_path, monkeypatch):
+    """A user model's own helper module is keyed; numpy and numba are keyed by
+    their versions, not their files."""
+    (tmp_path / "user_helpers.py").write_text("def h():\n    return 2.0\n")
+    (tmp_path / "user_model.py").write_text("import numpy as np\nfrom user_helpers import h\n")
+    (tmp_path / "user_main.py").write_text("import user_model\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    for name in ("user_helpers", "user_model", "user_main"):
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    import user_main  # noqa: F401
+
+    files = kernel_cache.source_files({"user_main"})
+    assert {"user_main", "user_model", "user_helpers"} <= set(files)
+    assert not any(name.startswith(("numpy", "numba")) for name in files)
+    for name in ("user_helpers", "user_model", "user_main"):
+        sys.modules.pop(name)
