@@ -374,6 +374,19 @@ def last_stride(traj: Trajectory, d: _Data) -> tuple[int, int] | None:
     return int(at_a[-1]), int(at_b[0])
 
 
+def _plot_runs(ax, x: np.ndarray, y: np.ndarray, runs: list[np.ndarray], colors: list, **style):
+    """Draw the index runs of (x, y) as one line per colour, the runs joined by
+    NaN gaps: the picture of one line per run, with far fewer artists (a long
+    run has hundreds of phases)."""
+    by_color: dict = {}
+    for run, color in zip(runs, colors, strict=True):
+        by_color.setdefault(color, []).append(run)
+    for color, group in by_color.items():
+        xs = np.concatenate([np.append(x[run], np.nan) for run in group])
+        ys = np.concatenate([np.append(y[run], np.nan) for run in group])
+        ax.plot(xs[:-1], ys[:-1], color=color, **style)
+
+
 def plot_phase_planes(traj: Trajectory) -> Figure:
     """Phase planes (z_c, ż_c), (α, α̇), (r, ṙ) and (z_c, ẋ_c), coloured by phase,
     with TD+/LO-/AP/BOT markers (S Fig. 13/19/24). A somersaulting α is
@@ -406,16 +419,14 @@ def plot_phase_planes(traj: Trajectory) -> Figure:
             xa = _wrap(xa)
         breaks = np.abs(np.diff(xa)) > math.pi if wrap else None
         segments = d.segments(breaks)
-        for seg in segments:
-            k = int(d.mode[seg[0]])
-            used_phases.add(k)
-            color = RUN_BEHIND_COLOR if stride else _phase_color(d.phases, k)
-            ax.plot(xa[seg], yb[seg], color=color, lw=0.9)
+        phases = [int(d.mode[seg[0]]) for seg in segments]
+        used_phases.update(phases)
+        colors = [RUN_BEHIND_COLOR if stride else _phase_color(d.phases, k) for k in phases]
+        _plot_runs(ax, xa, yb, segments, colors, lw=0.9)
         if stride:
-            for seg in segments:
-                part = seg[(seg >= stride[0]) & (seg <= stride[1])]
-                if part.size:
-                    ax.plot(xa[part], yb[part], color=ORBIT_COLOR, lw=1.6, zorder=4)
+            parts = [seg[(seg >= stride[0]) & (seg <= stride[1])] for seg in segments]
+            parts = [part for part in parts if part.size]
+            _plot_runs(ax, xa, yb, parts, [ORBIT_COLOR] * len(parts), lw=1.6, zorder=4)
         for kind, (_, ys) in groups.items():
             ex = _wrap(ys[:, ia]) if wrap else ys[:, ia]
             _plot_events(ax, kind, ex, ys[:, ib])
