@@ -70,10 +70,10 @@ def test_last_stride_is_red(monopod_run):
     fig = plot_phase_planes(tr)
     ax = fig.axes[0]  # (z_c, ż_c)
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("$z_{c}$ [m]", r"$\dot{z}_{c}$ [m/s]")
-    red = [ln for ln in ax.get_lines() if ln.get_color() == ORBIT_COLOR]
-    assert len(red) >= 2  # stance and flight: the lift-off is a break
-    x = np.concatenate([ln.get_xdata() for ln in red])
-    y = np.concatenate([ln.get_ydata() for ln in red])
+    (red,) = [ln for ln in ax.get_lines() if ln.get_color() == ORBIT_COLOR]
+    x, y = np.asarray(red.get_xdata()), np.asarray(red.get_ydata())
+    assert np.isnan(x).sum() >= 1  # stance and flight: the lift-off is a gap in the line
+    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
     iz, izd = tr.state_names.index("z_c"), tr.state_names.index("zd_c")
     *_, before_last, last = tr.events_of("touchdown")
     assert (x[0], y[0]) == (before_last.y_after[iz], before_last.y_after[izd])
