@@ -26,6 +26,7 @@ _CHATTERING = int(Status.CHATTERING)
 _STEP_FAILED = int(Status.STEP_FAILED)
 _STEP_LIMIT = int(Status.STEP_LIMIT)
 _BUFFER_FULL = int(Status.BUFFER_FULL)
+_NON_FINITE = int(Status.NON_FINITE)
 
 # --- bindings (placeholders; rendering replaces this block)
 VF = GUARD = RESET = UPDATE = FLOW = EVENT_TIME = MAX_STEP = None
@@ -34,6 +35,15 @@ PH_CLOSED = PH_MAX_DURATION = PH_OVERRUN = None
 N_GUARDS = 0
 CACHE = False
 # --- end of bindings
+
+
+@njit(error_model="numpy")
+def all_finite(y):
+    """No NaN or infinity in ``y`` (a loop: no temporary array in the step loop)."""
+    for v in y:  # noqa: SIM110 - all() over a generator does not compile in numba
+        if not np.isfinite(v):
+            return False
+    return True
 
 
 @njit(error_model="numpy")
@@ -158,7 +168,11 @@ def kernel(
         s_mode[0] = mode
         n_s = 1
     while True:
-        # --- phase start: a guard already strictly past zero is a violation
+        # --- phase start (after a reset or a closed-form flight too): a state
+        # gone non-finite ends the run; a guard already strictly past zero is a violation
+        if not all_finite(y):
+            status = _NON_FINITE
+            break
         violated = -1
         for k in range(N_GUARDS):
             if (
@@ -220,7 +234,7 @@ def kernel(
                 h = min(h, h_max)
                 rejected = False
                 while True:
-                    if h < min_step:
+                    if not h >= min_step:  # a NaN step too: t must advance
                         status = _STEP_FAILED
                         break
                     t_new = t + h
@@ -241,6 +255,9 @@ def kernel(
                     h *= max(rk.MIN_FACTOR, rk.SAFETY * err ** (-1.0 / 8.0))
                     rejected = True
                 if status != _COMPLETED:
+                    break
+                if not all_finite(y_new):
+                    status = _NON_FINITE
                     break
                 steps += 1
                 dense = False

@@ -24,6 +24,7 @@ class Status(IntEnum):
     BUFFER_FULL = 7  # internal: sample buffer exhausted (engine enlarges it)
     STUCK = 8  # a stance phase lasted longer than its allowed duration
     NO_RETURN = 9  # a return map ended before the flow came back to its section
+    NON_FINITE = 10  # the state became NaN or infinite (the engine stops at once)
 
 
 REMEDY = {
@@ -43,6 +44,9 @@ REMEDY = {
     Status.BUFFER_FULL: "sample buffer exhausted",
     Status.NO_RETURN: "the flow did not come back to the section in time; pick a "
     "section the orbit crosses every stride or raise the time limit",
+    Status.NON_FINITE: "the state became NaN or infinite; the start or the parameters "
+    "lie outside the range where the model's equations hold: give finite values of "
+    "plausible size",
     Status.STUCK: "no lift-off within the allowed stance time; check the leg stiffness "
     "and the touchdown state",
 }

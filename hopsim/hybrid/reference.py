@@ -66,6 +66,8 @@ def run_reference(
     t, y, mode = t0, np.array(y0, dtype=float), mode0
     j_sample, hits, just_fired = 1, 0, -1
     while True:
+        if not np.all(np.isfinite(y)):  # as the kernel: checked at every phase start
+            return run.finish(Status.NON_FINITE, -1, t, y, mode)
         ks = [k for k in system.guards_of(mode) if enabled[k]]
         for k in ks:
             g = system.guards[k]
