@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 import time
 from pathlib import Path
@@ -172,10 +173,22 @@ def main(argv: list[str] | None = None) -> int:
     args.started = time.perf_counter()
     _announce_stages()
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()  # a reader gone away shows here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        _drop_stdout()
+        return 1
     except (ParameterError, ValueError) as exc:
         print(f"hopsim: error: {exc}", file=sys.stderr)
         return 2
+
+
+def _drop_stdout() -> None:
+    """The reader of our output closed it (``hopsim list | head``): point stdout
+    at /dev/null so that Python's final flush raises nothing, and exit quietly."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
 
 
 if __name__ == "__main__":

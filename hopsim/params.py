@@ -6,6 +6,16 @@ import dataclasses
 import math
 from typing import Any, Self
 
+# Generous upper bounds of physical parameters (SI units): far beyond any legged
+# robot or animal, but below where energies and forces overflow or the run
+# "falls" in the first femtosecond. Each model's Params declaration states its own.
+MAX_MASS = 1e4  # kg
+MAX_INERTIA = 1e4  # kg m^2
+MAX_LENGTH = 100.0  # m
+MAX_STIFFNESS = 1e8  # N/m (linear) or N m/rad (rotational)
+MAX_DAMPING = 1e6  # N s/m (linear) or N m s/rad (rotational)
+MAX_GRAVITY = 1000.0  # m/s^2
+
 
 class ParameterError(ValueError):
     """A parameter or initial state that the model cannot use; the message says
@@ -17,7 +27,8 @@ class Params:
     """Base of every model's parameter set.
 
     Subclasses declare float fields with ``metadata={"unit": ..., "min": ...,
-    "strict": bool, "doc": ...}``; ``__post_init__`` checks every bound.
+    "strict": bool, "max": ..., "doc": ...}`` (see :func:`param`; upper bounds
+    from the ``MAX_*`` constants); ``__post_init__`` checks every bound.
     """
 
     def __post_init__(self) -> None:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
+from ..hybrid.validation import check_positive, check_state
 from ..params import ParameterError
 from .return_map import ReturnMap
 
@@ -59,6 +60,10 @@ def find_fixed_point(
         x0 = np.array([guess[c] for c in coords], dtype=float)
     else:
         x0 = np.asarray(guess, dtype=float)
+    check_state(x0, coords, "guess")
+    check_positive("tol", tol)
+    if isinstance(hold, str):
+        raise ParameterError(f"hold must be a tuple of coordinate names, e.g. hold=({hold!r},)")
     held = tuple(hold)
     for h in held:
         rmap.section.index(h)  # raises for unknown names

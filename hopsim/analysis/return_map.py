@@ -16,6 +16,7 @@ import numpy as np
 from ..hybrid.compiled import build_section_map
 from ..hybrid.outcomes import REMEDY, Outcome, Status
 from ..hybrid.sections import Section
+from ..hybrid.validation import check_state
 
 if TYPE_CHECKING:
     from ..models.base import Model
@@ -70,6 +71,7 @@ class ReturnMap:
 
     def __call__(self, x: np.ndarray) -> MapResult:
         x = np.asarray(x, dtype=float)
+        check_state(x, self.coords, f"reduced point on section {self.section.name!r}")
         y0 = self.lift(x)
         status, t, y_before, y_after = self._map(
             y0, self.mode0, self.p.copy(), self.t_max, self.rtol, self.atol

@@ -173,7 +173,8 @@ class Grid:
 
 def parse_values(text: str, name: str = "value") -> list[float]:
     """``"0.3,0.35,0.4"`` (a list), ``"2:4:100"`` (100 values from 2 to 4, ends
-    included, as ``numpy.linspace``) or ``"0.35"``; pieces may be mixed with commas."""
+    included, as ``numpy.linspace``; START below STOP) or ``"0.35"``; pieces may
+    be mixed with commas."""
     out: list[float] = []
     for piece in str(text).split(","):
         piece = piece.strip()
@@ -187,6 +188,11 @@ def parse_values(text: str, name: str = "value") -> list[float]:
                 a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
                 if n < 1:
                     raise ValueError
+                if n > 1 and not a < b:
+                    raise ParameterError(
+                        f"{name} {piece!r}: START must be below STOP in START:STOP:COUNT "
+                        f"(e.g. {parts[1]}:{parts[0]}:{n})"
+                    )
                 out.extend(np.linspace(a, b, n).tolist())
             else:
                 out.append(float(piece))

@@ -11,20 +11,36 @@ from .outcomes import REMEDY, Outcome, Status
 from .raw import RawRun, RunOptions
 from .reference import run_reference
 from .trajectory import Event, Trajectory
+from .validation import (
+    MAX_SAMPLES,
+    check_dt_sample,
+    check_sample_budget,
+    check_state,
+    check_times,
+    check_tolerances,
+)
 
 if TYPE_CHECKING:
     from ..models.base import Model
 
 Backend = Literal["compiled", "reference"]
 BACKENDS = ("compiled", "reference")
+INITIAL_SAMPLES = 1 << 17  # first sample buffer; a longer run grows it (x4 per retry)
+
+
+def _sample_capacity(o: RunOptions, cap_e: int) -> int:
+    """Samples a run can store at most with fewer than ``cap_e`` events: the
+    uniform grid plus two per event and the end (1 without sampling)."""
+    if o.dt_sample <= 0.0:
+        return 1
+    return int((o.t_end - o.t0) / o.dt_sample) + 2 * cap_e + 16
 
 
 def _run_compiled(system, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptions) -> RawRun:
     kernel = build_kernel(system)
     n = y0.shape[0]
     cap_e = min(o.max_events, 4096) + 2
-    span = o.t_end - o.t0 if np.isfinite(o.t_end) else 60.0
-    cap_s = int(span / o.dt_sample) + 2 * cap_e + 16 if o.dt_sample > 0.0 else 1
+    cap_s = min(_sample_capacity(o, cap_e), INITIAL_SAMPLES)
     while True:
         s_t, s_y, s_mode = np.empty(cap_s), np.empty((cap_s, n)), np.empty(cap_s, np.int64)
         e_t, e_k = np.empty(cap_e), np.empty(cap_e, np.int64)
@@ -37,7 +53,11 @@ def _run_compiled(system, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptio
         )  # fmt: skip
         if status != Status.BUFFER_FULL:
             break
-        cap_e, cap_s = 2 * cap_e, 2 * cap_s
+        # run again from the start with the full buffer enlarged
+        if n_e >= cap_e - 1:
+            cap_e *= 2
+        if n_s >= cap_s - 2:
+            cap_s = min(4 * cap_s, _sample_capacity(o, cap_e))
     p[:] = p_run
     run = RawRun(sampling=o.dt_sample > 0.0)
     run.s_t, run.s_y, run.s_mode = list(s_t[:n_s]), list(s_y[:n_s]), list(s_mode[:n_s])
@@ -82,24 +102,29 @@ def simulate(
     chatter_n: int = 10,
     chatter_window: float = 1e-4,
     max_steps: int = 1_000_000,
+    max_samples: int = MAX_SAMPLES,
 ) -> Trajectory:
     """Run ``model`` from ``y0`` until ``t_end``, ``max_events`` events, the
     ``stop_count``-th event of guard ``stop_at``, or a terminal outcome.
 
     ``dt_sample`` is the spacing of the uniform sample grid (0: events only);
     ``disable`` names guards to ignore (e.g. ``("bottom",)`` for return maps).
-    Physics outcomes are reported in ``Trajectory.outcome``; misuse raises.
+    A run whose uniform samples would exceed ``max_samples`` is refused up front.
+    Physics outcomes are reported in ``Trajectory.outcome``; misuse (a non-finite
+    or absurd state, time or tolerance; see :mod:`.validation`) raises
+    :class:`~hopsim.params.ParameterError`.
     """
     system = model.system
     # plain Python/NumPy scalars: an int where a float is expected would make
     # numba compile the kernel a second time
     t0, t_end, rtol, atol = float(t0), float(t_end), float(rtol), float(atol)
     dt_sample, chatter_window = float(dt_sample), float(chatter_window)
-    max_events, stop_count, chatter_n, max_steps = (
+    max_events, stop_count, chatter_n, max_steps, max_samples = (
         int(max_events),
         int(stop_count),
         int(chatter_n),
         int(max_steps),
+        int(max_samples),
     )
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
@@ -107,11 +132,12 @@ def simulate(
     y0 = model.state() if y0 is None else np.array(y0, dtype=float)
     if y0.shape != (system.n,):
         raise ValueError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
+    check_state(y0, system.state_names)
     model.validate_state(y0, mode0)
-    if not t_end > t0:
-        raise ValueError(f"t_end must be greater than t0 = {t0}, got {t_end}")
-    if not (rtol > 0 and atol > 0):
-        raise ValueError("rtol and atol must be positive")
+    check_times(t0, t_end)
+    check_tolerances(rtol, atol)
+    check_dt_sample(dt_sample)
+    check_sample_budget(t0, t_end, dt_sample, max_samples)
     if max_events < 1 or stop_count < 1:
         raise ValueError("max_events and stop_count must be at least 1")
     stop_guard = -1 if stop_at is None else _guard_by_name_or_kind(system, stop_at)
@@ -169,6 +195,6 @@ def _check_finite(traj: Trajectory) -> None:
     if traj.y.size and not np.all(np.isfinite(traj.y)):
         first = int(np.argmax(~np.all(np.isfinite(traj.y), axis=1)))
         traj.outcome = Outcome(
-            Status.STEP_FAILED,
-            f"non-finite state at t = {traj.t[first]:.6g} s; {REMEDY[Status.STEP_FAILED]}",
+            Status.NON_FINITE,
+            f"non-finite state at t = {traj.t[first]:.6g} s; {REMEDY[Status.NON_FINITE]}",
         )

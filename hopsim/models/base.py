@@ -9,6 +9,7 @@ import numpy as np
 
 from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
+from ..hybrid.validation import check_state
 from ..params import ParameterError, Params
 
 
@@ -91,9 +92,7 @@ class Model:
             )
         values = {**self.default_state(), **named}
         y = np.array([float(values[s]) for s in self.state_names])
-        if not np.all(np.isfinite(y)):
-            bad = [s for s, v in zip(self.state_names, y, strict=True) if not np.isfinite(v)]
-            raise ParameterError(f"initial state has non-finite {', '.join(bad)}")
+        check_state(y, self.state_names)
         return y
 
     def named(self, y: np.ndarray) -> dict[str, float]:

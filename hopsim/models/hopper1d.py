@@ -58,7 +58,16 @@ from numba import njit
 
 from ..hybrid.outcomes import Status
 from ..hybrid.system import Guard, HybridSystem, Phase
-from ..params import ParameterError, Params, param
+from ..params import (
+    MAX_DAMPING,
+    MAX_GRAVITY,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
 from .base import Model
 
 # state
@@ -283,14 +292,16 @@ def _observe(y, mode, p, u):
 class Hopper1DParams(Params):
     """S Table 2."""
 
-    m0: float = param(0.957, "kg", "trunk mass")
-    m1: float = param(0.0, "kg", "thigh mass (moves with the trunk)", strict=False)
-    m2: float = param(0.05, "kg", "shank mass (moves with the foot)")
-    K_r: float = param(2000.0, "N/m", "spring stiffness along r")
-    C_q: float = param(15.0, "N s/m", "joint damping, active in flight only", strict=False)
-    r0: float = param(0.23124, "m", "spring rest length")
-    l: float = param(0.12, "m", "link length")  # noqa: E741 - the thesis's name
-    g: float = param(9.81, "m/s^2", "gravitational acceleration")
+    m0: float = param(0.957, "kg", "trunk mass", max=MAX_MASS)
+    m1: float = param(0.0, "kg", "thigh mass (moves with the trunk)", strict=False, max=MAX_MASS)
+    m2: float = param(0.05, "kg", "shank mass (moves with the foot)", max=MAX_MASS)
+    K_r: float = param(2000.0, "N/m", "spring stiffness along r", max=MAX_STIFFNESS)
+    C_q: float = param(
+        15.0, "N s/m", "joint damping, active in flight only", strict=False, max=MAX_DAMPING
+    )
+    r0: float = param(0.23124, "m", "spring rest length", max=MAX_LENGTH)
+    l: float = param(0.12, "m", "link length", max=MAX_LENGTH)  # noqa: E741 - the thesis's name
+    g: float = param(9.81, "m/s^2", "gravitational acceleration", max=MAX_GRAVITY)
 
 
 class Hopper1D(Model):

@@ -61,7 +61,17 @@ from ..hybrid.outcomes import Status
 from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
-from ..params import ParameterError, Params, param
+from ..params import (
+    MAX_DAMPING,
+    MAX_GRAVITY,
+    MAX_INERTIA,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
 from .base import Model
 
 # state (S Table 7)
@@ -509,16 +519,20 @@ class MonopodParams(Params):
     """S Table 6, the joint damping of S §5.3.6 (Table 10: C_h = 0.001,
     C_r = 0.01; 0 for the passive robot) and the body half-length (not in S)."""
 
-    m: float = param(1.007, "kg", "total mass of body and leg, at the hip")
-    J_l: float = param(0.002, "kg m^2", "leg inertia about the hip")
-    J_b: float = param(0.008, "kg m^2", "body inertia about the hip")
-    K_r: float = param(2000.0, "N/m", "leg spring stiffness (preloaded with m g)")
-    K_h: float = param(1.0, "N m/rad", "hip spring stiffness", strict=False)
-    r0: float = param(0.23124, "m", "leg rest length")
-    g: float = param(9.81, "m/s^2", "gravitational acceleration")
-    C_h: float = param(0.0, "N m s/rad", "hip viscous damping", strict=False)
-    C_r: float = param(0.0, "N s/m", "leg viscous damping (stance)", strict=False)
-    l_b: float = param(0.16, "m", "body half-length (drawing and fall rule)", strict=False)
+    m: float = param(1.007, "kg", "total mass of body and leg, at the hip", max=MAX_MASS)
+    J_l: float = param(0.002, "kg m^2", "leg inertia about the hip", max=MAX_INERTIA)
+    J_b: float = param(0.008, "kg m^2", "body inertia about the hip", max=MAX_INERTIA)
+    K_r: float = param(
+        2000.0, "N/m", "leg spring stiffness (preloaded with m g)", max=MAX_STIFFNESS
+    )
+    K_h: float = param(1.0, "N m/rad", "hip spring stiffness", strict=False, max=MAX_STIFFNESS)
+    r0: float = param(0.23124, "m", "leg rest length", max=MAX_LENGTH)
+    g: float = param(9.81, "m/s^2", "gravitational acceleration", max=MAX_GRAVITY)
+    C_h: float = param(0.0, "N m s/rad", "hip viscous damping", strict=False, max=MAX_DAMPING)
+    C_r: float = param(0.0, "N s/m", "leg viscous damping (stance)", strict=False, max=MAX_DAMPING)
+    l_b: float = param(
+        0.16, "m", "body half-length (drawing and fall rule)", strict=False, max=MAX_LENGTH
+    )
 
 
 class Monopod(Model):

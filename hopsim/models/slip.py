@@ -28,7 +28,16 @@ from ..hybrid.outcomes import Status
 from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
-from ..params import ParameterError, Params, param
+from ..params import (
+    MAX_GRAVITY,
+    MAX_INERTIA,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
 from .base import Model
 
 # state (S eq. (27))
@@ -305,10 +314,10 @@ def _observe(y, mode, p, u):
 class PitchingSLIPParams(Params):
     """S Table 4 (also Table 3 of the SLIP)."""
 
-    m: float = param(1.007, "kg", "point mass")
-    K_r: float = param(2000.0, "N/m", "leg spring stiffness")
-    r0: float = param(0.23124, "m", "leg rest length")
-    g: float = param(9.81, "m/s^2", "gravitational acceleration")
+    m: float = param(1.007, "kg", "point mass", max=MAX_MASS)
+    K_r: float = param(2000.0, "N/m", "leg spring stiffness", max=MAX_STIFFNESS)
+    r0: float = param(0.23124, "m", "leg rest length", max=MAX_LENGTH)
+    g: float = param(9.81, "m/s^2", "gravitational acceleration", max=MAX_GRAVITY)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -324,7 +333,7 @@ class SLIPParams(PitchingSLIPParams):
 class BodySLIPParams(PitchingSLIPParams):
     """S Table 5 (J_c = 0.001 kg m²)."""
 
-    J_c: float = param(0.001, "kg m^2", "leg inertia", strict=False)
+    J_c: float = param(0.001, "kg m^2", "leg inertia", strict=False, max=MAX_INERTIA)
 
 
 class _SLIPFamily(Model):

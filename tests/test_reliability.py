@@ -1,0 +1,147 @@
+"""Issue 13's reproducers: every misuse ends in a clear error or a typed outcome,
+never a hang, a traceback or a half-written report."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hopsim.analysis.fixed_points import find_fixed_point
+from hopsim.analysis.return_map import ReturnMap
+from hopsim.hybrid.outcomes import Status
+from hopsim.hybrid.raw import RunOptions
+from hopsim.hybrid.reference import run_reference
+from hopsim.hybrid.simulate import _run_compiled, simulate
+from hopsim.models import SLIP, Hopper1D, Monopod, PitchingSLIP
+from hopsim.params import ParameterError
+
+NAN_START = np.array([0, np.nan, 0.26, 0, 0.35, 0, 0.23124, 0])
+
+
+# --------------------------------------------------------------- 1. the boundary
+
+
+@pytest.mark.parametrize(
+    ("y0", "names"),
+    [
+        (NAN_START, "xd_c = nan"),
+        (np.array([0, 1e300, 0.26, 0, 0.35, 0, 0.23124, 0]), r"xd_c = 1e\+300"),
+    ],
+)
+def test_simulate_refuses_non_finite_or_huge_start(y0, names):
+    with pytest.raises(ParameterError, match=names):
+        simulate(SLIP(), y0, t_end=1)
+
+
+def test_named_state_refuses_huge_coordinates():
+    with pytest.raises(ParameterError, match=r"xd_c = 1e\+300.*finite and within"):
+        SLIP().state(xd_c=1e300, z_c=0.26)
+
+
+def test_raw_non_finite_start_is_no_step_failure():
+    y0 = np.array([0, 13.2, 0.2003, 0, 3.14159, np.inf, 0.23124, 0])
+    with pytest.raises(ParameterError, match="alphad = inf") as err:
+        simulate(PitchingSLIP(), y0, t_end=1)
+    assert "leg length" not in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"t_end": float("inf")}, "t_end = inf"),
+        ({"t_end": float("nan")}, "t_end = nan"),
+        ({"t0": float("nan")}, "t0 = nan"),
+        ({"t_end": 1e12}, "beyond"),
+        ({"t_end": -1.0}, "greater than t0"),
+        ({"dt_sample": -1.0}, "dt_sample = -1.0"),
+        ({"dt_sample": float("nan")}, "dt_sample = nan"),
+        ({"rtol": float("nan")}, "rtol = nan"),
+        ({"rtol": 0.0}, "rtol = 0.0"),
+        ({"rtol": 10.0}, "rtol = 10.0"),
+        ({"atol": -1.0}, "atol = -1.0"),
+        ({"atol": float("inf")}, "atol = inf"),
+    ],
+)
+def test_simulate_refuses_absurd_times_and_tolerances(options, message):
+    with pytest.raises(ParameterError, match=message):
+        simulate(Hopper1D(), Hopper1D().state(), **options)
+
+
+@pytest.mark.parametrize(
+    ("model", "name", "value"),
+    [
+        (SLIP, "m", 1e300),
+        (SLIP, "g", 1e300),
+        (SLIP, "g", 1001.0),
+        (SLIP, "K_r", 1e300),
+        (Monopod, "K_r", 1e300),
+        (Monopod, "J_b", 1e300),
+        (Hopper1D, "m0", 1e300),
+        (Hopper1D, "l", 1e300),
+    ],
+)
+def test_absurd_parameters_are_refused(model, name, value):
+    with pytest.raises(ParameterError, match=rf"{name} = .* must be <="):
+        model(**{name: value})
+
+
+def test_return_map_refuses_non_finite_points():
+    rmap = ReturnMap(SLIP(), "apex")
+    with pytest.raises(ParameterError, match="xd_c = nan"):
+        rmap(np.array([np.nan, 0.26]))
+    with pytest.raises(ParameterError, match="got shape"):
+        rmap(np.array([3.0]))
+
+
+def test_fixed_point_search_refuses_bad_input():
+    rmap = ReturnMap(SLIP(), "apex")
+    with pytest.raises(ParameterError, match="z_c = inf"):
+        find_fixed_point(rmap, np.array([3.0, np.inf]))
+    with pytest.raises(ParameterError, match="tol = -1"):
+        find_fixed_point(rmap, np.array([3.0, 0.26]), tol=-1)
+    with pytest.raises(ParameterError, match=r"hold=\('xd_c',\)"):
+        find_fixed_point(rmap, np.array([3.0, 0.26]), hold="xd_c")
+
+
+# --------------------------------------------------------------- 2. the engine ends
+
+
+def _options(system, **changes) -> RunOptions:
+    base = {
+        "t0": 0.0,
+        "t_end": 1.0,
+        "max_events": 1000,
+        "stop_guard": -1,
+        "stop_count": 1,
+        "enabled": np.ones(len(system.guards), dtype=np.bool_),
+        "rtol": 1e-11,
+        "atol": 1e-12,
+        "max_steps": 100_000,
+        "dt_sample": 1e-3,
+        "chatter_n": 10,
+        "chatter_window": 1e-4,
+    }
+    return RunOptions(**{**base, **changes})
+
+
+@pytest.mark.parametrize("engine", [_run_compiled, run_reference])
+def test_engines_end_on_a_non_finite_state_past_validation(engine):
+    """The kernel itself ends such runs (before, it looped forever on a NaN step)."""
+    m = SLIP()
+    run = engine(m.system, NAN_START, 0, m.pack(), _options(m.system))
+    assert run.status == Status.NON_FINITE
+
+
+def test_kernel_ends_on_a_huge_state_past_validation():
+    m = SLIP()
+    y0 = m.state(z_c=0.26)
+    y0[1] = 1e300
+    run = _run_compiled(m.system, y0, 0, m.pack(), _options(m.system))
+    assert run.status in (Status.NON_FINITE, Status.STEP_FAILED)
+
+
+def test_section_map_ends_on_a_non_finite_point_past_validation():
+    m = SLIP()
+    rmap = ReturnMap(m, "apex")
+    status, *_ = rmap._map(NAN_START, rmap.mode0, m.pack(), 60.0, 1e-12, 1e-13)
+    assert status == Status.NON_FINITE
