@@ -24,9 +24,14 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _num(value: float | None, spec: str) -> str:
+    """``value`` formatted by ``spec``; "—" where the run gave none (no samples)."""
+    return "—" if value is None else format(value, spec)
+
+
 def _format_row(row: dict) -> str:
     """One thesis-vs-ours row: the claim, ours, the test applied and the verdict."""
-    ours = "—" if row["ours"] is None else f"{row['ours']:.6g}"
+    ours = _num(row["ours"], ".6g")
     if row["thesis_kind"] == "claim":
         thesis = row["claim"]
     else:
@@ -101,10 +106,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         if s.get("kind") == "control":
             m = s["metrics"]
             print(f"  open loop: {s['open_loop_outcome']['reason']}")
-            print(
-                f"  smallest normal ground force in stance: {m['min_normal_force']:.4g} N; "
-                f"friction needed: μ ≥ {m['friction_needed']:.3g}"
-            )
+            force, mu = _num(m["min_normal_force"], ".4g"), _num(m["friction_needed"], ".3g")
+            print(f"  smallest normal ground force in stance: {force} N; friction needed: μ ≥ {mu}")
         for row in s["comparison"]:
             print(_format_row(row))
     counts = ", ".join(f"{n} {v}" for v, n in s["verdicts"].items())

@@ -79,7 +79,7 @@ def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
         "model_source": traj.model.source,
         "backend": traj.backend,
         "parameters": traj.model.params.to_dict(),
-        "initial_state": {"phase": scenario.phase, **traj.model.named(traj.y[0])},
+        "initial_state": {"phase": scenario.phase, **traj.model.named(traj.y_start)},
         "run": scenario.run,
         "outcome": traj.outcome.to_dict(),
         "expected_status": scenario.expect_status,
@@ -156,6 +156,9 @@ def _write_run(
     traj.to_parquet(out / "trajectory.parquet")
     traj.events_to_csv(out / "events.csv")
     written = ["summary.json", "trajectory.parquet", "events.csv"]
+    if (figures or animation) and not traj.t.size:
+        log.info("no samples (dt_sample = 0, events only): figures and animation skipped")
+        figures = animation = False
     if figures:
         log.info("figures")
         written += _figures(traj, out / "figures", out)

@@ -3,11 +3,17 @@ never a hang, a traceback or a half-written report."""
 
 from __future__ import annotations
 
+import importlib
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
 from hopsim.analysis.fixed_points import find_fixed_point
 from hopsim.analysis.return_map import ReturnMap
+from hopsim.cli import main
 from hopsim.hybrid.outcomes import Status
 from hopsim.hybrid.raw import RunOptions
 from hopsim.hybrid.reference import run_reference
@@ -145,3 +151,90 @@ def test_section_map_ends_on_a_non_finite_point_past_validation():
     rmap = ReturnMap(m, "apex")
     status, *_ = rmap._map(NAN_START, rmap.mode0, m.pack(), 60.0, 1e-12, 1e-13)
     assert status == Status.NON_FINITE
+
+
+# --------------------------------------------------------------- 3. bounded memory
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"t_end": 1e7}, r"t_end − t0 = 1e\+07 s at dt_sample = 0.001 s"),
+        ({"t_end": 1.0, "dt_sample": 1e-12}, "dt_sample = 1e-12 s"),
+        ({"t_end": 2.0, "max_samples": 1000}, "max_samples = 1000"),
+    ],
+)
+def test_sample_budget_refuses_up_front(options, message):
+    with pytest.raises(ParameterError, match=message):
+        simulate(SLIP(), **options)
+
+
+def test_events_only_run_has_the_same_events():
+    sampled = simulate(SLIP(), t_end=3.0)
+    events_only = simulate(SLIP(), t_end=3.0, dt_sample=0.0)
+    assert events_only.t.size == 0
+    assert np.array_equal(events_only.y_start, sampled.y[0])
+    assert [e.t for e in events_only.events] == [e.t for e in sampled.events]
+
+
+def test_sample_buffer_grows_to_the_same_run(monkeypatch):
+    """A run longer than the first buffer is run again in a larger one; the
+    samples are those of a run that fitted at once."""
+    sim = importlib.import_module("hopsim.hybrid.simulate")  # the module, not the function
+    whole = simulate(SLIP(), t_end=3.0)
+    monkeypatch.setattr(sim, "INITIAL_SAMPLES", 64)
+    grown = simulate(SLIP(), t_end=3.0)
+    assert np.array_equal(grown.t, whole.t) and np.array_equal(grown.y, whole.y)
+
+
+def test_cli_run_events_only(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["run", "slip-stable", "--set", "dt_sample=0", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["steps"] > 0 and summary["initial_state"]["z_c"] > 0
+    assert not (out / "figures").exists() and (out / "report.html").is_file()
+    assert "figures and animation skipped" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ("dt_sample=-1", "dt_sample = -1.0"),
+        ("t_end=inf", "t_end = inf"),
+        ("t_end=1e7", "max_samples"),
+        ("m=1e300", "m = 1e+300 kg is out of range"),
+    ],
+)
+def test_cli_run_refuses_absurd_settings(setting, message, tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["run", "slip-stable", "--set", setting, "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+# --------------------------------------------------------------- CLI misuse
+
+
+def test_cli_gaits_find_refuses_a_negative_tolerance(capsys):
+    argv = ["gaits", "find", "slip", "--tol", "-1"]
+    assert main(argv) == 2
+    assert "tol = -1" in capsys.readouterr().err
+
+
+def test_cli_sweep_refuses_a_reversed_range(tmp_path, capsys):
+    argv = ["sweep", "basin", "--xd", "4:2:5", "--out", str(tmp_path / "s"), "--quiet"]
+    assert main(argv) == 2
+    assert "START must be below STOP" in capsys.readouterr().err
+
+
+def test_list_into_a_closed_pipe_exits_quietly():
+    script = "import sys; from hopsim.cli import main; sys.exit(main(['list']))"
+    proc = subprocess.run(
+        f'{sys.executable} -c "{script}" | head -1',
+        shell=True,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert proc.stdout.count("\n") == 1
+    assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr

@@ -188,19 +188,20 @@ def parse_values(text: str, name: str = "value") -> list[float]:
                 a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
                 if n < 1:
                     raise ValueError
-                if n > 1 and not a < b:
-                    raise ParameterError(
-                        f"{name} {piece!r}: START must be below STOP in START:STOP:COUNT "
-                        f"(e.g. {parts[1]}:{parts[0]}:{n})"
-                    )
-                out.extend(np.linspace(a, b, n).tolist())
             else:
                 out.append(float(piece))
+                continue
         except ValueError:
             raise ParameterError(
                 f"cannot read {name} {piece!r}: give numbers separated by commas, or "
                 "START:STOP:COUNT (COUNT >= 1 values from START to STOP, ends included)"
             ) from None
+        if n > 1 and not a < b:
+            raise ParameterError(
+                f"{name} {piece!r}: START must be below STOP in START:STOP:COUNT "
+                f"(e.g. {parts[1]}:{parts[0]}:{n})"
+            )
+        out.extend(np.linspace(a, b, n).tolist())
     if not out:
         raise ParameterError(f"{name}: no values in {text!r}")
     if not all(math.isfinite(v) for v in out):

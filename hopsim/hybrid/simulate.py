@@ -176,6 +176,7 @@ def simulate(
         t_start=t0,
         phase_start=mode0,
         t_final=run.t,
+        y_start=y0,
         params=p,
     )
     _check_finite(traj)

@@ -35,7 +35,7 @@ class Trajectory:
 
     ``t``, ``y``, ``mode`` are the samples (a uniform grid plus the states just
     before and after every event, so jumps show in plots; empty when the run was
-    made with ``dt_sample=0``); ``events`` is the log. ``t_start``,
+    made with ``dt_sample=0``); ``events`` is the log. ``t_start``, ``y_start``,
     ``phase_start`` and ``t_final`` bound the run whether or not it was sampled.
     """
 
@@ -49,6 +49,7 @@ class Trajectory:
     t_start: float
     phase_start: int
     t_final: float
+    y_start: np.ndarray
     params: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
     @property

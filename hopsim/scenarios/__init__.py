@@ -54,6 +54,7 @@ RUN_OPTIONS = {
     "t_end": float,
     "dt_sample": float,
     "max_events": int,
+    "max_samples": int,
     "rtol": float,
     "atol": float,
     "disable": tuple,
