@@ -26,6 +26,7 @@ from .html_report import PAGE, write_report
 from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
 from .params import ParameterError
+from .report_folder import staged
 from .scenarios import Compare, GaitSpec, Scenario
 
 log = logging.getLogger("hopsim")
@@ -115,7 +116,18 @@ def run_scenario(
     animation: bool = True,
 ) -> Report:
     """Run ``scenario`` (a simulation or a gait search) and write its report
-    folder ``out``."""
+    folder ``out``: checked first, written whole or not at all (:mod:`.report_folder`)."""
+    out = Path(out)
+    with staged(out) as tmp:
+        rep = _run_kind(scenario, tmp, backend, figures, animation)
+    rep.folder = out
+    return rep
+
+
+def _run_kind(
+    scenario: Scenario, out: Path, backend: str, figures: bool, animation: bool
+) -> Report:
+    """The report of ``scenario`` written by its kind's writer into ``out``."""
     if scenario.kind == "gaits":
         return run_gait_scenario(scenario, out, figures=figures)
     if scenario.kind == "control":

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import importlib
 import json
+import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
+from hopsim import scenarios
 from hopsim.analysis.fixed_points import find_fixed_point
 from hopsim.analysis.return_map import ReturnMap
 from hopsim.cli import main
@@ -238,3 +240,58 @@ def test_list_into_a_closed_pipe_exits_quietly():
     )
     assert proc.stdout.count("\n") == 1
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr
+
+
+# --------------------------------------------------------------- 4. report folders
+
+
+def _run(out, capsys) -> tuple[int, str]:
+    code = main(["run", "slip-stable", "--no-figures", "--no-animation", "--out", str(out)])
+    return code, capsys.readouterr().err
+
+
+def test_out_that_is_a_file_is_refused_before_running(tmp_path, capsys):
+    f = tmp_path / "some-existing-file"
+    f.write_text("keep me")
+    code, err = _run(f, capsys)
+    assert code == 2 and "is a file" in err and "simulating" not in err
+    assert f.read_text() == "keep me"
+    code, err = _run(f / "sub", capsys)
+    assert code == 2 and "lies under the file" in err
+
+
+def test_out_that_holds_other_files_is_refused(tmp_path, capsys):
+    (tmp_path / "notes.txt").write_text("mine")
+    code, err = _run(tmp_path, capsys)
+    assert code == 2 and "holds files but no report" in err
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes anywhere")
+def test_unwritable_out_is_refused(tmp_path, capsys):
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o500)
+    code, err = _run(locked / "rep", capsys)
+    assert code == 2 and "cannot write into" in err
+
+
+def test_failed_run_leaves_no_partial_folder(tmp_path, monkeypatch):
+    import hopsim.report as report
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(report, "_write_summary", broken)
+    out = tmp_path / "rep"
+    with pytest.raises(RuntimeError, match="disk full"):
+        report.run_scenario(scenarios.load("slip-stable"), out, figures=False, animation=False)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_earlier_report_is_replaced_whole(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert _run(out, capsys)[0] == 0
+    (out / "stale.txt").write_text("from an older run")
+    assert _run(out, capsys)[0] == 0
+    assert (out / "summary.json").is_file() and not (out / "stale.txt").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]
