@@ -295,3 +295,33 @@ def test_earlier_report_is_replaced_whole(tmp_path, capsys):
     assert _run(out, capsys)[0] == 0
     assert (out / "summary.json").is_file() and not (out / "stale.txt").exists()
     assert [p.name for p in tmp_path.iterdir()] == ["rep"]
+
+
+# --------------------------------------------------------------- 5. sweeps detect corruption
+
+
+def _basin(out) -> int:
+    argv = ["sweep", "basin", "--alpha", "0.35", "--xd", "2:4:4", "--z", "0.22:0.4:4"]
+    argv += ["--strides", "5", "--chunk", "4", "--workers", "1", "--quiet", "--no-figures"]
+    return main([*argv, "--out", str(out)])
+
+
+def test_corrupted_sweep_chunk_is_recomputed(tmp_path, capsys):
+    import pyarrow.parquet as pq
+
+    from hopsim.analysis.sweep import CHUNK_DIR, RESULTS, same_table
+
+    clean, hit = tmp_path / "clean", tmp_path / "hit"
+    assert _basin(clean) == 0 and _basin(hit) == 0
+    chunk = hit / CHUNK_DIR / "chunk-000002.parquet"
+    data = bytearray(chunk.read_bytes())
+    assert len(data) > 400
+    data[8:401] = bytes(b ^ 0xFF for b in data[8:401])  # data pages; the footer intact
+    chunk.write_bytes(bytes(data))
+    capsys.readouterr()
+    assert _basin(hit) == 0
+    captured = capsys.readouterr()
+    summary = json.loads(captured.out)
+    assert summary["chunks_damaged"] == 1 and summary["chunks_computed"] == 1
+    assert "chunk 2" in captured.err and "recomputing" in captured.err
+    assert same_table(pq.read_table(hit / RESULTS), pq.read_table(clean / RESULTS))

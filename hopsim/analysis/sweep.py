@@ -25,9 +25,13 @@ Results folder (``out``)::
 
 A chunk file is written under a temporary name and renamed into place when it is
 complete, so a run killed at any moment (even by SIGKILL) never leaves a partial
-chunk behind under its final name. Started again with the same spec, a sweep
-skips every chunk whose file is complete and computes the rest; the combined
-table equals that of an uninterrupted run. A different spec on the same folder
+chunk behind under its final name; its SHA-256 then goes into the manifest
+(``chunk_sha256``). Started again with the same spec, a sweep skips every chunk
+whose file is intact (its checksum matches, or, for a chunk whose checksum was
+not recorded yet, it reads back whole) and computes the rest: a corrupted chunk
+is reported on the ``hopsim`` logger and recomputed, never trusted and never
+fatal. The combined table, replaced atomically, equals that of an uninterrupted
+run. A different spec on the same folder
 raises :class:`SweepMismatch` (choose another folder, or ``restart=True`` /
 ``--restart`` to discard the old results).
 """
@@ -40,6 +44,7 @@ import fcntl
 import hashlib
 import importlib
 import json
+import logging
 import math
 import multiprocessing
 import os
@@ -68,6 +73,7 @@ _META_HASH = b"hopsim.sweep.hash"
 _META_CHUNK = b"hopsim.sweep.chunk"
 
 Scalar = float | int | str | bool
+log = logging.getLogger("hopsim")
 
 
 class SweepMismatch(ParameterError):
@@ -418,6 +424,7 @@ class SweepResult:
     n_chunks: int
     computed: list[int] = field(default_factory=list)  # chunks computed by this run
     skipped: int = 0  # chunks found complete and reused
+    damaged: list[int] = field(default_factory=list)  # chunks whose checksum failed
     elapsed: float = 0.0  # wall seconds
     compute_seconds: float = 0.0  # sum over the computed chunks, as timed by the workers
     backend: str = "serial"
@@ -430,6 +437,7 @@ class SweepResult:
             "chunks": self.n_chunks,
             "chunks_computed": len(self.computed),
             "chunks_reused": self.skipped,
+            "chunks_damaged": len(self.damaged),
             "backend": self.backend,
             "elapsed_s": round(self.elapsed, 3),
             "compute_s": round(self.compute_seconds, 3),
@@ -478,26 +486,44 @@ def chunk_path(out: Path, chunk: int) -> Path:
     return out / CHUNK_DIR / f"chunk-{chunk:06d}.parquet"
 
 
-def _chunk_complete(path: Path, digest: str, chunk: int, rows: int) -> bool:
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _chunk_complete(path: Path, digest: str, chunk: int, rows: int, sha256: str | None) -> bool:
+    """The chunk file is this sweep's chunk, whole: its footer names the sweep and
+    the chunk, and its bytes match the recorded ``sha256`` (without a record,
+    e.g. killed just after the rename, its data must read back)."""
     try:
         meta = pq.read_metadata(path)
         schema = pq.read_schema(path).metadata or {}
+        if (
+            meta.num_rows != rows
+            or schema.get(_META_HASH) != digest.encode()
+            or schema.get(_META_CHUNK) != str(chunk).encode()
+        ):
+            return False
+        if sha256 is None:
+            pq.read_table(path)
+            return True
+        return _sha256(path) == sha256
     except (OSError, pa.ArrowException):
         return False
-    return (
-        meta.num_rows == rows
-        and schema.get(_META_HASH) == digest.encode()
-        and schema.get(_META_CHUNK) == str(chunk).encode()
-    )
 
 
-def _write_atomic(table: pa.Table, path: Path) -> None:
+def _write_atomic(table: pa.Table, path: Path) -> str:
+    """Write ``table`` to ``path`` through a temporary file; returns the SHA-256
+    of the bytes written."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink)
+    data = sink.getvalue().to_pybytes()
     with open(tmp, "wb") as f:
-        pq.write_table(table, f)
+        f.write(data)
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
+    return hashlib.sha256(data).hexdigest()
 
 
 def _write_text_atomic(text: str, path: Path) -> None:
@@ -563,7 +589,11 @@ def load_results(out: str | os.PathLike) -> pa.Table:
     return pq.read_table(path)
 
 
-def _prepare(out: Path, spec: dict[str, Any], digest: str, restart: bool, meta: dict) -> None:
+def _prepare(
+    out: Path, spec: dict[str, Any], digest: str, restart: bool, meta: dict
+) -> dict[str, Any]:
+    """Clean the folder of a killed run's temporary files and return its manifest
+    (written anew for a new sweep or ``restart``)."""
     (out / CHUNK_DIR).mkdir(parents=True, exist_ok=True)
     for pattern in (f"{CHUNK_DIR}/.chunk-*.tmp", f".{RESULTS}.*.tmp", f".{MANIFEST}.*.tmp"):
         for tmp in out.glob(pattern):
@@ -580,7 +610,7 @@ def _prepare(out: Path, spec: dict[str, Any], digest: str, restart: bool, meta: 
                 f"results folder {out} holds a different sweep (differs in: {', '.join(what)}); "
                 "choose another folder, or pass --restart (restart=True) to discard those results"
             )
-        return
+        return old
     if restart:
         _clear(out)
     manifest = {
@@ -591,6 +621,20 @@ def _prepare(out: Path, spec: dict[str, Any], digest: str, restart: bool, meta: 
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
     }
     _write_text_atomic(json.dumps(manifest, indent=1) + "\n", path)
+    return manifest
+
+
+def _intact(out: Path, manifest: dict[str, Any], digest: str, chunk: int, rows: int) -> bool:
+    """Whether chunk ``chunk`` can be reused; a file that exists but is not intact
+    is reported and removed (it will be recomputed)."""
+    path = chunk_path(out, chunk)
+    sha = manifest.get("chunk_sha256", {}).get(str(chunk))
+    if _chunk_complete(path, digest, chunk, rows, sha):
+        return True
+    if path.exists():
+        log.warning("sweep chunk %d in %s is damaged or foreign; recomputing it", chunk, out)
+        path.unlink()
+    return False
 
 
 def _finished(
@@ -661,16 +705,16 @@ def run_sweep(
     out.mkdir(parents=True, exist_ok=True)
     result = SweepResult(pa.table({}), out, digest, n, n_chunks)
     with _locked(out):
-        _prepare(out, spec, digest, restart, {"points": n, "chunks": n_chunks, **(meta or {})})
+        manifest = _prepare(
+            out, spec, digest, restart, {"points": n, "chunks": n_chunks, **(meta or {})}
+        )
+        checksums = manifest.setdefault("chunk_sha256", {})
 
         def rows_of(c: int) -> int:
             return min(size, n - c * size)
 
-        pending = [
-            c
-            for c in range(n_chunks)
-            if not _chunk_complete(chunk_path(out, c), digest, c, rows_of(c))
-        ]
+        pending = [c for c in range(n_chunks) if not _intact(out, manifest, digest, c, rows_of(c))]
+        result.damaged = [c for c in pending if str(c) in checksums]
         result.skipped = n_chunks - len(pending)
         payloads = (
             (path, consts, grid.names, grid.rows(c * size, (c + 1) * size), c * size, c)
@@ -702,7 +746,8 @@ def run_sweep(
                 table = table.replace_schema_metadata(
                     {_META_HASH: digest.encode(), _META_CHUNK: str(c).encode()}
                 )
-                _write_atomic(table, chunk_path(out, c))
+                checksums[str(c)] = _write_atomic(table, chunk_path(out, c))
+                _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
                 result.computed.append(c)
                 result.compute_seconds += seconds
                 bar.update(table.num_rows)
