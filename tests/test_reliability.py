@@ -101,6 +101,16 @@ def test_return_map_refuses_non_finite_points():
         rmap(np.array([3.0]))
 
 
+@pytest.mark.parametrize("model", [PitchingSLIP, Monopod])
+def test_return_map_refuses_an_infinite_angle(model):
+    """Before: a bare ValueError from sections.reduce, a math domain error."""
+    rmap = ReturnMap(model(), "apex")
+    x = np.zeros(len(rmap.coords))
+    x[rmap.coords.index("alpha")] = np.inf
+    with pytest.raises(ParameterError, match="alpha = inf"):
+        rmap(x)
+
+
 def test_fixed_point_search_refuses_bad_input():
     rmap = ReturnMap(SLIP(), "apex")
     with pytest.raises(ParameterError, match="z_c = inf"):
