@@ -26,6 +26,7 @@ from .html_report import PAGE, write_report
 from .hybrid import simulate
 from .hybrid.trajectory import Trajectory
 from .params import ParameterError
+from .report_folder import staged
 from .scenarios import Compare, GaitSpec, Scenario
 
 log = logging.getLogger("hopsim")
@@ -79,7 +80,7 @@ def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
         "model_source": traj.model.source,
         "backend": traj.backend,
         "parameters": traj.model.params.to_dict(),
-        "initial_state": {"phase": scenario.phase, **traj.model.named(traj.y[0])},
+        "initial_state": {"phase": scenario.phase, **traj.model.named(traj.y_start)},
         "run": scenario.run,
         "outcome": traj.outcome.to_dict(),
         "expected_status": scenario.expect_status,
@@ -115,7 +116,18 @@ def run_scenario(
     animation: bool = True,
 ) -> Report:
     """Run ``scenario`` (a simulation or a gait search) and write its report
-    folder ``out``."""
+    folder ``out``: checked first, written whole or not at all (:mod:`.report_folder`)."""
+    out = Path(out)
+    with staged(out) as tmp:
+        rep = _run_kind(scenario, tmp, backend, figures, animation)
+    rep.folder = out
+    return rep
+
+
+def _run_kind(
+    scenario: Scenario, out: Path, backend: str, figures: bool, animation: bool
+) -> Report:
+    """The report of ``scenario`` written by its kind's writer into ``out``."""
     if scenario.kind == "gaits":
         return run_gait_scenario(scenario, out, figures=figures)
     if scenario.kind == "control":
@@ -156,6 +168,9 @@ def _write_run(
     traj.to_parquet(out / "trajectory.parquet")
     traj.events_to_csv(out / "events.csv")
     written = ["summary.json", "trajectory.parquet", "events.csv"]
+    if (figures or animation) and not traj.t.size:
+        log.info("no samples (dt_sample = 0, events only): figures and animation skipped")
+        figures = animation = False
     if figures:
         log.info("figures")
         written += _figures(traj, out / "figures", out)
