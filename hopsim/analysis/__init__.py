@@ -2,12 +2,13 @@
 
 from ..hybrid.sections import Section
 from .fixed_points import FixedPoint, find_fixed_point
-from .return_map import MapResult, ReturnMap
+from .return_map import MapBatch, MapResult, ReturnMap
 from .stability import Stability, jacobian, multipliers, stability
 from .variational import exact_jacobian, stride_sensitivity
 
 __all__ = [
     "FixedPoint",
+    "MapBatch",
     "MapResult",
     "ReturnMap",
     "Section",

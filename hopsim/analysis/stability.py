@@ -18,20 +18,17 @@ from .return_map import ReturnMap
 
 
 def jacobian(rmap: ReturnMap, x: np.ndarray, step: float | None = None) -> np.ndarray:
-    """∂P/∂x at ``x`` by central differences (NaN columns where a stride fails)."""
+    """∂P/∂x at ``x`` by central differences (NaN columns where a stride
+    fails); the 2n perturbed strides run in one :meth:`ReturnMap.batch` call."""
     x = np.asarray(x, dtype=float)
     h_rel = step if step is not None else max(rmap.rtol, 1e-15) ** (1.0 / 3.0)
     n = len(x)
-    J = np.empty((n, n))
-    for j in range(n):
-        h = h_rel * max(1.0, abs(x[j]))
-        e = np.zeros(n)
-        e[j] = h
-        plus, minus = rmap(x + e), rmap(x - e)
-        if plus.ok and minus.ok:
-            J[:, j] = (plus.x - minus.x) / (2.0 * h)
-        else:
-            J[:, j] = np.nan
+    h = h_rel * np.maximum(1.0, np.abs(x))
+    E = np.diag(h)
+    mapped = rmap.batch(np.concatenate([x + E, x - E]))
+    plus, minus = mapped.x[:n], mapped.x[n:]
+    J = ((plus - minus) / (2.0 * h[:, None])).T
+    J[:, ~(mapped.ok[:n] & mapped.ok[n:])] = np.nan
     return J
 
 

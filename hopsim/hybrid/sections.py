@@ -45,10 +45,7 @@ class Section:
         """Full state of the reduced point ``x``."""
         x = np.asarray(x, dtype=float)
         if x.shape != (len(self.coords),):
-            raise ParameterError(
-                f"section {self.name!r} has {len(self.coords)} reduced coordinates "
-                f"{self.coords}, got shape {x.shape}"
-            )
+            raise self.shape_error(x.shape)
         values = {**self.fixed, **dict(zip(self.coords, x.tolist(), strict=True))}
         if self.complete is not None:
             values.update(self.complete(values))
@@ -56,6 +53,13 @@ class Section:
         if missing:
             raise ParameterError(f"section {self.name!r} does not set {', '.join(missing)}")
         return np.array([values[s] for s in state_names])
+
+    def shape_error(self, shape: tuple[int, ...]) -> ParameterError:
+        """The error for a reduced point of the wrong ``shape``."""
+        return ParameterError(
+            f"section {self.name!r} has {len(self.coords)} reduced coordinates "
+            f"{self.coords}, got shape {shape}"
+        )
 
     def reduce(
         self, state_names: tuple[str, ...], y: np.ndarray, reference: np.ndarray | None = None
