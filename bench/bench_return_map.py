@@ -2,10 +2,18 @@
 
 Both paths integrate the same S §4.1.2 SLIP (Table 3, α_TD = 0.35 rad) at
 rtol = 1e-11, atol = 1e-12 from the same apex states; the table reports the
-median time per map over N maps each and the ratio. Results are written to
-bench/results/return_map.json with the date and the machine.
+median time per map over N maps each and the ratio.
 
-    python bench/bench_return_map.py [--maps 200]
+The cost of calling from Python (issue 9 part 4): ``ReturnMap.__call__``
+(lift, map, reduce, outcome) against the raw compiled section map called on
+the lifted state, both timed call by call, interleaved, on the same N points
+(median per call, ratio ReturnMap / raw); and ``ReturnMap.batch`` on
+``--batch`` points (10 000) against the raw section map called in a Python
+loop over the same points (wall time per point of each, best of 3 rounds;
+speed = raw loop time / batch time, ≥ 1 means the batch is faster). Results
+are written to bench/results/return_map.json with the date and the machine.
+
+    python bench/bench_return_map.py [--maps 200] [--batch 10000]
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from hopsim import SLIP, simulate
+from hopsim.analysis import ReturnMap
 from hopsim.hybrid.compiled import build_section_map
 
 RTOL, ATOL = 1e-11, 1e-12
@@ -54,9 +63,65 @@ def time_each(fn, states: np.ndarray) -> tuple[float, list[np.ndarray]]:
     return statistics.median(times), out
 
 
+def interleaved_medians(fns, inputs) -> list[float]:
+    """Median seconds per call of each of ``fns``, called in turn on every
+    input (so that a slow spell of a shared machine hits all of them)."""
+    times: list[list[float]] = [[] for _ in fns]
+    for a in inputs:
+        for fn, ts in zip(fns, times, strict=True):
+            t0 = time.perf_counter()
+            fn(a)
+            ts.append(time.perf_counter() - t0)
+    return [statistics.median(ts) for ts in times]
+
+
+def best_per_point(fns, n: int, rounds: int = 3) -> list[float]:
+    """Seconds per point of each of ``fns`` (each maps ``n`` points), best of
+    ``rounds`` rounds that call them in turn."""
+    best = [np.inf] * len(fns)
+    for _ in range(rounds):
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[k] = min(best[k], time.perf_counter() - t0)
+    return [b / n for b in best]
+
+
+def python_cost(model: SLIP, section_map, p: np.ndarray, maps: int, n_batch: int) -> dict:
+    """ReturnMap single call vs raw section map, and batch vs raw loop."""
+    rmap = ReturnMap(model, "apex", rtol=RTOL, atol=ATOL)
+    rng = np.random.default_rng(1)
+    X = np.column_stack(
+        [3.0 + 0.05 * rng.standard_normal(n_batch), 0.26 + 0.005 * rng.standard_normal(n_batch)]
+    )
+    Y = np.array([rmap.lift(x) for x in X])
+    rmap.batch(X[:2])  # compile outside the timing
+
+    def raw(y):
+        return section_map(y, 0, p, 60.0, RTOL, ATOL)  # the bare compiled call, no copy of p
+
+    t_raw, t_call = interleaved_medians((lambda i: raw(Y[i]), lambda i: rmap(X[i])), range(maps))
+    t_loop, t_batch = best_per_point((lambda: [raw(y) for y in Y], lambda: rmap.batch(X)), n_batch)
+    loop_x = np.array([rmap.section.reduce(model.state_names, raw(y)[3]) for y in Y])
+    return {
+        "points_single": maps,
+        "points_batch": n_batch,
+        "raw_section_map_median_us": t_raw * 1e6,
+        "returnmap_call_median_us": t_call * 1e6,
+        "returnmap_call_over_raw": t_call / t_raw,
+        "returnmap_call_overhead_us": (t_call - t_raw) * 1e6,
+        "raw_section_map_python_loop_per_point_us": t_loop * 1e6,
+        "returnmap_batch_per_point_us": t_batch * 1e6,
+        "batch_speed_over_raw_loop": t_loop / t_batch,
+        "batch_speed_over_raw_median": t_raw / t_batch,
+        "batch_equals_raw_loop": bool(np.array_equal(rmap.batch(X).x, loop_x)),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--maps", type=int, default=200, help="maps per path (>= 200 for the record)")
+    ap.add_argument("--batch", type=int, default=10_000, help="points of the batch call")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     args = ap.parse_args()
 
@@ -107,6 +172,18 @@ def main() -> None:
     for name, t in rows:
         print(f"{name:<50} {t * 1e6:>13.2f} µs {t_r / t:>12.1f}×")
     print(f"max |compiled − reference| over all next-apex states: {diff:.2e}")
+    cost = python_cost(model, section_map, p, args.maps, args.batch)
+    print(
+        f"ReturnMap.__call__ {cost['returnmap_call_median_us']:.2f} µs vs raw section map "
+        f"{cost['raw_section_map_median_us']:.2f} µs (median, interleaved): "
+        f"{cost['returnmap_call_over_raw']:.2f}× ({cost['returnmap_call_overhead_us']:+.2f} µs)"
+    )
+    print(
+        f"ReturnMap.batch of {args.batch} points {cost['returnmap_batch_per_point_us']:.2f} µs "
+        f"per point vs raw section map in a Python loop "
+        f"{cost['raw_section_map_python_loop_per_point_us']:.2f} µs: speed "
+        f"{cost['batch_speed_over_raw_loop']:.2f}× (same results: {cost['batch_equals_raw_loop']})"
+    )
     result = {
         "benchmark": "slip apex-to-apex return map",
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
@@ -117,6 +194,7 @@ def main() -> None:
         "median_us": {name: t * 1e6 for name, t in rows},
         "ratio_reference_over_compiled": t_r / t_c,
         "max_state_difference": diff,
+        "python_call_cost": cost,
     }
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "return_map.json").write_text(json.dumps(result, indent=2) + "\n")
