@@ -113,7 +113,6 @@ def python_cost(model: SLIP, section_map, p: np.ndarray, maps: int, n_batch: int
         "raw_section_map_python_loop_per_point_us": t_loop * 1e6,
         "returnmap_batch_per_point_us": t_batch * 1e6,
         "batch_speed_over_raw_loop": t_loop / t_batch,
-        "batch_speed_over_raw_median": t_raw / t_batch,
         "batch_equals_raw_loop": bool(np.array_equal(rmap.batch(X).x, loop_x)),
     }
 
