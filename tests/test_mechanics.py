@@ -169,3 +169,70 @@ def test_simulation_code_does_not_import_sympy():
     models) must not pull in sympy."""
     code = "import sys, hopsim, hopsim.models.slip; sys.exit('sympy' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+# ------------------------------------------------------------------ generated models
+
+
+def test_generated_modules_are_up_to_date():
+    """Every checked-in generated module equals what the generator writes now."""
+    from hopsim.mechanics.generate import emit
+    from hopsim.mechanics.specs import SPECS
+
+    for name, make in SPECS.items():
+        spec = make()
+        assert spec.path.read_text() == emit(spec), (
+            f"{spec.module} is out of date: run python -m hopsim.mechanics.generate {name}"
+        )
+
+
+def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
+    """The emitted M, h, B, energies and point kinematics of a forced point mass
+    in polar coordinates against the hand-derived equations and euler_lagrange."""
+    import importlib
+
+    from hopsim.mechanics.generate import LagrangianSpec, derive, emit
+
+    r, th = q = sp.symbols("r theta", real=True)
+    rd, thd = qd = sp.symbols("rd thetad", real=True)
+    f = sp.Symbol("f", real=True)
+    x, y = r * sp.cos(th), r * sp.sin(th)
+    spec = LagrangianSpec(
+        name="polar",
+        source="test",
+        spec="tests.test_mechanics",
+        q=q,
+        qd=qd,
+        params=(m, g),
+        T=m * (rd**2 + r**2 * thd**2) / 2,
+        V=m * g * r * sp.sin(th),
+        inputs=(f,),
+        Q=(f, sp.S.Zero),
+        points={"mass": (x, y)},
+        module="polar_eqs",
+    )
+    d = derive(spec)
+    assert is_zero(d.M - sp.diag(m, m * r**2))
+    h = sp.Matrix(
+        [-m * r * thd**2 + m * g * sp.sin(th), 2 * m * r * rd * thd + m * g * r * sp.cos(th)]
+    )
+    assert is_zero(d.h - h)
+    assert sp.Matrix([[1], [0]]) == d.B
+    (tmp_path / "polar_eqs.py").write_text(emit(spec))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    mod = importlib.import_module("polar_eqs")
+    p = np.array([1.5, 9.81])
+    qn, qdn = np.array([1.3, 0.4]), np.array([0.2, -0.7])
+    form = euler_lagrange(list(q), spec.T, spec.V, Q=[f, 0], qd=list(qd))
+    rhs = lambdify_rhs(form, [m, g, f])
+    np.testing.assert_allclose(
+        mod.accelerations(qn, qdn, p, np.array([0.3])), rhs(qn, qdn, [*p, 0.3]), rtol=1e-13
+    )
+    # the point's acceleration J q̈ + J̇ q̇ is ballistic plus the force along r
+    acc = mod.accelerations(qn, qdn, p, np.array([0.0]))
+    a = mod.mass_jacobian(qn, p) @ acc + mod.mass_bias(qn, qdn, p)
+    np.testing.assert_allclose(a, [0.0, -9.81], atol=1e-13)
+    T = 0.5 * 1.5 * (0.2**2 + 1.3**2 * 0.7**2)
+    assert mod.kinetic_energy(qn, qdn, p) == pytest.approx(T, rel=1e-14)
+    assert mod.potential_energy(qn, p) == pytest.approx(1.5 * 9.81 * 1.3 * np.sin(0.4), rel=1e-14)
+    np.testing.assert_allclose(mod.mass_position(qn, p), [1.3 * np.cos(0.4), 1.3 * np.sin(0.4)])

@@ -1,0 +1,230 @@
+"""Models from a Lagrangian: derive the equations symbolically, emit numba code.
+
+A :class:`LagrangianSpec` names the generalized coordinates q, the parameters
+(in the order of the model's flat parameter array), the kinetic energy
+T(q, q̇), the potential V(q), the generalized forces Q(q, u) = B(q) u of the
+inputs u, and the points of the model (contact points, drawn points). From it
+:func:`derive` computes, without symbolic inversion and without blanket
+simplification,
+
+    M(q)      = ∂²T/∂q̇∂q̇                         (mass matrix)
+    h(q, q̇)   = C(q, q̇) q̇ + G(q)
+              = Σ_j ∂²T/∂q̇∂q_j q̇_j − ∂T/∂q + ∂V/∂q (so M q̈ + h = B u)
+    B(q)      = ∂Q/∂u
+    p(q), J(q) = ∂p/∂q, J̇q̇ = (∂(J q̇)/∂q) q̇     for every point p
+
+and :func:`emit` writes them, after common-subexpression elimination
+(``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
+module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
+solved numerically there (``np.linalg.solve`` on the small M).
+
+Command line: ``python -m hopsim.mechanics.generate NAME`` rewrites the
+checked-in module of the spec ``NAME`` (:data:`SPECS`); ``--check`` only
+reports whether it is up to date (exit status 1 if not).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+
+@dataclass(frozen=True)
+class LagrangianSpec:
+    """A planar model's Lagrangian, inputs and points (module docstring)."""
+
+    name: str
+    source: str  # what the equations are from (for the generated header)
+    spec: str  # the module and function defining this spec
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    params: tuple[sp.Symbol, ...]
+    T: sp.Expr
+    V: sp.Expr
+    inputs: tuple[sp.Symbol, ...] = ()
+    Q: tuple[sp.Expr, ...] = ()  # generalized forces, linear in the inputs
+    points: dict[str, tuple[sp.Expr, sp.Expr]] = field(default_factory=dict)
+    module: str = ""  # dotted name of the generated module
+
+    @property
+    def path(self) -> Path:
+        root = Path(__file__).resolve().parents[2]
+        return root.joinpath(*self.module.split(".")).with_suffix(".py")
+
+
+@dataclass(frozen=True)
+class Derived:
+    M: sp.Matrix
+    h: sp.Matrix
+    B: sp.Matrix
+    T: sp.Expr
+    V: sp.Expr
+    points: dict[str, tuple[sp.Matrix, sp.Matrix, sp.Matrix]]  # p, J, J̇q̇
+
+
+def derive(spec: LagrangianSpec) -> Derived:
+    """M, h, B, energies and point kinematics of ``spec`` (module docstring)."""
+    q, qd = list(spec.q), list(spec.qd)
+    n = len(q)
+    dT = [sp.diff(spec.T, v) for v in qd]  # generalized momenta ∂T/∂q̇
+    M = sp.Matrix(n, n, lambda i, j: sp.diff(dT[i], qd[j]))
+    h = sp.Matrix(
+        [
+            sum(sp.diff(dT[i], q[j]) * qd[j] for j in range(n))
+            - sp.diff(spec.T, q[i])
+            + sp.diff(spec.V, q[i])
+            for i in range(n)
+        ]
+    )
+    Q = sp.Matrix(list(spec.Q)) if spec.Q else sp.zeros(n, 0)
+    B = Q.jacobian(list(spec.inputs)) if spec.inputs else sp.zeros(n, 0)
+    if spec.inputs and (Q - B * sp.Matrix(list(spec.inputs))).expand() != sp.zeros(n, 1):
+        raise ValueError(f"{spec.name}: generalized forces must be linear in the inputs")
+    points = {}
+    qdv = sp.Matrix(qd)
+    for name, xy in spec.points.items():
+        pos = sp.Matrix(list(xy))
+        J = pos.jacobian(q)
+        dJqd = (J * qdv).jacobian(q) * qdv
+        points[name] = (pos, J, dJqd)
+    return Derived(M=M, h=h, B=B, T=spec.T, V=spec.V, points=points)
+
+
+# ------------------------------------------------------------------ code emission
+
+
+class _Printer(PythonCodePrinter):
+    def __init__(self) -> None:
+        super().__init__({"fully_qualified_modules": True, "standard": "python3"})
+
+
+def _code(expr: sp.Expr) -> str:
+    return _Printer().doprint(expr)
+
+
+def _function(
+    spec: LagrangianSpec,
+    name: str,
+    doc: str,
+    exprs: list[sp.Expr],
+    shape: tuple[int, ...],
+    with_rates: bool,
+) -> str:
+    """One ``@njit`` function returning ``exprs`` as an array of ``shape``
+    (a float for shape ()); only the parameters and coordinates it uses are read."""
+    used = set().union(*(sp.sympify(e).free_symbols for e in exprs)) if exprs else set()
+    subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
+    args = "q, qd, p" if with_rates else "q, p"
+    lines = ['@njit(cache=True, error_model="numpy")', f"def {name}({args}):", f'    """{doc}"""']
+    for i, s in enumerate(spec.params):
+        if s in used:
+            lines.append(f"    {s} = p[{i}]")
+    coords = [s for s in spec.q if s in used]
+    for i, s in enumerate(spec.q):
+        if s in coords:
+            lines.append(f"    {s} = q[{i}]")
+    if with_rates:
+        for i, s in enumerate(spec.qd):
+            if s in used:
+                lines.append(f"    {s} = qd[{i}]")
+    for sym, e in subs:
+        lines.append(f"    {sym} = {_code(e)}")
+    if shape == ():
+        lines.append(f"    return {_code(reduced[0])}")
+    else:
+        lines.append(f"    out = np.zeros({shape if len(shape) > 1 else shape[0]})")
+        for flat, e in enumerate(reduced):
+            if e == 0:
+                continue
+            idx = f"{flat // shape[1]}, {flat % shape[1]}" if len(shape) == 2 else f"{flat}"
+            lines.append(f"    out[{idx}] = {_code(e)}")
+        lines.append("    return out")
+    return "\n".join(lines)
+
+
+def emit(spec: LagrangianSpec) -> str:
+    """The text of the generated module of ``spec``."""
+    d = derive(spec)
+    n, k = len(spec.q), len(spec.inputs)
+    qn = ", ".join(str(s) for s in spec.q)
+    params = ", ".join(str(s) for s in spec.params)
+    inputs = ", ".join(str(s) for s in spec.inputs)
+    command = f"python -m hopsim.mechanics.generate {spec.name}"
+    header = f'''"""Equations of motion of {spec.name}: GENERATED, do not edit.
+
+From: {spec.source}
+Lagrangian and points: {spec.spec}
+Written by hopsim.mechanics.generate; regenerate with\n    {command}
+
+Coordinates q = ({qn}); rates qd in the same order; p is the model's flat
+parameter array, whose first entries are ({params}).
+M(q) q̈ + h(q, q̇) = B(q) u with h = C(q, q̇) q̇ + G(q); inputs u = ({inputs}).
+"""
+
+import math  # noqa: F401
+
+import numpy as np
+from numba import njit
+
+COORDINATES = {tuple(str(s) for s in spec.q)!r}
+PARAMETERS = {tuple(str(s) for s in spec.params)!r}
+INPUTS = {tuple(str(s) for s in spec.inputs)!r}
+POINTS = {tuple(spec.points)!r}
+'''
+    funcs = [
+        _function(spec, "mass_matrix", "M(q), ∂²T/∂q̇∂q̇.", list(d.M), (n, n), False),
+        _function(spec, "bias", "h(q, q̇) = C(q, q̇) q̇ + G(q).", list(d.h), (n,), True),
+        _function(spec, "input_matrix", "B(q) = ∂Q/∂u.", list(d.B), (n, k), False),
+        _function(spec, "kinetic_energy", "T(q, q̇).", [d.T], (), True),
+        _function(spec, "potential_energy", "V(q).", [d.V], (), False),
+    ]
+    for name, (pos, J, dJqd) in d.points.items():
+        funcs.append(
+            _function(spec, f"{name}_position", f"Position of {name}.", list(pos), (2,), False)
+        )
+        funcs.append(
+            _function(spec, f"{name}_jacobian", f"J = ∂p/∂q of {name}.", list(J), (2, n), False)
+        )
+        funcs.append(_function(spec, f"{name}_bias", f"J̇ q̇ of {name}.", list(dJqd), (2,), True))
+    funcs.append(
+        '''@njit(cache=True, error_model="numpy")
+def accelerations(q, qd, p, u):
+    """q̈ from M q̈ = B u − h, solved numerically (no symbolic inverse)."""
+    rhs = input_matrix(q, p) @ u - bias(q, qd, p)
+    return np.linalg.solve(mass_matrix(q, p), rhs)'''
+    )
+    return header + "\n\n" + "\n\n\n".join(funcs) + "\n"
+
+
+def _specs() -> dict[str, Callable[[], LagrangianSpec]]:
+    from .specs import SPECS
+
+    return SPECS
+
+
+def main(argv: list[str] | None = None) -> int:
+    specs = _specs()
+    ap = argparse.ArgumentParser(prog="python -m hopsim.mechanics.generate", description=__doc__)
+    ap.add_argument("name", choices=sorted(specs))
+    ap.add_argument("--check", action="store_true", help="only compare with the checked-in file")
+    a = ap.parse_args(argv)
+    spec = specs[a.name]()
+    text = emit(spec)
+    if a.check:
+        same = spec.path.exists() and spec.path.read_text() == text
+        print(f"{spec.module}: {'up to date' if same else 'OUT OF DATE'}")
+        return 0 if same else 1
+    spec.path.parent.mkdir(parents=True, exist_ok=True)
+    spec.path.write_text(text)
+    print(f"wrote {spec.module}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
