@@ -24,6 +24,7 @@ class Status(IntEnum):
     BUFFER_FULL = 7  # internal: sample buffer exhausted (engine enlarges it)
     STUCK = 8  # a stance phase lasted longer than its allowed duration
     NO_RETURN = 9  # a return map ended before the flow came back to its section
+    SLIPPED = 10  # the ground force left the friction cone during stance
 
 
 REMEDY = {
@@ -43,6 +44,8 @@ REMEDY = {
     Status.BUFFER_FULL: "sample buffer exhausted",
     Status.NO_RETURN: "the flow did not come back to the section in time; pick a "
     "section the orbit crosses every stride or raise the time limit",
+    Status.SLIPPED: "the ground force left the friction cone |F_T| <= mu F_N (the toe "
+    "would slip); land with a steeper leg, reduce the actuation or raise mu",
     Status.STUCK: "no lift-off within the allowed stance time; check the leg stiffness "
     "and the touchdown state",
 }

@@ -105,6 +105,14 @@ class Guard:
                    outcome=Status.CONTACT_LOST,
                    description="normal ground force below 0")  # fmt: skip
 
+    @classmethod
+    def friction_cone(cls, phase: str = "stance") -> Guard:
+        """The terminal guard on the friction cone, μ F_N − |F_T|: below 0 the
+        toe would slip (the run ends as slipped; scenarios may disable it)."""
+        return cls("friction_cone", phase, -1, None, kind="friction_cone",
+                   outcome=Status.SLIPPED,
+                   description="ground force outside the friction cone")  # fmt: skip
+
     def __post_init__(self) -> None:
         if self.direction not in (-1, 1):
             raise ValueError(f"guard {self.name!r}: direction must be +1 or -1")

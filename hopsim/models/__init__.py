@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from ..params import ParameterError
+from .aslip import ASLIP
 from .base import Model
 from .hopper1d import Hopper1D
 from .monopod import Monopod
 from .slip import SLIP, BodySLIP, PitchingSLIP
 
 MODELS: dict[str, type[Model]] = {
-    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod)
+    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP)
 }
 
 
@@ -20,4 +21,4 @@ def get_model(name: str) -> type[Model]:
         raise ParameterError(f"unknown model {name!r}; known: {', '.join(MODELS)}") from None
 
 
-__all__ = ["MODELS", "SLIP", "BodySLIP", "Model", "PitchingSLIP", "get_model"]
+__all__ = ["ASLIP", "MODELS", "SLIP", "BodySLIP", "Model", "PitchingSLIP", "get_model"]
