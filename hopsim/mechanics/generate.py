@@ -16,7 +16,8 @@ simplification,
 and :func:`emit` writes them, after common-subexpression elimination
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
-solved numerically there (``np.linalg.solve`` on the small M).
+solved numerically there (Gaussian elimination with partial pivoting on the
+small M, compiled; no symbolic inverse).
 
 Command line: ``python -m hopsim.mechanics.generate NAME`` rewrites the
 checked-in module of the spec ``NAME`` (:data:`SPECS`); ``--check`` only
@@ -193,11 +194,42 @@ POINTS = {tuple(spec.points)!r}
         )
         funcs.append(_function(spec, f"{name}_bias", f"J̇ q̇ of {name}.", list(dJqd), (2,), True))
     funcs.append(
-        '''@njit(cache=True, error_model="numpy")
+        f'''@njit(cache=True, error_model="numpy")
+def solve(A, b):
+    """x with A x = b by Gaussian elimination with partial pivoting, in place
+    on A and b (small dense systems: no LAPACK call, no allocation)."""
+    n = b.shape[0]
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[piv, c]):
+                piv = r
+        if piv != c:
+            for j in range(n):
+                A[c, j], A[piv, j] = A[piv, j], A[c, j]
+            b[c], b[piv] = b[piv], b[c]
+        for r in range(c + 1, n):
+            f = A[r, c] / A[c, c]
+            for j in range(c, n):
+                A[r, j] -= f * A[c, j]
+            b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for j in range(c + 1, n):
+            acc -= A[c, j] * b[j]
+        b[c] = acc / A[c, c]
+    return b
+
+
+@njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, solved numerically (no symbolic inverse)."""
-    rhs = input_matrix(q, p) @ u - bias(q, qd, p)
-    return np.linalg.solve(mass_matrix(q, p), rhs)'''
+    B = input_matrix(q, p)
+    rhs = -bias(q, qd, p)
+    for i in range({n}):
+        for j in range({k}):
+            rhs[i] += B[i, j] * u[j]
+    return solve(mass_matrix(q, p), rhs)'''
     )
     return header + "\n\n" + "\n\n\n".join(funcs) + "\n"
 

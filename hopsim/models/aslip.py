@@ -103,8 +103,7 @@ def leg_force(y, p, u1a):
 def stance_accelerations(y, p, u1a=0.0, u2=0.0):
     """q̈_s from (3.7), D_s q̈ = B_s u − C_s q̇ − G_s, solved numerically (3.8)."""
     q, qd = stance_q(y)
-    u = np.array([leg_force(y, p, u1a), u2])
-    return eqs.accelerations(q, qd, p, u)
+    return eqs.accelerations(q, qd, p, (leg_force(y, p, u1a), u2))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -132,10 +131,10 @@ def dynamics(mode, t, y, p, u, dy):
     q, qd = stance_q(y)
     qdd = stance_accelerations(y, p, u[0], u[1])
     Jc = eqs.com_jacobian(q, p)
-    a = Jc @ qdd + eqs.com_bias(q, qd, p)
-    dy[X] = Jc[0, 0] * qd[0] + Jc[0, 1] * qd[1] + Jc[0, 2] * qd[2]
-    dy[Y] = Jc[1, 0] * qd[0] + Jc[1, 1] * qd[1] + Jc[1, 2] * qd[2]
-    dy[DX], dy[DY] = a[0], a[1]
+    a = eqs.com_bias(q, qd, p)
+    for i in range(2):  # rows x, y: slots X, DX and Y, DY
+        dy[X + 2 * i] = Jc[i, 0] * qd[0] + Jc[i, 1] * qd[1] + Jc[i, 2] * qd[2]
+        dy[DX + 2 * i] = a[i] + Jc[i, 0] * qdd[0] + Jc[i, 1] * qdd[1] + Jc[i, 2] * qdd[2]
     dy[DTH] = qdd[2]
     dy[LEG], dy[DLEG] = qd[0], qdd[0]
     dy[PHI], dy[DPHI] = qd[1], qdd[1]
@@ -207,7 +206,7 @@ def reset(k, t, y, p, out):
         out[LEG] = math.sqrt(dx * dx + dz * dz)
         out[PHI] = math.atan2(dx, dz) - y[TH]
         q = (out[LEG], out[PHI], y[TH])
-        qd = np.linalg.solve(full_jacobian(q, p), np.array([y[DX], y[DY], y[DTH]]))
+        qd = eqs.solve(full_jacobian(q, p), np.array([y[DX], y[DY], y[DTH]]))
         out[DLEG], out[DPHI], out[DTH] = qd[0], qd[1], qd[2]
     elif k in (UNLOADED, LIFTOFF):
         q, qd = stance_q(y)

@@ -282,7 +282,38 @@ def hip_bias(q, qd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def solve(A, b):
+    """x with A x = b by Gaussian elimination with partial pivoting, in place
+    on A and b (small dense systems: no LAPACK call, no allocation)."""
+    n = b.shape[0]
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[piv, c]):
+                piv = r
+        if piv != c:
+            for j in range(n):
+                A[c, j], A[piv, j] = A[piv, j], A[c, j]
+            b[c], b[piv] = b[piv], b[c]
+        for r in range(c + 1, n):
+            f = A[r, c] / A[c, c]
+            for j in range(c, n):
+                A[r, j] -= f * A[c, j]
+            b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for j in range(c + 1, n):
+            acc -= A[c, j] * b[j]
+        b[c] = acc / A[c, c]
+    return b
+
+
+@njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, solved numerically (no symbolic inverse)."""
-    rhs = input_matrix(q, p) @ u - bias(q, qd, p)
-    return np.linalg.solve(mass_matrix(q, p), rhs)
+    B = input_matrix(q, p)
+    rhs = -bias(q, qd, p)
+    for i in range(3):
+        for j in range(2):
+            rhs[i] += B[i, j] * u[j]
+    return solve(mass_matrix(q, p), rhs)
