@@ -291,7 +291,14 @@ GUARDS = (
     Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
     Guard.fall("torso_flight", "flight", -1, "torso pitched past horizontal", at_start=True),
     # declared before contact_lost and friction_cone: all three vanish at l = l_nat
-    Guard("unloaded", "stance", +1, "flight", description="l = l_nat, spring unloaded (HGA6)"),
+    Guard(
+        "unloaded",
+        "stance",
+        +1,
+        "flight",
+        kind="liftoff",
+        description="l = l_nat, spring unloaded (HGA6)",
+    ),
     Guard("liftoff", "stance", +1, "flight", description="toe–COM distance r = r0 (3.12)"),
     Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 from the vertical"),
     Guard.fall("leg_collapsed", "stance", -1, "leg shorter than 1 % of l_nat"),
