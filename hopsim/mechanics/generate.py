@@ -16,8 +16,8 @@ simplification,
 and :func:`emit` writes them, after common-subexpression elimination
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
-solved numerically there (Gaussian elimination with partial pivoting on the
-small M, compiled; no symbolic inverse).
+solved numerically there: M and B u − h are evaluated and M is factored
+(unrolled Cholesky) at run time, with no symbolic inverse and no allocation.
 
 Command line: ``python -m hopsim.mechanics.generate NAME`` rewrites the
 checked-in module of the spec ``NAME`` (:data:`SPECS`); ``--check`` only
@@ -114,30 +114,33 @@ def _function(
     name: str,
     doc: str,
     exprs: list[sp.Expr],
-    shape: tuple[int, ...],
-    with_rates: bool,
+    shape: tuple[int, ...] | str,
+    args: tuple[tuple[str, tuple[sp.Symbol, ...]], ...],
+    tail: list[str] | None = None,
 ) -> str:
-    """One ``@njit`` function returning ``exprs`` as an array of ``shape``
-    (a float for shape ()); only the parameters and coordinates it uses are read."""
+    """One ``@njit`` function of ``args`` (argument name, the symbols it holds
+    in order; ``p`` the parameters) returning ``exprs`` as an array of ``shape``,
+    a float (shape ()) or a tuple (shape "tuple": no allocation). With ``tail``
+    the expressions are bound to the names ``e0``, ``e1``, ... and the tail's
+    lines compute and return the result. Only the symbols used are read."""
     used = set().union(*(sp.sympify(e).free_symbols for e in exprs)) if exprs else set()
     subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
-    args = "q, qd, p" if with_rates else "q, p"
-    lines = ['@njit(cache=True, error_model="numpy")', f"def {name}({args}):", f'    """{doc}"""']
-    for i, s in enumerate(spec.params):
-        if s in used:
-            lines.append(f"    {s} = p[{i}]")
-    coords = [s for s in spec.q if s in used]
-    for i, s in enumerate(spec.q):
-        if s in coords:
-            lines.append(f"    {s} = q[{i}]")
-    if with_rates:
-        for i, s in enumerate(spec.qd):
-            if s in used:
-                lines.append(f"    {s} = qd[{i}]")
+    names = ", ".join(arg for arg, _ in args)
+    lines = ['@njit(cache=True, error_model="numpy")', f"def {name}({names}):", f'    """{doc}"""']
+    for arg, symbols in args:
+        for i, sym in enumerate(symbols):
+            if sym in used:
+                lines.append(f"    {sym} = {arg}[{i}]")
     for sym, e in subs:
         lines.append(f"    {sym} = {_code(e)}")
-    if shape == ():
+    if tail is not None:
+        for i, e in enumerate(reduced):
+            lines.append(f"    e{i} = {_code(e)}")
+        lines.extend(f"    {line}" for line in tail)
+    elif shape == ():
         lines.append(f"    return {_code(reduced[0])}")
+    elif shape == "tuple":
+        lines.append(f"    return ({', '.join(_code(e) for e in reduced)},)")
     else:
         lines.append(f"    out = np.zeros({shape if len(shape) > 1 else shape[0]})")
         for flat, e in enumerate(reduced):
@@ -147,6 +150,35 @@ def _function(
             lines.append(f"    out[{idx}] = {_code(e)}")
         lines.append("    return out")
     return "\n".join(lines)
+
+
+def _cholesky_solve(n: int) -> list[str]:
+    """Unrolled M a = r for symmetric positive-definite M by its Cholesky factor
+    M = C Cᵀ, computed numerically: the lower triangle of M is e0 ... (row by
+    row), then r. Returns the tuple a."""
+    m = {}
+    k = 0
+    for i in range(n):
+        for j in range(i + 1):
+            m[i, j] = f"e{k}"
+            k += 1
+    r = [f"e{k + i}" for i in range(n)]
+    out = []
+    for i in range(n):
+        for j in range(i + 1):
+            acc = " - ".join([m[i, j]] + [f"c{i}{t} * c{j}{t}" for t in range(j)])
+            if i == j:
+                out.append(f"c{i}{i} = math.sqrt({acc})")
+            else:
+                out.append(f"c{i}{j} = ({acc}) / c{j}{j}")
+    for i in range(n):  # C z = r
+        acc = " - ".join([r[i]] + [f"c{i}{t} * z{t}" for t in range(i)])
+        out.append(f"z{i} = ({acc}) / c{i}{i}")
+    for i in reversed(range(n)):  # Cᵀ a = z
+        acc = " - ".join([f"z{i}"] + [f"c{t}{i} * a{t}" for t in range(i + 1, n)])
+        out.append(f"a{i} = ({acc}) / c{i}{i}")
+    out.append(f"return ({', '.join(f'a{i}' for i in range(n))},)")
+    return out
 
 
 def emit(spec: LagrangianSpec) -> str:
@@ -178,26 +210,57 @@ PARAMETERS = {tuple(str(s) for s in spec.params)!r}
 INPUTS = {tuple(str(s) for s in spec.inputs)!r}
 POINTS = {tuple(spec.points)!r}
 '''
+    Q, QD, P = ("q", spec.q), ("qd", spec.qd), ("p", spec.params)
+    qdd = tuple(sp.Symbol(f"{v}d", real=True) for v in spec.qd)
+    U, QDD = ("u", spec.inputs), ("qdd", qdd)
     funcs = [
-        _function(spec, "mass_matrix", "M(q), ∂²T/∂q̇∂q̇.", list(d.M), (n, n), False),
-        _function(spec, "bias", "h(q, q̇) = C(q, q̇) q̇ + G(q).", list(d.h), (n,), True),
-        _function(spec, "input_matrix", "B(q) = ∂Q/∂u.", list(d.B), (n, k), False),
-        _function(spec, "kinetic_energy", "T(q, q̇).", [d.T], (), True),
-        _function(spec, "potential_energy", "V(q).", [d.V], (), False),
+        _function(spec, "mass_matrix", "M(q), ∂²T/∂q̇∂q̇.", list(d.M), (n, n), (Q, P)),
+        _function(spec, "bias", "h(q, q̇) = C(q, q̇) q̇ + G(q).", list(d.h), (n,), (Q, QD, P)),
+        _function(spec, "input_matrix", "B(q) = ∂Q/∂u.", list(d.B), (n, k), (Q, P)),
+        _function(spec, "kinetic_energy", "T(q, q̇).", [d.T], (), (Q, QD, P)),
+        _function(spec, "potential_energy", "V(q).", [d.V], (), (Q, P)),
     ]
     for name, (pos, J, dJqd) in d.points.items():
-        funcs.append(
-            _function(spec, f"{name}_position", f"Position of {name}.", list(pos), (2,), False)
-        )
-        funcs.append(
-            _function(spec, f"{name}_jacobian", f"J = ∂p/∂q of {name}.", list(J), (2, n), False)
-        )
-        funcs.append(_function(spec, f"{name}_bias", f"J̇ q̇ of {name}.", list(dJqd), (2,), True))
+        funcs += [
+            _function(spec, f"{name}_position", f"Position of {name}.", list(pos), (2,), (Q, P)),
+            _function(spec, f"{name}_jacobian", f"J = ∂p/∂q of {name}.", list(J), (2, n), (Q, P)),
+            _function(spec, f"{name}_bias", f"J̇ q̇ of {name}.", list(dJqd), (2,), (Q, QD, P)),
+            _function(
+                spec,
+                f"{name}_velocity",
+                f"J q̇ of {name}, a tuple.",
+                list(J * sp.Matrix(spec.qd)),
+                "tuple",
+                (Q, QD, P),
+            ),
+            _function(
+                spec,
+                f"{name}_acceleration",
+                f"J q̈ + J̇ q̇ of {name}, a tuple.",
+                list(J * sp.Matrix(qdd) + dJqd),
+                "tuple",
+                (Q, QD, QDD, P),
+            ),
+        ]
+    lower = [d.M[i, j] for i in range(n) for j in range(i + 1)]
+    rhs = list(d.B * sp.Matrix(list(spec.inputs)) - d.h) if k else list(-d.h)
     funcs.append(
-        f'''@njit(cache=True, error_model="numpy")
+        _function(
+            spec,
+            "accelerations",
+            "q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then\n"
+            "    M factored (Cholesky, M positive definite) and solved numerically.",
+            lower + rhs,
+            "tuple",
+            (Q, QD, P, U),
+            tail=_cholesky_solve(n),
+        )
+    )
+    funcs.append(
+        '''@njit(cache=True, error_model="numpy")
 def solve(A, b):
     """x with A x = b by Gaussian elimination with partial pivoting, in place
-    on A and b (small dense systems: no LAPACK call, no allocation)."""
+    on A and b (small dense systems such as impact maps; no LAPACK call)."""
     n = b.shape[0]
     for c in range(n):
         piv = c
@@ -218,18 +281,7 @@ def solve(A, b):
         for j in range(c + 1, n):
             acc -= A[c, j] * b[j]
         b[c] = acc / A[c, c]
-    return b
-
-
-@njit(cache=True, error_model="numpy")
-def accelerations(q, qd, p, u):
-    """q̈ from M q̈ = B u − h, solved numerically (no symbolic inverse)."""
-    B = input_matrix(q, p)
-    rhs = -bias(q, qd, p)
-    for i in range({n}):
-        for j in range({k}):
-            rhs[i] += B[i, j] * u[j]
-    return solve(mass_matrix(q, p), rhs)'''
+    return b'''
     )
     return header + "\n\n" + "\n\n\n".join(funcs) + "\n"
 

@@ -101,7 +101,8 @@ def leg_force(y, p, u1a):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def stance_accelerations(y, p, u1a=0.0, u2=0.0):
-    """q̈_s from (3.7), D_s q̈ = B_s u − C_s q̇ − G_s, solved numerically (3.8)."""
+    """q̈_s from (3.7), D_s q̈ = B_s u − C_s q̇ − G_s, solved numerically (3.8);
+    a tuple."""
     q, qd = stance_q(y)
     return eqs.accelerations(q, qd, p, (leg_force(y, p, u1a), u2))
 
@@ -130,11 +131,8 @@ def dynamics(mode, t, y, p, u, dy):
         return
     q, qd = stance_q(y)
     qdd = stance_accelerations(y, p, u[0], u[1])
-    Jc = eqs.com_jacobian(q, p)
-    a = eqs.com_bias(q, qd, p)
-    for i in range(2):  # rows x, y: slots X, DX and Y, DY
-        dy[X + 2 * i] = Jc[i, 0] * qd[0] + Jc[i, 1] * qd[1] + Jc[i, 2] * qd[2]
-        dy[DX + 2 * i] = a[i] + Jc[i, 0] * qdd[0] + Jc[i, 1] * qdd[1] + Jc[i, 2] * qdd[2]
+    dy[X], dy[Y] = eqs.com_velocity(q, qd, p)
+    dy[DX], dy[DY] = eqs.com_acceleration(q, qd, qdd, p)
     dy[DTH] = qdd[2]
     dy[LEG], dy[DLEG] = qd[0], qdd[0]
     dy[PHI], dy[DPHI] = qd[1], qdd[1]
