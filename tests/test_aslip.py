@@ -261,3 +261,10 @@ def test_return_map(runs):
     td = model.sections()["touchdown"]
     y = td.lift(model.state_names, np.array([math.pi / 2, -1.0, -1.5, 0.3]))
     model.validate_state(y, a.STANCE)
+
+
+def test_kernel_key_covers_the_generated_module():
+    """A regenerated equations module gives new cached kernels (README, kernel cache)."""
+    from hopsim.hybrid.kernel_cache import source_files
+
+    assert "hopsim.models.generated.aslip_eqs" in source_files({"hopsim.models.aslip"})
