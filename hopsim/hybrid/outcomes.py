@@ -25,6 +25,7 @@ class Status(IntEnum):
     STUCK = 8  # a stance phase lasted longer than its allowed duration
     NO_RETURN = 9  # a return map ended before the flow came back to its section
     NON_FINITE = 10  # the state became NaN or infinite (the engine stops at once)
+    SLIPPED = 11  # the ground force left the friction cone during stance
 
 
 REMEDY = {
@@ -47,6 +48,8 @@ REMEDY = {
     Status.NON_FINITE: "the state became NaN or infinite; the start or the parameters "
     "lie outside the range where the model's equations hold: give finite values of "
     "plausible size",
+    Status.SLIPPED: "the ground force left the friction cone |F_T| <= mu F_N (the toe "
+    "would slip); land with a steeper leg, reduce the actuation or raise mu",
     Status.STUCK: "no lift-off within the allowed stance time; check the leg stiffness "
     "and the touchdown state",
 }
