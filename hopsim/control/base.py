@@ -5,20 +5,26 @@ regulator's E_des, the set points of the angular-momentum regulator, Raibert's
 stance time, Hyon–Emura's torques ... are parameters of a continuous law that
 change only at events. A :class:`Controller` names, in :attr:`Controller.functions`,
 three module-level jitted functions (so compiled closed loops can bind them by
-import and be cached on disk, :mod:`hopsim.hybrid.kernel_cache`); ``at`` is the
-pair (first controller state in ``y``, first controller parameter in ``p``):
+import and be cached on disk, :mod:`hopsim.hybrid.kernel_cache`), and declares
+in :attr:`Controller.layout` (:class:`~.layout.Layout`) every plant slot, phase
+and guard it uses and every value it owns, by name; ``at`` is that layout
+resolved on the plant (:func:`~.layout.resolve`):
 
 ``law(mode, t, y, p, at) -> u``
     the inputs (a tuple, one entry per model input) in phase ``mode``;
 ``memory_rates(mode, t, y, p, u, dy, at)``
-    time derivatives of the controller's own states (set-point integrals ...);
+    time derivatives of the controller's continuous states (set-point
+    integrals ...);
 ``update(k, t, y, p, at)``
     the update at event ``k`` (after the model's reset): writes the
-    controller's states in ``y``.
+    controller's continuous states in ``y`` and its discrete states in ``p``.
 
-Anything that changes during a run lives in the controller's states (appended
-to the model state), so every sample of a trajectory carries it and plots and
-observables never have to replay the updates; ``p`` holds constants only.
+A controller's continuous states (``layout.memory``) are appended to the model
+state and integrated with it. Its discrete states (``layout.discrete``) are
+held between events and live at the end of the parameter array: not
+integrated, not in the variational equations, recorded in the event log
+before and after every event and in every sample
+(:attr:`hopsim.hybrid.trajectory.Trajectory.z`).
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..params import ParameterError
+from .layout import Layout
 
 
 @dataclass(frozen=True)
@@ -45,15 +52,24 @@ class ControlFunctions:
 
 
 class Controller:
-    """Base class: subclasses set ``name``, ``input_names``, ``state_names``,
-    ``param_names`` and ``functions``."""
+    """Base class: subclasses set ``name``, ``input_names``, ``layout`` and
+    ``functions``; ``state_names``, ``param_names`` and ``discrete_names``
+    follow from the layout."""
 
     name: str = "controller"
     input_names: tuple[str, ...] = ()
-    state_names: tuple[str, ...] = ()
-    param_names: tuple[str, ...] = ()
+    layout: ClassVar[Layout] = Layout()
+    state_names: ClassVar[tuple[str, ...]] = ()
+    param_names: ClassVar[tuple[str, ...]] = ()
+    discrete_names: ClassVar[tuple[str, ...]] = ()
     uses_time: bool = False  # the law reads t (then observables need the sample times)
     functions: ClassVar[ControlFunctions]
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.state_names = cls.layout.memory
+        cls.param_names = cls.layout.params
+        cls.discrete_names = cls.layout.discrete
 
     def __init__(self, **params: float) -> None:
         unknown = sorted(set(params) - set(self.param_names))

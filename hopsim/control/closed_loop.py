@@ -21,10 +21,12 @@ from ..models.base import Model
 from ..params import ParameterError
 from . import closed_loop_template
 from .base import Controller
+from .layout import resolve
 
 
-def _closed_module(plant: Model, ctrl: Controller):
-    """The rendered closed loop of ``plant`` under ``ctrl``'s functions."""
+def _closed_module(plant: Model, ctrl: Controller, at: tuple[int, ...]):
+    """The rendered closed loop of ``plant`` under ``ctrl``'s functions on
+    the layout ``at``."""
     fns = ctrl.functions
     return kernel_cache.load(
         closed_loop_template,
@@ -34,7 +36,7 @@ def _closed_module(plant: Model, ctrl: Controller):
             "LAW": fns.law,
             "RATES": fns.memory_rates,
             "UPDATE": fns.update,
-            "AT": (len(plant.state_names), len(plant.pack())),
+            "AT": at,
             "GUARD_MODE": plant.system.tables()["g_phase"],
             "N_U": len(ctrl.input_names),
         },
@@ -68,6 +70,8 @@ class ClosedLoop(Model):
     """``plant`` driven by ``controller``; behaves as a :class:`Model`."""
 
     def __init__(self, plant: Model, controller: Controller) -> None:
+        # the controller's names on this plant (an unknown one raises)
+        self.layout = resolve(controller.layout, plant, len(controller.pack()), controller.name)
         if tuple(controller.input_names) != tuple(plant.input_names):
             raise ParameterError(
                 f"{controller.name} drives inputs {controller.input_names}, but {plant.name} "
@@ -81,7 +85,7 @@ class ClosedLoop(Model):
         self.source = f"{plant.source}; {controller.source}"
         self.conservative = False
         self.initial_phase = plant.initial_phase
-        module = _closed_module(plant, controller)
+        module = _closed_module(plant, controller, self.layout)
         self.system = _closed_system(plant, controller, module)
         self._observe_inputs = module.inputs
         self._p = np.concatenate([plant.pack(), controller.pack()])

@@ -4,7 +4,8 @@ controller's law (see :mod:`hopsim.hybrid.kernel_cache`).
 Rendered by :class:`hopsim.control.closed_loop.ClosedLoop`. Bound names: the
 plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``) and ``ACT_GUARD``
 (``actuated_guard(k, t, y, p, u)``), the controller's ``LAW``, ``RATES`` and
-``UPDATE`` (:mod:`hopsim.control.base`), ``AT`` (its slot offsets),
+``UPDATE`` (:mod:`hopsim.control.base`), ``AT`` (its layout resolved on the plant,
+:mod:`hopsim.control.layout`),
 ``GUARD_MODE`` (the phase each guard watches), ``N_U`` (inputs) and ``CACHE``.
 """
 
@@ -13,7 +14,7 @@ from numba import njit
 
 # --- bindings (placeholders; rendering replaces this block)
 DYN = ACT_GUARD = LAW = RATES = UPDATE = None
-AT = (0, 0)
+AT = (0,)
 GUARD_MODE = None
 N_U = 0
 CACHE = False

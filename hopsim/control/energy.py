@@ -34,50 +34,59 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ..models.hopper1d import APEX, DQ, P_G, P_M2, STANCE, energy, spring_force
+from ..models.hopper1d import energy, spring_force
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
+from .layout import Layout
 
 VARIANTS = ("plain", "saturated", "force-margin")  # eq. (13), (20), (22)
 
-
-# The compiled pieces; ``at`` = (first controller state, first controller
-# parameter): states (z_des, E_des, jump), parameters (gamma_E, variant, beta,
-# number of targets, targets..., energies...).
+# After the named parameters the packed array holds the number of targets,
+# the targets and their energies (``tail`` onwards).
+LAYOUT = Layout(
+    reads=("qd",),
+    plant_params=("m2", "g"),
+    phases=("stance",),
+    guards=("apex",),
+    memory=("z_des", "E_des", "jump"),
+    params=("gamma_E", "variant", "beta"),
+)
+L = LAYOUT.slots
 
 
 @njit
 def law(mode, t, y, p, at):
     """Stance: eq. (13), (20)–(21) or (22) by the variant code; flight: 0."""
-    if mode != STANCE:
+    if mode != at[L.phase.stance]:
         return (0.0,)
-    i_e, q = at[0] + 1, at[1]
-    f = -p[q] * (energy(y, p) - y[i_e]) * y[DQ]  # eq. (13)
-    if p[q + 1] == 1.0:  # eq. (20)–(21)
+    f = -p[at[L.param.gamma_E]] * (energy(y, p) - y[at[L.memory.E_des]]) * y[at[L.state.qd]]
+    variant = p[at[L.param.variant]]
+    if variant == 1.0:  # eq. (20)–(21)
         f = max(f, 0.0)
-    elif p[q + 1] == 2.0:  # eq. (22)
-        f = max(f, -p[q + 2] * (p[P_M2] * p[P_G] - spring_force(y, p)))
+    elif variant == 2.0:  # eq. (22)
+        weight = p[at[L.plant.m2]] * p[at[L.plant.g]]
+        f = max(f, -p[at[L.param.beta]] * (weight - spring_force(y, p)))
     return (f,)
 
 
 @njit
 def memory_rates(mode, t, y, p, u, dy, at):
     """The targets change only at events."""
-    for i in range(at[0], at[0] + 3):
-        dy[i] = 0.0
+    dy[at[L.memory.z_des]] = 0.0
+    dy[at[L.memory.E_des]] = 0.0
+    dy[at[L.memory.jump]] = 0.0
 
 
 @njit
 def update(k, t, y, p, at):
     """At an apex: the next jump's target, the last one held."""
-    if k == APEX:
-        i_z, i_e, i_jump = at[0], at[0] + 1, at[0] + 2
-        y[i_jump] += 1.0
-        n = int(p[at[1] + 3])
-        j = min(int(y[i_jump]), n - 1)
-        z0 = at[1] + 4
-        y[i_z] = p[z0 + j]
-        y[i_e] = p[z0 + n + j]
+    if k == at[L.guard.apex]:
+        y[at[L.memory.jump]] += 1.0
+        n = int(p[at[L.tail]])
+        j = min(int(y[at[L.memory.jump]]), n - 1)
+        z0 = at[L.tail] + 1
+        y[at[L.memory.z_des]] = p[z0 + j]
+        y[at[L.memory.E_des]] = p[z0 + n + j]
 
 
 class EnergyRegulator(Controller):
@@ -85,8 +94,7 @@ class EnergyRegulator(Controller):
     title = "energy regulation"
     source = "Stivala (2023) §3.2, eq. (13)–(22)"
     input_names = ("f",)
-    state_names = ("z_des", "E_des", "jump")
-    param_names = ("gamma_E", "variant", "beta")
+    layout = LAYOUT
     state_units: ClassVar[dict[str, str]] = {"z_des": "m", "E_des": "J", "jump": "-"}
     # controller state -> the quantity it is the target of (S Fig. 9, 10)
     target_of: ClassVar[dict[str, str]] = {"z_des": "z_c", "E_des": "E_total"}

@@ -40,26 +40,11 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ..models.monopod import (
-    AL,
-    DAL,
-    DPH,
-    DR,
-    DXC,
-    DZC,
-    FLIGHT,
-    LIFTOFF,
-    P_G,
-    P_JB,
-    P_JL,
-    P_KH,
-    P_R0,
-    PH,
-    energy,
-)
+from ..models.monopod import energy
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .flight_torque import PROFILES, profile_value, solve_profile
+from .layout import Layout
 
 STATES = (
     "jump",  # k: lift-offs so far
@@ -81,115 +66,15 @@ STATES = (
 )
 
 
-# The compiled pieces; ``at`` = (first controller state, first controller
-# parameter). Positions relative to ``at``: states (order of STATES) and
-# parameters (order of ``param_names``, then the schedule's length, times and
-# values).
-(S_JUMP, S_TLO, S_TF, S_C1, S_C2, S_ADES, S_DADES, S_LO0, S_LO1, S_LO2, S_ERR, S_INT, S_KH,
- S_F, S_EDES, S_XDES) = range(len(STATES))  # fmt: skip
-Q_P, Q_PROFILE, Q_ORDER, Q_G_OMEGA, Q_G_F, Q_T_ADAPT, Q_G_E, Q_K_P, Q_K_I, Q_N = range(10)
-Q_TIMES = 10
-
-
-@njit
-def law(mode, t, y, p, at):
-    """Flight: the planned torque profile; stance: the adapted leg force with
-    the energy regulator of eq. (13); always the hip stiffness change."""
-    s, q = at
-    dK = y[s + S_KH] - p[P_KH]
-    if mode == FLIGHT:
-        tau = profile_value(
-            int(p[q + Q_PROFILE]),
-            y[s + S_C1],
-            y[s + S_C2],
-            y[s + S_TF],
-            t - y[s + S_TLO],
-            int(p[q + Q_ORDER]),
-        )
-        return (tau, 0.0, dK)
-    f = y[s + S_F]
-    if p[q + Q_G_E] > 0.0:  # eq. (13) with the total energy
-        f -= p[q + Q_G_E] * (energy(mode, y, p, dK) - y[s + S_EDES]) * y[DR]
-    return (0.0, f, dK)
-
-
-@njit
-def memory_rates(mode, t, y, p, u, dy, at):
-    """Only the speed-error integral of eq. (97) runs, in flight."""
-    s = at[0]
-    for i in range(s + S_JUMP, s + S_XDES + 1):
-        dy[i] = 0.0
-    if mode == FLIGHT:
-        dy[s + S_INT] = y[DXC] - y[s + S_XDES]
-
-
-@njit
-def scheduled_error(t, p, q):
-    """α_err of the time schedule (eq. (96)): the value of the last time ≤ t;
-    ``q`` is the first controller parameter."""
-    n = int(p[q + Q_N])
-    value = 0.0
-    for j in range(n):
-        if t >= p[q + Q_TIMES + j]:
-            value = p[q + Q_TIMES + n + j]
-    return value
-
-
-@njit
-def update(k, t, y, p, at):
-    """At lift-off: adapt (eq. (89)–(91)), choose the touchdown angle and rate
-    (eq. (79), (85)–(88), (95)–(97)) and solve the flight profile."""
-    if k != LIFTOFF:
-        return
-    s, q = at
-    y[s + S_JUMP] += 1.0
-    jump = y[s + S_JUMP]
-    y[s + S_LO2], y[s + S_LO1], y[s + S_LO0] = y[s + S_LO1], y[s + S_LO0], y[AL]
-    kappa = 1.0 / p[P_JL] + 1.0 / p[P_JB]
-    if jump > 1.0 and t >= p[q + Q_T_ADAPT]:  # eq. (89)–(91) with Δτ(k − 1)
-        d_tau = y[s + S_C2] - y[s + S_C1]
-        omega = math.sqrt(y[s + S_KH] * kappa) + p[q + Q_G_OMEGA] * d_tau
-        y[s + S_KH] = omega * omega / kappa
-        y[s + S_F] = p[q + Q_G_F] * abs(d_tau)
-    pp = int(p[q + Q_P])
-    lo0 = y[s + S_LO0]
-    past = lo0 if pp == 0 else (y[s + S_LO1] if pp == 1 else y[s + S_LO2])
-    a_td = -0.5 * (lo0 + past) if jump > pp else -lo0  # eq. (79)
-    err = scheduled_error(t, p, q)  # eq. (96)
-    err += p[q + Q_K_P] * (y[DXC] - y[s + S_XDES]) + p[q + Q_K_I] * y[s + S_INT]  # eq. (97)
-    y[s + S_ERR] = err
-    a_td += err  # eq. (95)
-    g, r0 = p[P_G], p[P_R0]
-    dz = y[DZC]
-    disc = dz * dz - 2.0 * g * r0 * (math.cos(a_td) - math.cos(y[AL]))
-    dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
-    T_f = 2.0 * dz / g + dt  # eq. (85)
-    da_td = -(y[DXC] * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
-    y[s + S_TLO], y[s + S_TF], y[s + S_ADES], y[s + S_DADES] = t, T_f, a_td, da_td
-    c1, c2 = solve_profile(
-        int(p[q + Q_PROFILE]),
-        T_f,
-        y[AL],
-        y[DAL],
-        y[PH],
-        y[DPH],
-        a_td,
-        da_td,
-        p[P_JL],
-        p[P_JB],
-        y[s + S_KH],
-    )
-    y[s + S_C1], y[s + S_C2] = c1, c2
-
-
-class HyonEmuraController(Controller):
-    name = "hyon-emura"
-    title = "non-dissipative touchdown control"
-    source = "Stivala (2023) §5.3.2–§5.3.6, eq. (79)–(97), App. B"
-    input_names = ("tau", "f", "dK_h")
-    state_names = STATES
-    uses_time = True  # the flight torque is a profile in the time since lift-off
-    param_names = (
+# After the named parameters the packed array holds the schedule of eq. (96):
+# its length, times and values (``tail`` onwards).
+LAYOUT = Layout(
+    reads=("xd_c", "zd_c", "alpha", "alphad", "phi", "phid", "rd"),
+    plant_params=("J_l", "J_b", "K_h", "r0", "g"),
+    phases=("flight",),
+    guards=("liftoff",),
+    memory=STATES,
+    params=(
         "p",
         "profile",
         "order",
@@ -199,7 +84,113 @@ class HyonEmuraController(Controller):
         "gamma_E",
         "K_p_alpha",
         "K_i_alpha",
+    ),
+)
+L = LAYOUT.slots
+Y, PL, Q, S = L.state, L.plant, L.param, L.memory
+
+
+@njit
+def law(mode, t, y, p, at):
+    """Flight: the planned torque profile; stance: the adapted leg force with
+    the energy regulator of eq. (13); always the hip stiffness change."""
+    dK = y[at[S.K_h]] - p[at[PL.K_h]]
+    if mode == at[L.phase.flight]:
+        tau = profile_value(
+            int(p[at[Q.profile]]),
+            y[at[S.tau_1]],
+            y[at[S.tau_2]],
+            y[at[S.T_f]],
+            t - y[at[S.t_lo]],
+            int(p[at[Q.order]]),
+        )
+        return (tau, 0.0, dK)
+    f = y[at[S.f_adapt]]
+    gamma_E = p[at[Q.gamma_E]]
+    if gamma_E > 0.0:  # eq. (13) with the total energy
+        f -= gamma_E * (energy(mode, y, p, dK) - y[at[S.E_des]]) * y[at[Y.rd]]
+    return (0.0, f, dK)
+
+
+@njit
+def memory_rates(mode, t, y, p, u, dy, at):
+    """Only the speed-error integral of eq. (97) runs, in flight."""
+    for i in S:
+        dy[at[i]] = 0.0
+    if mode == at[L.phase.flight]:
+        dy[at[S.xd_err_int]] = y[at[Y.xd_c]] - y[at[S.xd_des]]
+
+
+@njit
+def scheduled_error(t, p, tail):
+    """α_err of the time schedule (eq. (96)): the value of the last time ≤ t;
+    ``tail`` is where the schedule starts in ``p`` (its length, times, values)."""
+    n = int(p[tail])
+    value = 0.0
+    for j in range(n):
+        if t >= p[tail + 1 + j]:
+            value = p[tail + 1 + n + j]
+    return value
+
+
+@njit
+def update(k, t, y, p, at):
+    """At lift-off: adapt (eq. (89)–(91)), choose the touchdown angle and rate
+    (eq. (79), (85)–(88), (95)–(97)) and solve the flight profile."""
+    if k != at[L.guard.liftoff]:
+        return
+    y[at[S.jump]] += 1.0
+    jump = y[at[S.jump]]
+    alpha = y[at[Y.alpha]]
+    lo0, lo1 = y[at[S.alpha_lo_0]], y[at[S.alpha_lo_1]]
+    y[at[S.alpha_lo_2]], y[at[S.alpha_lo_1]], y[at[S.alpha_lo_0]] = lo1, lo0, alpha
+    J_l, J_b = p[at[PL.J_l]], p[at[PL.J_b]]
+    kappa = 1.0 / J_l + 1.0 / J_b
+    if jump > 1.0 and t >= p[at[Q.t_adapt]]:  # eq. (89)–(91) with Δτ(k − 1)
+        d_tau = y[at[S.tau_2]] - y[at[S.tau_1]]
+        omega = math.sqrt(y[at[S.K_h]] * kappa) + p[at[Q.gamma_Omega]] * d_tau
+        y[at[S.K_h]] = omega * omega / kappa
+        y[at[S.f_adapt]] = p[at[Q.gamma_f]] * abs(d_tau)
+    pp = int(p[at[Q.p]])
+    lo0 = y[at[S.alpha_lo_0]]
+    past = lo0 if pp == 0 else (y[at[S.alpha_lo_1]] if pp == 1 else y[at[S.alpha_lo_2]])
+    a_td = -0.5 * (lo0 + past) if jump > pp else -lo0  # eq. (79)
+    err = scheduled_error(t, p, at[L.tail])  # eq. (96)
+    xd, xd_des = y[at[Y.xd_c]], y[at[S.xd_des]]
+    err += p[at[Q.K_p_alpha]] * (xd - xd_des) + p[at[Q.K_i_alpha]] * y[at[S.xd_err_int]]  # (97)
+    y[at[S.alpha_err]] = err
+    a_td += err  # eq. (95)
+    g, r0 = p[at[PL.g]], p[at[PL.r0]]
+    dz = y[at[Y.zd_c]]
+    disc = dz * dz - 2.0 * g * r0 * (math.cos(a_td) - math.cos(alpha))
+    dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
+    T_f = 2.0 * dz / g + dt  # eq. (85)
+    da_td = -(xd * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
+    y[at[S.t_lo]], y[at[S.T_f]] = t, T_f
+    y[at[S.alpha_td_des]], y[at[S.alphad_td_des]] = a_td, da_td
+    c1, c2 = solve_profile(
+        int(p[at[Q.profile]]),
+        T_f,
+        alpha,
+        y[at[Y.alphad]],
+        y[at[Y.phi]],
+        y[at[Y.phid]],
+        a_td,
+        da_td,
+        J_l,
+        J_b,
+        y[at[S.K_h]],
     )
+    y[at[S.tau_1]], y[at[S.tau_2]] = c1, c2
+
+
+class HyonEmuraController(Controller):
+    name = "hyon-emura"
+    title = "non-dissipative touchdown control"
+    source = "Stivala (2023) §5.3.2–§5.3.6, eq. (79)–(97), App. B"
+    input_names = ("tau", "f", "dK_h")
+    layout = LAYOUT
+    uses_time = True  # the flight torque is a profile in the time since lift-off
     functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "tau_1": "N m",
@@ -313,10 +304,11 @@ class HyonEmuraController(Controller):
             raise ParameterError(f"{self.name} needs the plant to set up its states")
         y, p = np.asarray(plant_state, dtype=float), plant.pack()
         memory = dict.fromkeys(self.state_names, 0.0)
-        memory["K_h"] = float(p[P_KH])
+        memory["K_h"] = float(plant.params.K_h)
         # the flight formula holds in stance too for a state with the foot on the ground
-        memory["E_des"] = float(energy(FLIGHT, y, p)) if self.E_des is None else self.E_des
-        memory["xd_des"] = float(y[DXC]) if self.xd_des is None else self.xd_des
+        flight = plant.system.phase_index("flight")
+        memory["E_des"] = float(energy(flight, y, p)) if self.E_des is None else self.E_des
+        memory["xd_des"] = plant.named(y)["xd_c"] if self.xd_des is None else self.xd_des
         return memory
 
     def describe(self) -> dict[str, Any]:

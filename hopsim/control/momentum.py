@@ -23,40 +23,51 @@ import math
 
 from numba import njit
 
-from ..models.slip import AL, DR, P_G, P_M, STANCE, TOUCHDOWN, R, energy, foot_momentum
+from ..models.slip import energy, foot_momentum
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
+from .layout import Layout
 
-# The compiled pieces; ``at`` = (first controller state, first controller
-# parameter): state l_int, parameters as ``param_names``.
+LAYOUT = Layout(
+    reads=("alpha", "r", "rd"),
+    plant_params=("m", "g"),
+    phases=("stance",),
+    guards=("touchdown",),
+    memory=("l_int",),
+    params=("gamma_E", "D_l", "E_des", "l_f_des", "tracking", "sign"),
+)
+L = LAYOUT.slots
 
 
 @njit
 def law(mode, t, y, p, at):
     """Stance: eq. (41) (sign by ``sign``) and (42), with the tracked target
     of eq. (45)–(47) when ``tracking``; flight: no inputs."""
-    if mode != STANCE:
+    if mode != at[L.phase.stance]:
         return (0.0, 0.0)
-    i_int = at[0]
-    q = at[1]
-    g_e, d_l, e_des, l_des, track, sgn = q, q + 1, q + 2, q + 3, q + 4, q + 5
-    target = p[l_des] + y[i_int] if p[track] != 0.0 else p[l_des]
-    tau = p[sgn] * p[d_l] * (foot_momentum(mode, y, p) - target)
-    f = -p[g_e] * (energy(mode, y, p) - p[e_des]) * y[DR]
+    target = p[at[L.param.l_f_des]]
+    if p[at[L.param.tracking]] != 0.0:
+        target += y[at[L.memory.l_int]]
+    tau = p[at[L.param.sign]] * p[at[L.param.D_l]] * (foot_momentum(mode, y, p) - target)
+    f = -p[at[L.param.gamma_E]] * (energy(mode, y, p) - p[at[L.param.E_des]]) * y[at[L.state.rd]]
     return (f, tau)
 
 
 @njit
 def memory_rates(mode, t, y, p, u, dy, at):
     """Eq. (45): the passive rate of l_f, m g r sin α, integrated over stance."""
-    dy[at[0]] = p[P_M] * p[P_G] * y[R] * math.sin(y[AL]) if mode == STANCE else 0.0
+    rate = 0.0
+    if mode == at[L.phase.stance]:
+        m, g = p[at[L.plant.m]], p[at[L.plant.g]]
+        rate = m * g * y[at[L.state.r]] * math.sin(y[at[L.state.alpha]])
+    dy[at[L.memory.l_int]] = rate
 
 
 @njit
 def update(k, t, y, p, at):
     """t̃ = 0 at the start of every stance, eq. (46)."""
-    if k == TOUCHDOWN:
-        y[at[0]] = 0.0
+    if k == at[L.guard.touchdown]:
+        y[at[L.memory.l_int]] = 0.0
 
 
 class EnergyMomentumController(Controller):
@@ -64,8 +75,7 @@ class EnergyMomentumController(Controller):
     title = "energy and angular-momentum regulation"
     source = "Stivala (2023) §4.2.4, eq. (41)–(47)"
     input_names = ("f", "tau")
-    state_names = ("l_int",)
-    param_names = ("gamma_E", "D_l", "E_des", "l_f_des", "tracking", "sign")
+    layout = LAYOUT
     functions = ControlFunctions(law, memory_rates, update)
 
     def __init__(
@@ -98,7 +108,7 @@ class EnergyMomentumController(Controller):
         p = plant.pack()
         set_points = {
             "E_des": float(energy(0, stride.y[0], p)) if stride.y.size else float("nan"),
-            "l_f_des": float(foot_momentum(STANCE, td[0].y_after, p)),
+            "l_f_des": float(foot_momentum(plant.system.phase_index("stance"), td[0].y_after, p)),
         }
         return cls(**{**set_points, **gains})
 

@@ -84,29 +84,9 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ..models.monopod import (
-    AL,
-    DAL,
-    DPH,
-    DR,
-    DXC,
-    DZC,
-    INPUT_NAMES,
-    LIFTOFF,
-    P_G,
-    P_KR,
-    P_M,
-    P_R0,
-    PH,
-    STANCE,
-    STATE_NAMES,
-    TOUCHDOWN,
-    XC,
-    ZC,
-    R,
-)
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
+from .layout import Layout, resolve
 
 # S Table 8 (the constant-speed run of §5.2.2.1); K_x = 0: constant speed mode
 TABLE_8: dict[str, float] = {
@@ -127,26 +107,25 @@ GAINS = ("gamma_E", "K_xd", "K_phi", "K_phid", "K_alpha", "K_alphad", "K_x")
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def vertical_energy(y, p):
+def vertical_energy(m, g, K_r, r0, z_c, zd_c, r):
     """E_v = m g z_c + ½ m ż_c² + ½ K_r (r − r0 − m g/K_r)², S eq. (61)."""
-    m, g, K_r = p[P_M], p[P_G], p[P_KR]
-    deflection = y[R] - p[P_R0] - m * g / K_r
-    return m * g * y[ZC] + 0.5 * m * y[DZC] * y[DZC] + 0.5 * K_r * deflection * deflection
+    deflection = r - r0 - m * g / K_r
+    return m * g * z_c + 0.5 * m * zd_c * zd_c + 0.5 * K_r * deflection * deflection
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def desired_vertical_energy(z_c_des, p, preload):
+def desired_vertical_energy(z_c_des, m, g, K_r, preload):
     """E_v,des = m g z_c,des + ``preload`` (m g)²/(2 K_r), S eq. (62): with
     ``preload`` = 1, E_v of eq. (61) at an apex at z_c,des (ż_c = 0, r = r0, the
     spring keeps its preload energy in flight); with 0 the printed (62)."""
-    mg = p[P_M] * p[P_G]
-    return mg * z_c_des + preload * mg * mg / (2.0 * p[P_KR])
+    mg = m * g
+    return mg * z_c_des + preload * mg * mg / (2.0 * K_r)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def leg_force(y, p, gamma_E, E_v_des, saturated):
+def leg_force(E_v, rd, gamma_E, E_v_des, saturated):
     """f = −γ_E (E_v − E_v,des) ṙ, S eq. (60); f ≥ 0 if ``saturated``."""
-    f = -gamma_E * (vertical_energy(y, p) - E_v_des) * y[DR]
+    f = -gamma_E * (E_v - E_v_des) * rd
     if saturated != 0.0:
         f = max(f, 0.0)
     return f
@@ -194,51 +173,75 @@ def swing_torque(alpha, alphad, alpha_des, K_alpha, K_alphad, sign_alpha):
 # --------------------------------------------------------------------------- controller
 
 
-# The compiled pieces; ``at`` = (first controller state, first controller
-# parameter). Positions relative to ``at``: states (order of ``state_names``)
-# and parameters (order of ``param_names``).
-S_Z, S_XD, S_AL, S_TS, S_TD = range(5)
-(Q_GAMMA_E, Q_K_XD, Q_K_PHI, Q_K_PHID, Q_K_ALPHA, Q_K_ALPHAD, Q_K_X, Q_Z_DES, Q_PHI_DES,
- Q_XD_DES, Q_X_DES, Q_XD_MAX, Q_T_S0, Q_SATURATED, Q_PRELOAD, Q_SIGN_ALPHA,
- Q_SIGN_X) = range(17)  # fmt: skip
+LAYOUT = Layout(
+    reads=("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "phi", "phid", "r", "rd"),
+    plant_params=("m", "g", "K_r", "r0"),
+    phases=("stance",),
+    guards=("touchdown", "liftoff"),
+    memory=("z_des", "xd_des", "alpha_des", "T_s", "t_TD"),
+    params=(
+        *GAINS,
+        "z_c_des",
+        "phi_des",
+        "xd_c_des",
+        "x_c_des",
+        "xd_c_max",
+        "T_s0",
+        "saturated",
+        "E_v_des_preload",
+        "sign_alpha",
+        "sign_x",
+    ),
+)
+L = LAYOUT.slots
+Y, PL, Q, S = L.state, L.plant, L.param, L.memory
 
 
 @njit
 def law(mode, t, y, p, at):
     """Stance: eq. (60)–(63); flight: the swing torque of eq. (67)."""
-    s, q = at
-    if mode == STANCE:  # eq. (60)–(63)
-        E_v_des = desired_vertical_energy(y[s + S_Z], p, p[q + Q_PRELOAD])
-        f = leg_force(y, p, p[q + Q_GAMMA_E], E_v_des, p[q + Q_SATURATED])
-        tau = attitude_torque(y[PH], y[DPH], p[q + Q_PHI_DES], p[q + Q_K_PHI], p[q + Q_K_PHID])
+    if mode == at[L.phase.stance]:  # eq. (60)–(63)
+        m, g, K_r = p[at[PL.m]], p[at[PL.g]], p[at[PL.K_r]]
+        E_v_des = desired_vertical_energy(y[at[S.z_des]], m, g, K_r, p[at[Q.E_v_des_preload]])
+        E_v = vertical_energy(
+            m, g, K_r, p[at[PL.r0]], y[at[Y.z_c]], y[at[Y.zd_c]], y[at[Y.r]]
+        )  # (61)
+        f = leg_force(E_v, y[at[Y.rd]], p[at[Q.gamma_E]], E_v_des, p[at[Q.saturated]])
+        tau = attitude_torque(
+            y[at[Y.phi]], y[at[Y.phid]], p[at[Q.phi_des]], p[at[Q.K_phi]], p[at[Q.K_phid]]
+        )
         return (tau, f, 0.0)
     tau = swing_torque(
-        y[AL], y[DAL], y[s + S_AL], p[q + Q_K_ALPHA], p[q + Q_K_ALPHAD], p[q + Q_SIGN_ALPHA]
-    )  # (67)
+        y[at[Y.alpha]],
+        y[at[Y.alphad]],
+        y[at[S.alpha_des]],
+        p[at[Q.K_alpha]],
+        p[at[Q.K_alphad]],
+        p[at[Q.sign_alpha]],
+    )  # (67) fmt: skip
     return (tau, 0.0, 0.0)
 
 
 @njit
 def memory_rates(mode, t, y, p, u, dy, at):
     """The targets change only at events."""
-    for i in range(at[0] + S_Z, at[0] + S_TD + 1):
-        dy[i] = 0.0
+    for i in S:
+        dy[at[i]] = 0.0
 
 
 @njit
 def update(k, t, y, p, at):
     """Touchdown: its time; lift-off: the flight's targets, eq. (64)–(66), (68)."""
-    s, q = at
-    if k == TOUCHDOWN:
-        y[s + S_TD] = t
-    elif k == LIFTOFF:
-        y[s + S_TS] = t - y[s + S_TD]
-        y[s + S_XD] = desired_speed(
-            y[XC], p[q + Q_XD_DES], p[q + Q_K_X], p[q + Q_X_DES], p[q + Q_XD_MAX],
-            p[q + Q_SIGN_X],
+    if k == at[L.guard.touchdown]:
+        y[at[S.t_TD]] = t
+    elif k == at[L.guard.liftoff]:
+        y[at[S.T_s]] = t - y[at[S.t_TD]]
+        y[at[S.xd_des]] = desired_speed(
+            y[at[Y.x_c]], p[at[Q.xd_c_des]], p[at[Q.K_x]], p[at[Q.x_c_des]],
+            p[at[Q.xd_c_max]], p[at[Q.sign_x]],
         )  # fmt: skip
-        x_bar = foot_offset(y[DXC], y[s + S_XD], y[s + S_TS], p[q + Q_K_XD])
-        y[s + S_AL] = touchdown_angle(x_bar, p[P_R0])
+        x_bar = foot_offset(y[at[Y.xd_c]], y[at[S.xd_des]], y[at[S.T_s]], p[at[Q.K_xd]])
+        y[at[S.alpha_des]] = touchdown_angle(x_bar, p[at[PL.r0]])
 
 
 class RaibertController(Controller):
@@ -261,21 +264,8 @@ class RaibertController(Controller):
     name = "raibert"
     title = "Raibert foot placement with energy and body-attitude control"
     source = "Stivala (2023) §5.2, eq. (60)–(68), Table 8"
-    input_names = INPUT_NAMES
-    state_names = ("z_des", "xd_des", "alpha_des", "T_s", "t_TD")
-    param_names = (
-        *GAINS,
-        "z_c_des",
-        "phi_des",
-        "xd_c_des",
-        "x_c_des",
-        "xd_c_max",
-        "T_s0",
-        "saturated",
-        "E_v_des_preload",
-        "sign_alpha",
-        "sign_x",
-    )
+    input_names = ("tau", "f", "dK_h")
+    layout = LAYOUT
     functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "z_des": "m",
@@ -341,11 +331,13 @@ class RaibertController(Controller):
         """The controller for a monopod ``plant``: ``gains`` as in
         :meth:`__init__` (S Table 8 for those not given); ``T_s0`` defaults to
         half the period of the leg spring, π sqrt(m/K_r)."""
-        if tuple(getattr(plant, "state_names", ())) != STATE_NAMES:
+        try:
+            resolve(cls.layout, plant, 0, cls.name)
+        except ParameterError as err:
             raise ParameterError(
                 f"the raibert controller drives the monopod (S §5.1); got "
-                f"{getattr(plant, 'name', plant)!r}"
-            )
+                f"{getattr(plant, 'name', plant)!r} ({err})"
+            ) from None
         unknown = sorted(set(gains) - set(cls.param_names))
         if unknown:
             raise ParameterError(
@@ -395,15 +387,18 @@ class RaibertController(Controller):
     # ------------------------------------------------------------------ states
     def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
         """The targets from the initial state (eq. (64)–(66) with the leg at
-        the plant's r0, or at the state's r without a plant); T_s = ``T_s0``,
-        t_TD = 0 (a stance start is a touchdown at t = 0)."""
-        q = self.params
-        y = np.asarray(plant_state, dtype=float)
+        the plant's r0); T_s = ``T_s0``, t_TD = 0 (a stance start is a
+        touchdown at t = 0)."""
+        if plant is None:
+            raise ParameterError(f"{self.name} needs the plant to set up its states")
+        q, y = self.params, plant.named(np.asarray(plant_state, dtype=float))
         xd_des = float(
-            desired_speed(y[XC], q["xd_c_des"], q["K_x"], q["x_c_des"], q["xd_c_max"], q["sign_x"])
+            desired_speed(
+                y["x_c"], q["xd_c_des"], q["K_x"], q["x_c_des"], q["xd_c_max"], q["sign_x"]
+            )
         )
-        r = float(plant.params.r0) if plant is not None else float(y[R])
-        x_bar = float(foot_offset(y[DXC], xd_des, q["T_s0"], q["K_xd"]))
+        r = float(plant.params.r0)
+        x_bar = float(foot_offset(y["xd_c"], xd_des, q["T_s0"], q["K_xd"]))
         return {
             "z_des": q["z_c_des"],
             "xd_des": xd_des,

@@ -28,6 +28,8 @@ class Model:
     conservative: ClassVar[bool] = False  # energy is conserved
     gait_families: ClassVar[bool] = False  # periodic gaits form families (a multiplier 1)
     input_names: ClassVar[tuple[str, ...]] = ()  # what a controller can drive
+    # the name of every entry of pack(), in order (controllers read them by name)
+    param_slots: ClassVar[tuple[str, ...]] = ()
     # input -> the rate it does work on: a state coordinate or an observable
     input_rates: ClassVar[dict[str, str]] = {}
     # with inputs: dynamics(mode, t, y, p, u, dy) and actuated_guard(k, t, y, p, u),

@@ -67,6 +67,7 @@ STATE_NAMES = ("z_b", "zd_b", "q", "qd")
 
 # flat parameter array
 P_M0, P_M1, P_M2, P_KR, P_CQ, P_R0, P_L, P_G = range(8)
+PARAM_SLOTS = ("m0", "m1", "m2", "K_r", "C_q", "r0", "l", "g")  # names of pack()
 N_P = 8
 
 FLIGHT, STANCE = 0, 1
@@ -300,6 +301,7 @@ class Hopper1D(Model):
     ParamsType = Hopper1DParams
     system = SYSTEM
     input_names = INPUT_NAMES
+    param_slots = PARAM_SLOTS
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
     # the rate each input does work on: the input power is f q̇ (eq. (14))

@@ -70,6 +70,7 @@ STATE_NAMES = ("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "phi", "phid", "
 
 # flat parameter array
 P_M, P_JL, P_JB, P_KR, P_KH, P_R0, P_G, P_CH, P_CR, P_LB = range(10)
+PARAM_SLOTS = ("m", "J_l", "J_b", "K_r", "K_h", "r0", "g", "C_h", "C_r", "l_b")  # names of pack()
 N_P = 10
 
 FLIGHT, STANCE = 0, 1
@@ -531,6 +532,7 @@ class Monopod(Model):
     # periodic gaits keep a multiplier 1 and form families (S Fig. 60)
     gait_families = True
     input_names = INPUT_NAMES
+    param_slots = PARAM_SLOTS
     # f does work on ṙ; τ on the hip rate φ̇ − α̇ (the observable "hip_rate")
     input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "hip_rate"}
     dynamics = staticmethod(dynamics)

@@ -37,6 +37,7 @@ STATE_NAMES = ("x_c", "xd_c", "z_c", "zd_c", "alpha", "alphad", "r", "rd")
 
 # flat parameter array
 P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD, P_FIXED, P_ALPHA_TD = range(8)
+PARAM_SLOTS = ("m", "K_r", "r0", "g", "J_c", "preload", "fixed_angle", "alpha_TD")  # pack()
 N_P = 8
 
 FLIGHT, STANCE = 0, 1
@@ -331,6 +332,7 @@ class _SLIPFamily(Model):
     system = SYSTEM
     gait_families = True  # (body-SLIP too: its touchdown loss is quadratic in μ_TD)
     input_names = INPUT_NAMES
+    param_slots = PARAM_SLOTS
     input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "alphad"}  # S eq. (38)
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
