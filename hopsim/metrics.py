@@ -9,7 +9,7 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
 ``energy``
     total energy E at the start.
 ``event:KIND:I:before|after:NAME``
-    state coordinate or observable NAME just before/after the I-th event of KIND;
+    state coordinate, discrete state or observable NAME just before/after the I-th event of KIND;
     I counts from 1, a negative I from the end (−1: the last event).
 ``apex_change:NAME:N``
     largest change of NAME between the last N apexes.
@@ -42,15 +42,16 @@ from .params import ParameterError
 
 
 def event_value(traj: Trajectory, event: Event, name: str, after: bool) -> float:
-    """A state coordinate or an observable at one side of an event."""
+    """A state coordinate, discrete state or observable at one side of an event."""
+    if traj.has(name):
+        return traj.event_value(event, name, after)
     y = event.y_after if after else event.y_before
-    if name in traj.state_names:
-        return float(y[traj.state_names.index(name)])
+    z = event.z_after if after else event.z_before
     phase = event.phase_after if after else event.phase_before
     mode = np.array([traj.phase_names.index(phase)], dtype=np.int64)
-    obs = traj.model.observe(y[None, :], mode, np.array([event.t]))
+    obs = traj.model.observe(y[None, :], mode, np.array([event.t]), z[None, :])
     if name not in obs:
-        known = ", ".join([*traj.state_names, *obs])
+        known = ", ".join([*traj.state_names, *traj.discrete_names, *obs])
         raise ParameterError(f"unknown quantity {name!r}; known: {known}")
     return float(obs[name][0])
 

@@ -89,9 +89,10 @@ class Controller:
         return np.array([self.params[k] for k in self.param_names])
 
     def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
-        """Starting values of the controller's states for the plant's start
-        ``plant_state``; ``plant`` is the plant :class:`~hopsim.models.base.Model`."""
-        return dict.fromkeys(self.state_names, 0.0)
+        """Starting values of the controller's continuous and discrete states
+        for the plant's start ``plant_state``; ``plant`` is the plant
+        :class:`~hopsim.models.base.Model`."""
+        return dict.fromkeys((*self.state_names, *self.discrete_names), 0.0)
 
     def describe(self) -> dict[str, Any]:
         return {"controller": self.name, **self.params}

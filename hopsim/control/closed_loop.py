@@ -1,7 +1,9 @@
 """A model with a controller is again a model: :func:`close_loop`.
 
-The closed-loop state is the model state followed by the controller's states;
-the parameter array is the model's followed by the controller's. The vector
+The closed-loop state is the model state followed by the controller's
+continuous states; the parameter array is the model's followed by the
+controller's and, in a run, by the controller's discrete states
+(:mod:`hopsim.hybrid.system`). The vector
 field, the guards (the ground force depends on the inputs) and the event
 update are composed by rendering :mod:`.closed_loop_template` with the plant's
 and the controller's module-level functions (:mod:`hopsim.hybrid.kernel_cache`),
@@ -39,6 +41,7 @@ def _closed_module(plant: Model, ctrl: Controller, at: tuple[int, ...]):
             "AT": at,
             "GUARD_MODE": plant.system.tables()["g_phase"],
             "N_U": len(ctrl.input_names),
+            "N_Z": len(ctrl.discrete_names),
         },
     )
 
@@ -63,6 +66,7 @@ def _closed_system(plant: Model, ctrl: Controller, module) -> HybridSystem:
         flow=None if acts_in_flight else sysm.flow,
         event_time=None if acts_in_flight else sysm.event_time,
         max_step=sysm.max_step,
+        discrete_names=ctrl.discrete_names,
     )
 
 
@@ -93,58 +97,102 @@ class ClosedLoop(Model):
     def pack(self) -> np.ndarray:
         return self._p.copy()
 
+    def _memory(self, y: np.ndarray) -> dict[str, float]:
+        """The controller's starting values for the start ``y`` (the plant's
+        state, or the closed loop's)."""
+        y_plant = np.asarray(y, dtype=float)[: len(self.plant.state_names)]
+        return self.controller.initial_memory(y_plant, self.plant)
+
     def default_state(self) -> dict[str, float]:
         base = self.plant.default_state()
-        y = np.array([base[s] for s in self.plant.state_names])
-        return {**base, **self.controller.initial_memory(y, self.plant)}
+        memory = self._memory(np.array([base[s] for s in self.plant.state_names]))
+        return {**base, **{k: memory[k] for k in self.controller.state_names}}
 
     def state(self, **named: float) -> np.ndarray:
+        """Plant coordinates and the controller's continuous states by name
+        (its discrete states go to :meth:`discrete_state`)."""
         plant_names = set(self.plant.state_names)
         y_plant = self.plant.state(**{k: v for k, v in named.items() if k in plant_names})
-        memory = {
-            **self.controller.initial_memory(y_plant, self.plant),
-            **{k: v for k, v in named.items() if k not in plant_names},
-        }
-        unknown = sorted(set(memory) - set(self.controller.state_names))
-        if unknown:
-            raise ParameterError(
-                f"unknown state coordinate(s) {', '.join(unknown)} for {self.name}; known: "
-                f"{', '.join(self.state_names)}"
-            )
+        own = {k: v for k, v in named.items() if k not in plant_names}
+        self._refuse(own, self.controller.state_names, "state coordinate", "discrete_state")
+        memory = {**self._memory(y_plant), **own}
         return np.concatenate([y_plant, [memory[s] for s in self.controller.state_names]])
+
+    def discrete_state(self, y: np.ndarray, **named: float) -> np.ndarray:
+        """The controller's discrete states for a run from ``y`` (the
+        controller's starting values, with ``named`` ones)."""
+        self._refuse(named, self.discrete_names, "discrete state", "state")
+        values = {**self._memory(y), **named}
+        return np.array([float(values[s]) for s in self.discrete_names])
+
+    def _refuse(self, named: dict, known: tuple[str, ...], what: str, other: str) -> None:
+        """Raise for names in ``named`` that are not in ``known``."""
+        unknown = sorted(set(named) - set(known))
+        if not unknown:
+            return
+        elsewhere = [
+            k for k in unknown if k in (*self.controller.state_names, *self.discrete_names)
+        ]
+        hint = f" ({', '.join(elsewhere)}: pass to {other}())" if elsewhere else ""
+        raise ParameterError(
+            f"unknown {what}(s) {', '.join(unknown)} for {self.name}{hint}; known: "
+            f"{', '.join(known) or 'none'}"
+        )
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         self.plant.validate_state(y[: len(self.plant.state_names)], mode)
 
-    def inputs(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
+    def inputs(
+        self,
+        y: np.ndarray,
+        mode: np.ndarray,
+        t: np.ndarray | None = None,
+        z: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The control inputs at every sample (N × number of inputs) taken at
-        times ``t``; a controller whose law reads the time (``uses_time``:
-        flight torque profiles, schedules) needs them."""
+        times ``t`` with discrete states ``z`` (N × number of discrete
+        states); a controller whose law reads the time (``uses_time``: flight
+        torque profiles, schedules) needs ``t``, one with discrete states ``z``."""
         if t is None:
             if self.controller.uses_time:
                 raise ParameterError(
                     f"{self.controller.name}'s law depends on time: pass the sample times t"
                 )
             t = np.zeros(len(y))
+        if z is None:
+            if self.discrete_names:
+                raise ParameterError(
+                    f"{self.controller.name}'s law reads its discrete states "
+                    f"{', '.join(self.discrete_names)}: pass them as z"
+                )
+            z = np.zeros((len(y), 0))
         t = np.broadcast_to(np.asarray(t, dtype=float), (len(y),))
+        z = np.broadcast_to(np.asarray(z, dtype=float), (len(y), len(self.discrete_names)))
         return self._observe_inputs(
-            np.ascontiguousarray(y), np.asarray(mode, np.int64), np.ascontiguousarray(t), self._p
-        )
+            np.ascontiguousarray(y), np.asarray(mode, np.int64), np.ascontiguousarray(t),
+            np.ascontiguousarray(z), self._p,
+        )  # fmt: skip
 
     def observables(
-        self, y: np.ndarray, mode: np.ndarray, t: np.ndarray | None = None
+        self,
+        y: np.ndarray,
+        mode: np.ndarray,
+        t: np.ndarray | None = None,
+        z: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
         """The plant's observables with the inputs, for samples at times ``t``
-        (see :meth:`inputs`)."""
+        with discrete states ``z`` (see :meth:`inputs`)."""
         n = len(self.plant.state_names)
-        u = self.inputs(y, mode, t)
+        u = self.inputs(y, mode, t, z)
         obs = self.plant.observables(y[:, :n], mode, u)
         for i, name in enumerate(self.controller.input_names):
             obs[name] = u[:, i]
         return obs
 
-    def observe(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray) -> dict[str, np.ndarray]:
-        return self.observables(y, mode, t)
+    def observe(
+        self, y: np.ndarray, mode: np.ndarray, t: np.ndarray, z: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        return self.observables(y, mode, t, z)
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
         return self.plant.drawing(y[: len(self.plant.state_names)], mode)

@@ -6,7 +6,8 @@ plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``) and ``ACT_GUARD``
 (``actuated_guard(k, t, y, p, u)``), the controller's ``LAW``, ``RATES`` and
 ``UPDATE`` (:mod:`hopsim.control.base`), ``AT`` (its layout resolved on the plant,
 :mod:`hopsim.control.layout`),
-``GUARD_MODE`` (the phase each guard watches), ``N_U`` (inputs) and ``CACHE``.
+``GUARD_MODE`` (the phase each guard watches), ``N_U`` (inputs), ``N_Z``
+(discrete states, the last entries of ``p`` in a run) and ``CACHE``.
 """
 
 import numpy as np
@@ -16,7 +17,7 @@ from numba import njit
 DYN = ACT_GUARD = LAW = RATES = UPDATE = None
 AT = (0,)
 GUARD_MODE = None
-N_U = 0
+N_U = N_Z = 0
 CACHE = False
 # --- end of bindings
 
@@ -43,11 +44,16 @@ def on_event(k, t, y, p):
 
 
 @njit(cache=CACHE)
-def inputs(y, mode, t, p):
-    """The inputs at every sample (rows of ``y``, phases ``mode``, times ``t``)."""
+def inputs(y, mode, t, z, p):
+    """The inputs at every sample (rows of ``y``, phases ``mode``, times ``t``,
+    discrete states ``z``); ``p`` without the discrete states."""
+    n_p = p.shape[0]
+    q = np.empty(n_p + N_Z)
+    q[:n_p] = p
     out = np.empty((y.shape[0], N_U))
     for i in range(y.shape[0]):
-        u = LAW(mode[i], t[i], y[i], p, AT)
+        q[n_p:] = z[i]
+        u = LAW(mode[i], t[i], y[i], q, AT)
         for j in range(N_U):
             out[i, j] = u[j]
     return out

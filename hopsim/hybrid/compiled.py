@@ -49,6 +49,7 @@ def build_kernel(system: HybridSystem):
         "MAX_STEP": system.max_step if system.max_step is not None else unbounded_step,
         **{name.upper(): table for name, table in system.tables().items()},
         "N_GUARDS": len(system.guards),
+        "N_Z": system.n_discrete,
     }
     return kernel_cache.load(kernel_template, bindings).kernel
 
@@ -69,5 +70,6 @@ def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ..
         "ENABLED": enabled,
         "CAP": 4 * len(system.guards) + 64,  # events before the section comes back
         "N": system.n,
+        "N_Z": system.n_discrete,
     }
     return kernel_cache.load(section_template, bindings).section_map

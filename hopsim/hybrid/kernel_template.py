@@ -10,8 +10,14 @@ rule is the half-open one of :mod:`.system`.
 
 Bound names: the system's functions ``VF`` (vector field), ``GUARD``,
 ``RESET``, ``UPDATE`` (event update), ``FLOW``, ``EVENT_TIME``, ``MAX_STEP``;
-its phase and guard tables (:meth:`.system.HybridSystem.tables`, upper case)
-and ``N_GUARDS``; ``CACHE`` (whether numba caches the compiled code on disk).
+its phase and guard tables (:meth:`.system.HybridSystem.tables`, upper case),
+``N_GUARDS`` and ``N_Z`` (discrete states: the last ``N_Z`` entries of ``p``,
+written only by ``UPDATE``); ``CACHE`` (whether numba caches the compiled code
+on disk).
+
+Every sample records the discrete state beside the state (``s_z``), and every
+event its value before and after the update (``e_z``: the first ``N_Z``
+columns before, the last ``N_Z`` after).
 """
 
 import numpy as np
@@ -31,7 +37,7 @@ _BUFFER_FULL = int(Status.BUFFER_FULL)
 VF = GUARD = RESET = UPDATE = FLOW = EVENT_TIME = MAX_STEP = None
 G_PHASE = G_DIR = G_TARGET = G_OUTCOME = G_VIOLATION = None
 PH_CLOSED = PH_MAX_DURATION = PH_OVERRUN = None
-N_GUARDS = 0
+N_GUARDS = N_Z = 0
 CACHE = False
 # --- end of bindings
 
@@ -124,13 +130,16 @@ def kernel(
     s_t,
     s_y,
     s_mode,
+    s_z,
     e_t,
     e_k,
     e_yb,
     e_ya,
+    e_z,
     y_final,
 ):
     n = y0.shape[0]
+    z = p[p.shape[0] - N_Z :]  # the discrete state: a view of p
     sampling = dt_sample > 0.0
     cap_s = s_t.shape[0]
     cap_e = e_t.shape[0]
@@ -156,6 +165,7 @@ def kernel(
         s_t[0] = t
         s_y[0, :] = y
         s_mode[0] = mode
+        s_z[0, :] = z
         n_s = 1
     while True:
         # --- phase start: a guard already strictly past zero is a violation
@@ -193,6 +203,7 @@ def kernel(
                     s_t[n_s] = ts
                     s_y[n_s, :] = buf
                     s_mode[n_s] = mode
+                    s_z[n_s, :] = z
                     n_s += 1
                     j_sample += 1
             if t_hit > t_phase_end:
@@ -276,6 +287,7 @@ def kernel(
                         s_t[n_s] = ts
                         s_y[n_s, :] = buf
                         s_mode[n_s] = mode
+                        s_z[n_s, :] = z
                         n_s += 1
                         j_sample += 1
                 if k_hit >= 0:
@@ -304,13 +316,16 @@ def kernel(
         e_t[n_e] = t
         e_k[n_e] = k_hit
         e_yb[n_e, :] = y_ev
+        e_z[n_e, :N_Z] = z
         if sampling:
             s_t[n_s] = t
             s_y[n_s, :] = y_ev
             s_mode[n_s] = mode
+            s_z[n_s, :] = z
             n_s += 1
         if G_TARGET[k_hit] < 0:
             e_ya[n_e, :] = y_ev
+            e_z[n_e, N_Z:] = z
             n_e += 1
             y[:] = y_ev
             status = G_OUTCOME[k_hit]
@@ -319,16 +334,20 @@ def kernel(
         RESET(k_hit, t, y_ev, p, y)
         UPDATE(k_hit, t, y, p)
         e_ya[n_e, :] = y
-        n_e += 1
+        e_z[n_e, N_Z:] = z
         changed = mode != G_TARGET[k_hit]
         for i in range(n):
             changed = changed or y[i] != y_ev[i]
+        for i in range(N_Z):
+            changed = changed or z[i] != e_z[n_e, i]
+        n_e += 1
         mode = G_TARGET[k_hit]
         just_fired = k_hit
         if sampling and changed:
             s_t[n_s] = t
             s_y[n_s, :] = y
             s_mode[n_s] = mode
+            s_z[n_s, :] = z
             n_s += 1
         if k_hit == stop_guard:
             hits += 1
@@ -346,5 +365,6 @@ def kernel(
         s_t[n_s] = t
         s_y[n_s, :] = y
         s_mode[n_s] = mode
+        s_z[n_s, :] = z
         n_s += 1
     return status, k_end, n_s, n_e, t, mode

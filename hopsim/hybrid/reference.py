@@ -62,7 +62,8 @@ def run_reference(
     """Same contract as the compiled kernel, returned as a :class:`RawRun`
     (``o.max_steps`` is left to scipy)."""
     t0, t_end, dt_sample, enabled = o.t0, o.t_end, o.dt_sample, o.enabled
-    run = RawRun.start(t0, y0, mode0, sampling=dt_sample > 0.0)
+    z = p[len(p) - system.n_discrete :]  # the discrete state, updated in place
+    run = RawRun.start(t0, y0, mode0, sampling=dt_sample > 0.0, z=z)
     t, y, mode = t0, np.array(y0, dtype=float), mode0
     j_sample, hits, just_fired = 1, 0, -1
     while True:
@@ -119,14 +120,15 @@ def run_reference(
         t_ev, i = min(fired)
         k, t, y_ev = _tie_winner(system, p, ks, i, events, sol, float(t_ev))
         g = system.guards[k]
+        z_before = z.copy()
         if g.target is None:
-            run.event(t, k, y_ev, y_ev, mode, mode)
+            run.event(t, k, y_ev, y_ev, mode, mode, z_before)
             return run.finish(g.outcome, k, t, y_ev, mode)
         y = np.empty_like(y_ev)
         system.reset(k, t, y_ev, p, y)
         system.on_event(k, t, y, p)
         new_mode = system.phase_index(g.target)
-        run.event(t, k, y_ev, y, mode, new_mode)
+        run.event(t, k, y_ev, y, mode, new_mode, z_before)
         mode, just_fired = new_mode, k
         if k == o.stop_guard:
             hits += 1

@@ -3,7 +3,8 @@
 Rendered by :func:`hopsim.hybrid.compiled.build_section_map` (see
 :mod:`.kernel_cache`). Bound names: ``KERNEL`` (a rendered
 :mod:`.kernel_template` kernel), ``STOP`` (the section's guard), ``ENABLED``
-(guards watched), ``CAP`` (event log length), ``N`` (state size), ``CACHE``.
+(guards watched), ``CAP`` (event log length), ``N`` (state size), ``N_Z``
+(discrete states at the end of ``p``), ``CACHE``.
 """
 
 import numpy as np
@@ -15,7 +16,7 @@ _NO_RETURN = int(Status.NO_RETURN)
 
 # --- bindings (placeholders; rendering replaces this block)
 KERNEL = None
-STOP = CAP = N = 0
+STOP = CAP = N = N_Z = 0
 ENABLED = None
 CACHE = False
 # --- end of bindings
@@ -27,6 +28,7 @@ def section_map(y0, mode0, p, t_max, rtol, atol):
     s_t, s_y, s_mode = np.empty(1), np.empty((1, N)), np.empty(1, np.int64)
     e_t, e_k = np.empty(CAP), np.empty(CAP, np.int64)
     e_yb, e_ya, y1 = np.empty((CAP, N)), np.empty((CAP, N)), np.empty(N)
+    s_z, e_z = np.empty((1, N_Z)), np.empty((CAP, 2 * N_Z))
     status, k_end, _, n_e, t, _ = KERNEL(
         0.0,
         y0,
@@ -46,10 +48,12 @@ def section_map(y0, mode0, p, t_max, rtol, atol):
         s_t,
         s_y,
         s_mode,
+        s_z,
         e_t,
         e_k,
         e_yb,
         e_ya,
+        e_z,
         y1,
     )
     if status == 0 and k_end != STOP:

@@ -21,7 +21,7 @@ BACKENDS = ("compiled", "reference")
 
 def _run_compiled(system, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptions) -> RawRun:
     kernel = build_kernel(system)
-    n = y0.shape[0]
+    n, n_z = y0.shape[0], system.n_discrete
     cap_e = min(o.max_events, 4096) + 2
     span = o.t_end - o.t0 if np.isfinite(o.t_end) else 60.0
     cap_s = int(span / o.dt_sample) + 2 * cap_e + 16 if o.dt_sample > 0.0 else 1
@@ -29,20 +29,23 @@ def _run_compiled(system, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptio
         s_t, s_y, s_mode = np.empty(cap_s), np.empty((cap_s, n)), np.empty(cap_s, np.int64)
         e_t, e_k = np.empty(cap_e), np.empty(cap_e, np.int64)
         e_yb, e_ya, y_final = np.empty((cap_e, n)), np.empty((cap_e, n)), np.empty(n)
-        p_run = p.copy()  # resets may update parameters: every attempt starts afresh
+        s_z, e_z = np.empty((cap_s, n_z)), np.empty((cap_e, 2 * n_z))
+        p_run = p.copy()  # updates write the discrete state: every attempt starts afresh
         status, k_end, n_s, n_e, t, mode = kernel(
             o.t0, y0, mode0, p_run, o.t_end, o.max_events, o.stop_guard, o.stop_count,
             o.enabled, o.rtol, o.atol, o.max_steps, o.dt_sample, o.chatter_n,
-            o.chatter_window, s_t, s_y, s_mode, e_t, e_k, e_yb, e_ya, y_final,
+            o.chatter_window, s_t, s_y, s_mode, s_z, e_t, e_k, e_yb, e_ya, e_z, y_final,
         )  # fmt: skip
         if status != Status.BUFFER_FULL:
             break
         cap_e, cap_s = 2 * cap_e, 2 * cap_s
     p[:] = p_run
-    run = RawRun(sampling=o.dt_sample > 0.0)
+    run = RawRun(sampling=o.dt_sample > 0.0, z=p[len(p) - n_z :])
     run.s_t, run.s_y, run.s_mode = list(s_t[:n_s]), list(s_y[:n_s]), list(s_mode[:n_s])
+    run.s_z = list(s_z[:n_s])
     run.e_t, run.e_k = list(e_t[:n_e]), [int(k) for k in e_k[:n_e]]
     run.e_yb, run.e_ya = list(e_yb[:n_e]), list(e_ya[:n_e])
+    run.e_zb, run.e_za = list(e_z[:n_e, :n_z]), list(e_z[:n_e, n_z:])
     return run.finish(Status(status), int(k_end), t, y_final, int(mode))
 
 
@@ -68,6 +71,7 @@ def simulate(
     model: Model,
     y0: np.ndarray | None = None,
     *,
+    z0: np.ndarray | None = None,
     phase: str | None = None,
     t0: float = 0.0,
     t_end: float = 10.0,
@@ -86,6 +90,8 @@ def simulate(
     """Run ``model`` from ``y0`` until ``t_end``, ``max_events`` events, the
     ``stop_count``-th event of guard ``stop_at``, or a terminal outcome.
 
+    ``z0`` is the discrete state at the start (a controller's event-held
+    values, :mod:`.system`); by default ``model.discrete_state(y0)``.
     ``dt_sample`` is the spacing of the uniform sample grid (0: events only);
     ``disable`` names guards to ignore (e.g. ``("bottom",)`` for return maps).
     Physics outcomes are reported in ``Trajectory.outcome``; misuse raises.
@@ -118,7 +124,13 @@ def simulate(
     enabled = np.ones(len(system.guards), dtype=np.bool_)
     for name in disable:
         enabled[system.guard_index(name)] = False
-    p = model.pack()
+    z0 = model.discrete_state(y0) if z0 is None else np.array(z0, dtype=float)
+    if z0.shape != (system.n_discrete,):
+        raise ValueError(
+            f"z0 must have shape ({system.n_discrete},) for {model.name} "
+            f"({', '.join(system.discrete_names) or 'no discrete states'}), got {z0.shape}"
+        )
+    p = np.concatenate([model.pack(), z0])  # the discrete state ends p (see .system)
     options = RunOptions(
         t0=t0, t_end=t_end, max_events=max_events, stop_guard=stop_guard,
         stop_count=stop_count, enabled=enabled, rtol=rtol, atol=atol, max_steps=max_steps,
@@ -135,15 +147,21 @@ def simulate(
             phase_after=system.guards[k].target or system.guards[k].phase,
             y_before=np.asarray(yb),
             y_after=np.asarray(ya),
+            z_before=np.asarray(zb),
+            z_after=np.asarray(za),
         )
-        for t, k, yb, ya in zip(run.e_t, run.e_k, run.e_yb, run.e_ya, strict=True)
+        for t, k, yb, ya, zb, za in zip(
+            run.e_t, run.e_k, run.e_yb, run.e_ya, run.e_zb, run.e_za, strict=True
+        )
     ]
     y = np.array(run.s_y) if run.s_y else np.zeros((0, system.n))
+    z = np.array(run.s_z) if run.s_z else np.zeros((0, system.n_discrete))
     traj = Trajectory(
         model=model,
         t=np.array(run.s_t),
         y=y,
         mode=np.array(run.s_mode, dtype=np.int64),
+        z=z,
         events=events,
         outcome=_outcome(system, run),
         backend=backend,

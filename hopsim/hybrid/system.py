@@ -11,10 +11,19 @@ functions with one signature for both engines:
 ``reset(k, t, y, p, y_out)``
     jump map of guard ``k``: writes the state after the event into ``y_out``.
 ``on_event(k, t, y, p)``
-    event-based parameter update (controllers write into ``p``); no-op by default.
+    event-based update (controllers write their states in ``y`` and their
+    discrete states in ``p``); no-op by default.
 ``flow(mode, tau, y0, p, out)`` and ``event_time(k, y0, p) -> float``
     optional closed-form flow of a phase and the earliest time its guard ``k``
     fires from ``y0`` (``inf`` if never).
+
+Discrete states
+---------------
+``discrete_names`` name values held between events (a controller's targets,
+coefficients, corrections): the last ``len(discrete_names)`` entries of ``p``.
+Only ``on_event`` writes them; they are not integrated, so they are not in
+``state_names`` nor in the variational equations, and the engines record them
+in every sample and before and after every event.
 
 Trigger rule (half-open)
 ------------------------
@@ -127,6 +136,7 @@ class HybridSystem:
     flow: Callable | None = None
     event_time: Callable | None = None
     max_step: Callable | None = None
+    discrete_names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         names = [ph.name for ph in self.phases]
@@ -143,6 +153,10 @@ class HybridSystem:
     @property
     def n(self) -> int:
         return len(self.state_names)
+
+    @property
+    def n_discrete(self) -> int:
+        return len(self.discrete_names)
 
     def phase_index(self, name: str) -> int:
         for i, ph in enumerate(self.phases):

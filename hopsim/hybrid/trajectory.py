@@ -16,9 +16,14 @@ if TYPE_CHECKING:
     from ..models.base import Model
 
 
+def _empty() -> np.ndarray:
+    return np.zeros(0)
+
+
 @dataclass(frozen=True)
 class Event:
-    """One event: time, guard, phases and the state just before and after."""
+    """One event: time, guard, phases, and the state and the discrete state
+    (:mod:`.system`) just before and after (after the reset and the update)."""
 
     t: float
     guard: str
@@ -27,6 +32,8 @@ class Event:
     phase_after: str
     y_before: np.ndarray
     y_after: np.ndarray
+    z_before: np.ndarray = field(default_factory=_empty)
+    z_after: np.ndarray = field(default_factory=_empty)
 
 
 @dataclass
@@ -35,8 +42,10 @@ class Trajectory:
 
     ``t``, ``y``, ``mode`` are the samples (a uniform grid plus the states just
     before and after every event, so jumps show in plots; empty when the run was
-    made with ``dt_sample=0``); ``events`` is the log. ``t_start``,
-    ``phase_start`` and ``t_final`` bound the run whether or not it was sampled.
+    made with ``dt_sample=0``), ``z`` the discrete state at each sample;
+    ``events`` is the log. ``t_start``, ``phase_start`` and ``t_final`` bound
+    the run whether or not it was sampled. :meth:`x` and :meth:`event_value`
+    read state coordinates and discrete states alike, by name.
     """
 
     model: Model
@@ -49,23 +58,43 @@ class Trajectory:
     t_start: float
     phase_start: int
     t_final: float
-    params: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    params: np.ndarray = field(repr=False, default_factory=_empty)
+    z: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def state_names(self) -> tuple[str, ...]:
         return self.model.state_names
 
     @property
+    def discrete_names(self) -> tuple[str, ...]:
+        return self.model.discrete_names
+
+    @property
     def phase_names(self) -> list[str]:
         return [ph.name for ph in self.model.system.phases]
 
     def x(self, name: str) -> np.ndarray:
-        """Samples of one named state coordinate."""
+        """Samples of one named state coordinate or discrete state."""
+        if name in self.discrete_names:
+            return self.z[:, self.discrete_names.index(name)]
         return self.y[:, self.state_names.index(name)]
+
+    def has(self, name: str) -> bool:
+        """Whether ``name`` is a state coordinate or a discrete state."""
+        return name in self.state_names or name in self.discrete_names
+
+    def event_value(self, event: Event, name: str, after: bool) -> float:
+        """State coordinate or discrete state ``name`` just before or after
+        ``event``."""
+        if name in self.discrete_names:
+            z = event.z_after if after else event.z_before
+            return float(z[self.discrete_names.index(name)])
+        y = event.y_after if after else event.y_before
+        return float(y[self.state_names.index(name)])
 
     @cached_property
     def observables(self) -> dict[str, np.ndarray]:
-        return self.model.observe(self.y, self.mode, self.t)
+        return self.model.observe(self.y, self.mode, self.t, self.z)
 
     def events_of(self, kind: str) -> list[Event]:
         return [e for e in self.events if e.kind == kind or e.guard == kind]
@@ -75,6 +104,10 @@ class Trajectory:
         if not evs:
             return np.zeros((0, len(self.state_names)))
         return np.array([e.y_after if after else e.y_before for e in evs])
+
+    def event_values(self, kind: str, name: str, after: bool = False) -> np.ndarray:
+        """State coordinate or discrete state ``name`` at every event of ``kind``."""
+        return np.array([self.event_value(e, name, after) for e in self.events_of(kind)])
 
     def phase_intervals(self, phase: str) -> list[tuple[float, float]]:
         """(start, end) times of every occurrence of ``phase``."""
@@ -112,6 +145,8 @@ class Trajectory:
         cols: dict[str, np.ndarray] = {"t": self.t, "phase": self.mode.astype(np.int64)}
         for i, name in enumerate(self.state_names):
             cols[name] = self.y[:, i]
+        for i, name in enumerate(self.discrete_names):
+            cols[name] = self.z[:, i]
         cols.update(self.observables)
         return cols
 
@@ -136,7 +171,7 @@ class Trajectory:
 
     def events_to_csv(self, path: str | Path) -> Path:
         path = Path(path)
-        names = self.state_names
+        names = (*self.state_names, *self.discrete_names)
         with path.open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(
@@ -145,9 +180,11 @@ class Trajectory:
                 + [f"{n}_after" for n in names]
             )
             for e in self.events:
+                before = np.concatenate([e.y_before, e.z_before])
+                after = np.concatenate([e.y_after, e.z_after])
                 w.writerow(
                     [repr(e.t), e.guard, e.kind, e.phase_before, e.phase_after]
-                    + [repr(float(v)) for v in e.y_before]
-                    + [repr(float(v)) for v in e.y_after]
+                    + [repr(float(v)) for v in before]
+                    + [repr(float(v)) for v in after]
                 )
         return path

@@ -61,9 +61,12 @@ class Model:
         """Named points of the model's picture for one state."""
         raise NotImplementedError
 
-    def observe(self, y: np.ndarray, mode: np.ndarray, t: np.ndarray) -> dict[str, np.ndarray]:
-        """:meth:`observables` of samples taken at times ``t``; a plant is
-        autonomous, a closed loop's inputs may depend on time."""
+    def observe(
+        self, y: np.ndarray, mode: np.ndarray, t: np.ndarray, z: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """:meth:`observables` of samples taken at times ``t`` with discrete
+        states ``z`` (N × number of discrete states); a plant is autonomous and
+        has none, a closed loop's inputs may depend on both."""
         return self.observables(y, mode)
 
     def default_state(self) -> dict[str, float]:
@@ -77,10 +80,22 @@ class Model:
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         """Raise :class:`ParameterError` if ``y`` is no admissible start."""
 
+    def discrete_state(self, y: np.ndarray, **named: float) -> np.ndarray:
+        """The discrete state (:attr:`discrete_names`) a run from ``y``
+        starts with, with ``named`` values; a plant has none."""
+        if named:
+            raise ParameterError(f"{self.name} has no discrete states; got {', '.join(named)}")
+        return np.zeros(0)
+
     # --- shared -----------------------------------------------------------------
     @property
     def state_names(self) -> tuple[str, ...]:
         return self.system.state_names
+
+    @property
+    def discrete_names(self) -> tuple[str, ...]:
+        """Values held between events, not integrated (:mod:`hopsim.hybrid.system`)."""
+        return self.system.discrete_names
 
     def state(self, **named: float) -> np.ndarray:
         """A full state vector from named coordinates (others from
