@@ -55,17 +55,11 @@ def comparison_rows(
 
 
 def summarize(scenario: Scenario, traj: Trajectory) -> dict[str, Any]:
-    names = traj.state_names
+    names = (*traj.state_names, *traj.discrete_names)
 
     def states(kind: str, after: bool) -> list[dict[str, float]]:
         return [
-            {
-                "t": e.t,
-                **{
-                    n: float(v)
-                    for n, v in zip(names, e.y_after if after else e.y_before, strict=True)
-                },
-            }
+            {"t": e.t, **{n: traj.event_value(e, n, after) for n in names}}
             for e in traj.events_of(kind)
         ]
 
@@ -320,12 +314,12 @@ def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
 def apex_targets(traj: Trajectory) -> list[dict[str, float]]:
     """Each apex height z_c beside the target z_des the controller held for that
     jump (its state just before the apex update); empty without a ``z_des``."""
-    if "z_des" not in traj.state_names:
+    if not traj.has("z_des"):
         return []
-    i = traj.state_names.index("z_des")
     rows = []
     for k, e in enumerate(traj.events_of("apex")):
-        z, target = metrics.event_value(traj, e, "z_c", after=False), float(e.y_before[i])
+        z = metrics.event_value(traj, e, "z_c", after=False)
+        target = traj.event_value(e, "z_des", after=False)
         rows.append(
             {"jump": k + 1, "t": e.t, "z_c": z, "z_des": target, "rel_error": z / target - 1.0}
         )

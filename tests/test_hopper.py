@@ -48,10 +48,12 @@ def random_states(rng, n=40):
 def apex_heights(tr):
     """(z_c, z_des) at every apex; z_des is the target of the jump that ended there."""
     loop = tr.model
-    i = loop.state_names.index("z_des")
     flight = np.array([FLIGHT])
     return [
-        (float(loop.observables(e.y_before[None], flight)["z_c"][0]), float(e.y_before[i]))
+        (
+            float(loop.observables(e.y_before[None], flight, z=e.z_before[None])["z_c"][0]),
+            tr.event_value(e, "z_des", after=False),
+        )
         for e in tr.events_of("apex")
     ]
 
@@ -308,8 +310,7 @@ def test_saturated_never_pulls(saturated):
     assert f_.min() == 0.0 and f_.max() > 10.0
     assert np.all(f_[tr.mode == FLIGHT] == 0.0)
     assert N[tr.mode == STANCE].min() > -1e-9
-    i = tr.model.state_names.index("E_des")
-    jumps = np.flatnonzero(np.diff(tr.y[:, i]) != 0)
+    jumps = np.flatnonzero(np.diff(tr.x("E_des")) != 0)
     apex_t = [e.t for e in tr.events_of("apex")]
     assert all(np.isclose(tr.t[j], apex_t).any() and tr.mode[j] == FLIGHT for j in jumps)
 
@@ -370,7 +371,7 @@ def test_unsaturated_law_chatters(backend):
     assert "false landing" in tr.outcome.reason and "eq. (19)" in tr.outcome.reason
     (td,) = tr.events
     assert td.guard == "touchdown"
-    u = tr.model.inputs(td.y_after[None], np.array([STANCE]))[0, 0]
+    u = tr.model.inputs(td.y_after[None], np.array([STANCE]), z=td.z_after[None])[0, 0]
     assert u < 0.0 and H.ground_force(td.y_after, tr.model.pack(), u) < 0.0
 
 

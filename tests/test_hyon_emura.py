@@ -150,8 +150,7 @@ def run(controller: HyonEmuraController, y0, t_end: float, model=None, **kw):
 
 
 def lift_offs(traj, name: str) -> np.ndarray:
-    i = traj.state_names.index(name)
-    return np.array([e.y_after[i] for e in traj.events_of("liftoff")])
+    return traj.event_values("liftoff", name, after=True)
 
 
 @pytest.mark.parametrize("profile", ["constant", "triangular"])
@@ -163,22 +162,23 @@ def test_flight_torques_reach_the_commanded_touchdown(profile):
     start = Monopod().approximate_passive_gait(1.3, 0.155)
     traj = run(HyonEmuraController(p=1, profile=profile), start, 3.0, rtol=1e-13, atol=1e-14)
     assert traj.outcome.status is Status.COMPLETED
-    names = traj.state_names
-    col = {n: names.index(n) for n in ("alpha", "alphad", "alpha_td_des", "alphad_td_des")}
     p = traj.model.plant.pack()
     touchdowns = traj.events_of("touchdown")[1:]  # the first one follows a planned flight
     assert len(touchdowns) >= 10
     asymmetric = 0
     for e in touchdowns:
         y = e.y_before
-        assert abs(y[col["alpha"]] - y[col["alpha_td_des"]]) < 1e-9
-        assert abs(y[col["alphad"]] - y[col["alphad_td_des"]]) < 1e-9
-        t_lo, T_f = y[names.index("t_lo")], y[names.index("T_f")]
-        assert abs(e.t - t_lo - T_f) < 1e-9
+
+        def before(name, e=e):
+            return traj.event_value(e, name, after=False)
+
+        assert abs(before("alpha") - before("alpha_td_des")) < 1e-9
+        assert abs(before("alphad") - before("alphad_td_des")) < 1e-9
+        assert abs(e.t - before("t_lo") - before("T_f")) < 1e-9
         assert abs(mp.mu_td(y[:10], p)) < 1e-8
         assert mp.touchdown_loss(y[:10], p) < 1e-15
         lo = [x for x in traj.events_of("liftoff") if x.t < e.t][-1]
-        asymmetric += abs(lo.y_after[col["alpha"]] + y[col["alpha"]]) > 1e-3
+        asymmetric += abs(traj.event_value(lo, "alpha", after=True) + before("alpha")) > 1e-3
     assert asymmetric >= 3  # eq. (86)'s Δt ≠ 0 was exercised
 
 
@@ -194,6 +194,7 @@ def test_compiled_path_matches_the_reference(profile):
     for a, b in zip(ev_c, ev_r, strict=True):
         assert abs(a.t - b.t) < 1e-9
         np.testing.assert_allclose(a.y_after, b.y_after, rtol=1e-7, atol=1e-8)
+        np.testing.assert_allclose(a.z_after, b.z_after, rtol=1e-7, atol=1e-8)
 
 
 @pytest.mark.parametrize("p_rule", [0, 1, 2])
@@ -348,7 +349,8 @@ def test_set_points_default_to_the_start():
     model = Monopod()
     y0 = model.approximate_passive_gait(1.3, 0.155)
     loop = close_loop(model, HyonEmuraController())
-    named = loop.named(loop.state(**model.named(y0)))
+    z = loop.discrete_state(loop.state(**model.named(y0)))
+    named = dict(zip(loop.discrete_names, z, strict=True))
     assert named["E_des"] == pytest.approx(mp.energy(mp.STANCE, y0, model.pack()), rel=1e-14)
     assert named["xd_des"] == y0[mp.DXC] and named["K_h"] == model.params.K_h
 
@@ -379,12 +381,10 @@ def test_observables_need_the_sample_times():
     flight = traj.mode == mp.FLIGHT
     with pytest.raises(ParameterError, match="pass the sample times"):
         traj.model.observables(traj.y, traj.mode)
-    names = traj.state_names
-    y = traj.y[flight]
+    tau_1, tau_2, T_f, t_lo = (traj.x(n)[flight] for n in ("tau_1", "tau_2", "T_f", "t_lo"))
     want = [
-        ft.profile_value(ft.CONSTANT, *row[[names.index(n) for n in ("tau_1", "tau_2", "T_f")]],
-                         t - row[names.index("t_lo")], 4)
-        for row, t in zip(y, traj.t[flight], strict=True)
-    ]  # fmt: skip
+        ft.profile_value(ft.CONSTANT, *row, t - t0, 4)
+        for *row, t0, t in zip(tau_1, tau_2, T_f, t_lo, traj.t[flight], strict=True)
+    ]
     np.testing.assert_allclose(traj.observables["tau"][flight], want, rtol=0, atol=1e-15)
     assert np.any(np.abs(want) > 1e-3)

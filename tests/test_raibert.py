@@ -40,8 +40,10 @@ def loop_of(plant: Monopod, **gains: float):
     return close_loop(plant, RaibertController.for_plant(plant, **gains))
 
 
-def inputs_at(loop, y: np.ndarray, mode: int) -> np.ndarray:
-    return loop.inputs(y[None, :], np.array([mode]))[0]
+def inputs_at(loop, y: np.ndarray, mode: int, z: np.ndarray | None = None) -> np.ndarray:
+    """The inputs at state ``y`` with discrete state ``z`` (the start's by default)."""
+    z = loop.discrete_state(y) if z is None else z
+    return loop.inputs(y[None, :], np.array([mode]), z=z[None, :])[0]
 
 
 def scenario_run(name: str, t_end: float | None = None, **changes: float):
@@ -77,6 +79,10 @@ def a_to_b(reports):
 
 
 def at(loop, event, name: str, after: bool = False) -> float:
+    """State or discrete state ``name`` before or after ``event``."""
+    if name in loop.discrete_names:
+        z = event.z_after if after else event.z_before
+        return float(z[loop.discrete_names.index(name)])
     y = event.y_after if after else event.y_before
     return float(y[loop.state_names.index(name)])
 
@@ -117,9 +123,10 @@ def test_flight_law_by_hand(plant):
     f = 0, ΔK_h = 0; ``sign_alpha = +1`` gives the printed torque."""
     al, dal, al_des = -0.15, 2.0, 0.17
     for sign, loop in ((-1.0, loop_of(plant)), (1.0, loop_of(plant, sign_alpha=1.0))):
-        y = loop.state(z_c=0.3, alpha=al, alphad=dal, alpha_des=al_des)
+        y = loop.state(z_c=0.3, alpha=al, alphad=dal)
+        z = loop.discrete_state(y, alpha_des=al_des)
         tau = sign * (50.0 * (al_des - al) - 3.0 * dal)
-        np.testing.assert_allclose(inputs_at(loop, y, 0), [tau, 0.0, 0.0], rtol=1e-13)
+        np.testing.assert_allclose(inputs_at(loop, y, 0, z), [tau, 0.0, 0.0], rtol=1e-13)
 
 
 def test_foot_placement_and_speed_by_hand():
@@ -145,7 +152,8 @@ def test_initial_memory_of_a_flight_start(plant):
     """Before the first lift-off T_s is T_s0 = π sqrt(m/K_r) (half a leg-spring
     period) and α_TD,des follows from eq. (64)–(66) with it."""
     loop = loop_of(plant)
-    named = loop.named(loop.state(xd_c=1.0, z_c=0.3))
+    y = loop.state(xd_c=1.0, z_c=0.3)
+    named = dict(zip(loop.discrete_names, loop.discrete_state(y), strict=True))
     T_s = math.pi * math.sqrt(M / K_R)
     assert named["T_s"] == pytest.approx(T_s)
     assert named["t_TD"] == 0.0 and named["z_des"] == 0.3 and named["xd_des"] == 1.3
@@ -176,8 +184,9 @@ def test_flight_pd_against_closed_form(plant, printed, t_end):
     takes the opposite momentum."""
     loop = loop_of(plant, sign_alpha=1.0 if printed else -1.0)
     e0 = -0.17
-    y0 = loop.state(z_c=0.6, zd_c=-0.01, alpha=0.0, alpha_des=0.17)
-    tr = simulate(loop, y0, phase="flight", t_end=t_end, dt_sample=1e-4)
+    y0 = loop.state(z_c=0.6, zd_c=-0.01, alpha=0.0)
+    z0 = loop.discrete_state(y0, alpha_des=0.17)
+    tr = simulate(loop, y0, z0=z0, phase="flight", t_end=t_end, dt_sample=1e-4)
     e = tr.x("alpha") - 0.17
     want = swing_error(tr.t, e0, printed)
     np.testing.assert_allclose(e, want, rtol=1e-7, atol=1e-9)
@@ -549,6 +558,10 @@ def test_compiled_path_matches_the_reference():
     ]
     ev_c, ev_r = (r.events for r in runs)
     assert [e.guard for e in ev_c] == [e.guard for e in ev_r] and len(ev_c) >= 10
+    # The two paths choose their steps differently; in this sensitive loop they
+    # drift apart by ~1e-8 over a few strides (2e-8 in 1 s here, 2e-8 to 7e-7 over
+    # 3 s of either scenario, with or without the targets in the integrated state).
     for a, b in zip(ev_c, ev_r, strict=True):
         assert abs(a.t - b.t) < 1e-9
-        np.testing.assert_allclose(a.y_after, b.y_after, rtol=1e-7, atol=1e-8)
+        np.testing.assert_allclose(a.y_after, b.y_after, rtol=1e-7, atol=5e-8)
+        np.testing.assert_allclose(a.z_after, b.z_after, rtol=1e-7, atol=5e-8)

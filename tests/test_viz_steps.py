@@ -116,9 +116,9 @@ def test_controller_step_and_time_states(hopper_loop_run, tmp_path, monkeypatch)
     assert [ax.get_ylabel() for ax in fig.axes] == ["$E_{des}$ [J]", "$z_{des}$ [m]"]
     for ax, name in zip(fig.axes, ("E_des", "z_des"), strict=True):
         (line,) = ax.get_lines()
-        i = tr.state_names.index(name)
+        want = [tr.event_value(e, name, after=True) for e in lifts]
         np.testing.assert_array_equal(line.get_xdata(), np.arange(1, len(lifts) + 1))
-        np.testing.assert_array_equal(line.get_ydata(), [e.y_after[i] for e in lifts])
+        np.testing.assert_array_equal(line.get_ydata(), want)
 
     fig = plot_time_states(tr)
     (ax,) = fig.axes

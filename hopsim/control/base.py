@@ -12,12 +12,12 @@ resolved on the plant (:func:`~.layout.resolve`):
 
 ``law(mode, t, y, p, at) -> u``
     the inputs (a tuple, one entry per model input) in phase ``mode``;
-``memory_rates(mode, t, y, p, u, dy, at)``
-    time derivatives of the controller's continuous states (set-point
-    integrals ...);
 ``update(k, t, y, p, at)``
     the update at event ``k`` (after the model's reset): writes the
-    controller's continuous states in ``y`` and its discrete states in ``p``.
+    controller's continuous states in ``y`` and its discrete states in ``p``;
+``memory_rates(mode, t, y, p, u, dy, at)``
+    time derivatives of the controller's continuous states (set-point
+    integrals ...); :func:`no_memory` for a controller without any.
 
 A controller's continuous states (``layout.memory``) are appended to the model
 state and integrated with it. Its discrete states (``layout.discrete``) are
@@ -34,20 +34,27 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+from numba import njit
 
 from ..params import ParameterError
 from .layout import Layout
 
 
+@njit(cache=True)
+def no_memory(mode, t, y, p, u, dy, at):  # pragma: no cover - trivial
+    """Memory rates of a controller without continuous states."""
+    return None
+
+
 @dataclass(frozen=True)
 class ControlFunctions:
-    """A controller's module-level jitted law, memory rates and update;
+    """A controller's module-level jitted law, update and memory rates;
     ``acts_in_flight``: the law gives inputs in flight (then the closed-form
     flight of the plant no longer holds)."""
 
     law: Callable
-    memory_rates: Callable
     update: Callable
+    memory_rates: Callable = no_memory
     acts_in_flight: bool = False
 
 

@@ -21,8 +21,8 @@ eq. (16)–(18) (:func:`hopsim.models.hopper1d.desired_energy`). The schedule of
 apex targets (one per jump, the last one held) is an event-based update: at
 every apex the jump index advances and (z_des, E_des) take the next target, so
 the stance after apex k aims at target k + 1 and every sample carries the E_des
-it is regulated to (S Fig. 9–10). The controller's states are
-(z_des, E_des, jump); at the k-th apex the state before the event holds the
+it is regulated to (S Fig. 9–10). The controller's discrete states are
+(z_des, E_des, jump); at the k-th apex their values before the event hold the
 target of the jump that just ended.
 """
 
@@ -48,7 +48,7 @@ LAYOUT = Layout(
     plant_params=("m2", "g"),
     phases=("stance",),
     guards=("apex",),
-    memory=("z_des", "E_des", "jump"),
+    discrete=("z_des", "E_des", "jump"),
     params=("gamma_E", "variant", "beta"),
 )
 L = LAYOUT.slots
@@ -59,7 +59,7 @@ def law(mode, t, y, p, at):
     """Stance: eq. (13), (20)–(21) or (22) by the variant code; flight: 0."""
     if mode != at[L.phase.stance]:
         return (0.0,)
-    f = -p[at[L.param.gamma_E]] * (energy(y, p) - y[at[L.memory.E_des]]) * y[at[L.state.qd]]
+    f = -p[at[L.param.gamma_E]] * (energy(y, p) - p[at[L.discrete.E_des]]) * y[at[L.state.qd]]
     variant = p[at[L.param.variant]]
     if variant == 1.0:  # eq. (20)–(21)
         f = max(f, 0.0)
@@ -70,23 +70,15 @@ def law(mode, t, y, p, at):
 
 
 @njit
-def memory_rates(mode, t, y, p, u, dy, at):
-    """The targets change only at events."""
-    dy[at[L.memory.z_des]] = 0.0
-    dy[at[L.memory.E_des]] = 0.0
-    dy[at[L.memory.jump]] = 0.0
-
-
-@njit
 def update(k, t, y, p, at):
     """At an apex: the next jump's target, the last one held."""
     if k == at[L.guard.apex]:
-        y[at[L.memory.jump]] += 1.0
+        p[at[L.discrete.jump]] += 1.0
         n = int(p[at[L.tail]])
-        j = min(int(y[at[L.memory.jump]]), n - 1)
+        j = min(int(p[at[L.discrete.jump]]), n - 1)
         z0 = at[L.tail] + 1
-        y[at[L.memory.z_des]] = p[z0 + j]
-        y[at[L.memory.E_des]] = p[z0 + n + j]
+        p[at[L.discrete.z_des]] = p[z0 + j]
+        p[at[L.discrete.E_des]] = p[z0 + n + j]
 
 
 class EnergyRegulator(Controller):
@@ -98,7 +90,7 @@ class EnergyRegulator(Controller):
     state_units: ClassVar[dict[str, str]] = {"z_des": "m", "E_des": "J", "jump": "-"}
     # controller state -> the quantity it is the target of (S Fig. 9, 10)
     target_of: ClassVar[dict[str, str]] = {"z_des": "z_c", "E_des": "E_total"}
-    functions = ControlFunctions(law, memory_rates, update)
+    functions = ControlFunctions(law, update)
 
     def __init__(
         self,

@@ -24,8 +24,9 @@ At every lift-off (the k-th jump starts) the controller plans the flight:
 
 In stance the leg force is that of eq. (91) plus, with γ_E > 0, the energy
 regulator f = −γ_E (E − E_des) ṙ of eq. (13) (S §5.3.6.2; E the total energy
-with the adapted hip spring). Everything that changes lives in the controller's
-states, so each sample carries the plan of its flight.
+with the adapted hip spring). The plan of each flight and the adapted values
+are discrete states (held between lift-offs, recorded in every sample and
+event); only the speed-error integral of eq. (97) is a continuous state.
 
 With joint damping the feed-forward flight torques no longer reach their target
 (S §5.3.6.1); the PI law and the energy regulator compensate (S §5.3.6.2).
@@ -46,7 +47,7 @@ from .base import ControlFunctions, Controller
 from .flight_torque import PROFILES, profile_value, solve_profile
 from .layout import Layout
 
-STATES = (
+DISCRETE = (
     "jump",  # k: lift-offs so far
     "t_lo",  # time of the last lift-off (start of the flight profile)
     "T_f",  # planned flight time, eq. (85)
@@ -58,7 +59,6 @@ STATES = (
     "alpha_lo_1",
     "alpha_lo_2",
     "alpha_err",  # eq. (95)–(97)
-    "xd_err_int",  # ∫ (ẋ_c − ẋ_des) dt over flights, eq. (97)
     "K_h",  # hip stiffness, adapted by eq. (89)
     "f_adapt",  # stance leg force of eq. (91)
     "E_des",  # energy set point of the stance regulator (13)
@@ -73,7 +73,8 @@ LAYOUT = Layout(
     plant_params=("J_l", "J_b", "K_h", "r0", "g"),
     phases=("flight",),
     guards=("liftoff",),
-    memory=STATES,
+    memory=("xd_err_int",),  # ∫ (ẋ_c − ẋ_des) dt over flights, eq. (97)
+    discrete=DISCRETE,
     params=(
         "p",
         "profile",
@@ -87,38 +88,38 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
-Y, PL, Q, S = L.state, L.plant, L.param, L.memory
+Y, PL, Q, S, Z = L.state, L.plant, L.param, L.memory, L.discrete
 
 
 @njit
 def law(mode, t, y, p, at):
     """Flight: the planned torque profile; stance: the adapted leg force with
     the energy regulator of eq. (13); always the hip stiffness change."""
-    dK = y[at[S.K_h]] - p[at[PL.K_h]]
+    dK = p[at[Z.K_h]] - p[at[PL.K_h]]
     if mode == at[L.phase.flight]:
         tau = profile_value(
             int(p[at[Q.profile]]),
-            y[at[S.tau_1]],
-            y[at[S.tau_2]],
-            y[at[S.T_f]],
-            t - y[at[S.t_lo]],
+            p[at[Z.tau_1]],
+            p[at[Z.tau_2]],
+            p[at[Z.T_f]],
+            t - p[at[Z.t_lo]],
             int(p[at[Q.order]]),
         )
         return (tau, 0.0, dK)
-    f = y[at[S.f_adapt]]
+    f = p[at[Z.f_adapt]]
     gamma_E = p[at[Q.gamma_E]]
     if gamma_E > 0.0:  # eq. (13) with the total energy
-        f -= gamma_E * (energy(mode, y, p, dK) - y[at[S.E_des]]) * y[at[Y.rd]]
+        f -= gamma_E * (energy(mode, y, p, dK) - p[at[Z.E_des]]) * y[at[Y.rd]]
     return (0.0, f, dK)
 
 
 @njit
 def memory_rates(mode, t, y, p, u, dy, at):
-    """Only the speed-error integral of eq. (97) runs, in flight."""
-    for i in S:
-        dy[at[i]] = 0.0
+    """The speed-error integral of eq. (97) runs in flight."""
+    rate = 0.0
     if mode == at[L.phase.flight]:
-        dy[at[S.xd_err_int]] = y[at[Y.xd_c]] - y[at[S.xd_des]]
+        rate = y[at[Y.xd_c]] - p[at[Z.xd_des]]
+    dy[at[S.xd_err_int]] = rate
 
 
 @njit
@@ -139,26 +140,26 @@ def update(k, t, y, p, at):
     (eq. (79), (85)–(88), (95)–(97)) and solve the flight profile."""
     if k != at[L.guard.liftoff]:
         return
-    y[at[S.jump]] += 1.0
-    jump = y[at[S.jump]]
+    p[at[Z.jump]] += 1.0
+    jump = p[at[Z.jump]]
     alpha = y[at[Y.alpha]]
-    lo0, lo1 = y[at[S.alpha_lo_0]], y[at[S.alpha_lo_1]]
-    y[at[S.alpha_lo_2]], y[at[S.alpha_lo_1]], y[at[S.alpha_lo_0]] = lo1, lo0, alpha
+    lo0, lo1 = p[at[Z.alpha_lo_0]], p[at[Z.alpha_lo_1]]
+    p[at[Z.alpha_lo_2]], p[at[Z.alpha_lo_1]], p[at[Z.alpha_lo_0]] = lo1, lo0, alpha
     J_l, J_b = p[at[PL.J_l]], p[at[PL.J_b]]
     kappa = 1.0 / J_l + 1.0 / J_b
     if jump > 1.0 and t >= p[at[Q.t_adapt]]:  # eq. (89)–(91) with Δτ(k − 1)
-        d_tau = y[at[S.tau_2]] - y[at[S.tau_1]]
-        omega = math.sqrt(y[at[S.K_h]] * kappa) + p[at[Q.gamma_Omega]] * d_tau
-        y[at[S.K_h]] = omega * omega / kappa
-        y[at[S.f_adapt]] = p[at[Q.gamma_f]] * abs(d_tau)
+        d_tau = p[at[Z.tau_2]] - p[at[Z.tau_1]]
+        omega = math.sqrt(p[at[Z.K_h]] * kappa) + p[at[Q.gamma_Omega]] * d_tau
+        p[at[Z.K_h]] = omega * omega / kappa
+        p[at[Z.f_adapt]] = p[at[Q.gamma_f]] * abs(d_tau)
     pp = int(p[at[Q.p]])
-    lo0 = y[at[S.alpha_lo_0]]
-    past = lo0 if pp == 0 else (y[at[S.alpha_lo_1]] if pp == 1 else y[at[S.alpha_lo_2]])
+    lo0 = p[at[Z.alpha_lo_0]]
+    past = lo0 if pp == 0 else (p[at[Z.alpha_lo_1]] if pp == 1 else p[at[Z.alpha_lo_2]])
     a_td = -0.5 * (lo0 + past) if jump > pp else -lo0  # eq. (79)
     err = scheduled_error(t, p, at[L.tail])  # eq. (96)
-    xd, xd_des = y[at[Y.xd_c]], y[at[S.xd_des]]
+    xd, xd_des = y[at[Y.xd_c]], p[at[Z.xd_des]]
     err += p[at[Q.K_p_alpha]] * (xd - xd_des) + p[at[Q.K_i_alpha]] * y[at[S.xd_err_int]]  # (97)
-    y[at[S.alpha_err]] = err
+    p[at[Z.alpha_err]] = err
     a_td += err  # eq. (95)
     g, r0 = p[at[PL.g]], p[at[PL.r0]]
     dz = y[at[Y.zd_c]]
@@ -166,8 +167,8 @@ def update(k, t, y, p, at):
     dt = (-dz + math.sqrt(max(disc, 0.0))) / g  # eq. (86); 0 under the root: apex
     T_f = 2.0 * dz / g + dt  # eq. (85)
     da_td = -(xd * math.cos(a_td) - (dz + g * dt) * math.sin(a_td)) / r0  # (88)
-    y[at[S.t_lo]], y[at[S.T_f]] = t, T_f
-    y[at[S.alpha_td_des]], y[at[S.alphad_td_des]] = a_td, da_td
+    p[at[Z.t_lo]], p[at[Z.T_f]] = t, T_f
+    p[at[Z.alpha_td_des]], p[at[Z.alphad_td_des]] = a_td, da_td
     c1, c2 = solve_profile(
         int(p[at[Q.profile]]),
         T_f,
@@ -179,9 +180,9 @@ def update(k, t, y, p, at):
         da_td,
         J_l,
         J_b,
-        y[at[S.K_h]],
+        p[at[Z.K_h]],
     )
-    y[at[S.tau_1]], y[at[S.tau_2]] = c1, c2
+    p[at[Z.tau_1]], p[at[Z.tau_2]] = c1, c2
 
 
 class HyonEmuraController(Controller):
@@ -191,7 +192,7 @@ class HyonEmuraController(Controller):
     input_names = ("tau", "f", "dK_h")
     layout = LAYOUT
     uses_time = True  # the flight torque is a profile in the time since lift-off
-    functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
+    functions = ControlFunctions(law, update, memory_rates, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "tau_1": "N m",
         "tau_2": "N m",
@@ -303,7 +304,7 @@ class HyonEmuraController(Controller):
         if plant is None:
             raise ParameterError(f"{self.name} needs the plant to set up its states")
         y, p = np.asarray(plant_state, dtype=float), plant.pack()
-        memory = dict.fromkeys(self.state_names, 0.0)
+        memory = dict.fromkeys((*self.state_names, *self.discrete_names), 0.0)
         memory["K_h"] = float(plant.params.K_h)
         # the flight formula holds in stance too for a state with the foot on the ground
         flight = plant.system.phase_index("flight")

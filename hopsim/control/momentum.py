@@ -76,7 +76,7 @@ class EnergyMomentumController(Controller):
     source = "Stivala (2023) §4.2.4, eq. (41)–(47)"
     input_names = ("f", "tau")
     layout = LAYOUT
-    functions = ControlFunctions(law, memory_rates, update)
+    functions = ControlFunctions(law, update, memory_rates)
 
     def __init__(
         self,

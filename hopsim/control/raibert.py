@@ -54,8 +54,8 @@ Errata (tests/test_raibert.py shows each in closed loop):
   travels from x = 0 to x = 1 m. ẋ_c,des = clip(K_x (x_c,des − x_c), −ẋ_max,
   ẋ_max) brings it there and stops it. ``sign_x = −1`` runs the printed law.
 
-Controller states (appended to the monopod's state, so every sample carries
-them):
+Discrete controller states (held between events, written at touchdown and
+lift-off; every sample and event records them, :mod:`hopsim.control.base`):
 
 ``z_des``
     the apex target z_c,des (constant; a state so reports put each apex beside it);
@@ -178,7 +178,7 @@ LAYOUT = Layout(
     plant_params=("m", "g", "K_r", "r0"),
     phases=("stance",),
     guards=("touchdown", "liftoff"),
-    memory=("z_des", "xd_des", "alpha_des", "T_s", "t_TD"),
+    discrete=("z_des", "xd_des", "alpha_des", "T_s", "t_TD"),
     params=(
         *GAINS,
         "z_c_des",
@@ -194,7 +194,7 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
-Y, PL, Q, S = L.state, L.plant, L.param, L.memory
+Y, PL, Q, Z = L.state, L.plant, L.param, L.discrete
 
 
 @njit
@@ -202,7 +202,7 @@ def law(mode, t, y, p, at):
     """Stance: eq. (60)–(63); flight: the swing torque of eq. (67)."""
     if mode == at[L.phase.stance]:  # eq. (60)–(63)
         m, g, K_r = p[at[PL.m]], p[at[PL.g]], p[at[PL.K_r]]
-        E_v_des = desired_vertical_energy(y[at[S.z_des]], m, g, K_r, p[at[Q.E_v_des_preload]])
+        E_v_des = desired_vertical_energy(p[at[Z.z_des]], m, g, K_r, p[at[Q.E_v_des_preload]])
         E_v = vertical_energy(
             m, g, K_r, p[at[PL.r0]], y[at[Y.z_c]], y[at[Y.zd_c]], y[at[Y.r]]
         )  # (61)
@@ -214,34 +214,27 @@ def law(mode, t, y, p, at):
     tau = swing_torque(
         y[at[Y.alpha]],
         y[at[Y.alphad]],
-        y[at[S.alpha_des]],
+        p[at[Z.alpha_des]],
         p[at[Q.K_alpha]],
         p[at[Q.K_alphad]],
         p[at[Q.sign_alpha]],
-    )  # (67) fmt: skip
+    )  # (67)
     return (tau, 0.0, 0.0)
-
-
-@njit
-def memory_rates(mode, t, y, p, u, dy, at):
-    """The targets change only at events."""
-    for i in S:
-        dy[at[i]] = 0.0
 
 
 @njit
 def update(k, t, y, p, at):
     """Touchdown: its time; lift-off: the flight's targets, eq. (64)–(66), (68)."""
     if k == at[L.guard.touchdown]:
-        y[at[S.t_TD]] = t
+        p[at[Z.t_TD]] = t
     elif k == at[L.guard.liftoff]:
-        y[at[S.T_s]] = t - y[at[S.t_TD]]
-        y[at[S.xd_des]] = desired_speed(
+        p[at[Z.T_s]] = t - p[at[Z.t_TD]]
+        p[at[Z.xd_des]] = desired_speed(
             y[at[Y.x_c]], p[at[Q.xd_c_des]], p[at[Q.K_x]], p[at[Q.x_c_des]],
             p[at[Q.xd_c_max]], p[at[Q.sign_x]],
         )  # fmt: skip
-        x_bar = foot_offset(y[at[Y.xd_c]], y[at[S.xd_des]], y[at[S.T_s]], p[at[Q.K_xd]])
-        y[at[S.alpha_des]] = touchdown_angle(x_bar, p[at[PL.r0]])
+        x_bar = foot_offset(y[at[Y.xd_c]], p[at[Z.xd_des]], p[at[Z.T_s]], p[at[Q.K_xd]])
+        p[at[Z.alpha_des]] = touchdown_angle(x_bar, p[at[PL.r0]])
 
 
 class RaibertController(Controller):
@@ -266,7 +259,7 @@ class RaibertController(Controller):
     source = "Stivala (2023) §5.2, eq. (60)–(68), Table 8"
     input_names = ("tau", "f", "dK_h")
     layout = LAYOUT
-    functions = ControlFunctions(law, memory_rates, update, acts_in_flight=True)
+    functions = ControlFunctions(law, update, acts_in_flight=True)
     state_units: ClassVar[dict[str, str]] = {
         "z_des": "m",
         "xd_des": "m/s",

@@ -12,7 +12,7 @@ from .plots import DPI, _figure, state_label
 
 
 def _series(traj: Trajectory, name: str):
-    if name in traj.state_names:
+    if traj.has(name):
         return traj.x(name)
     obs = traj.observables
     if name not in obs:

@@ -128,6 +128,7 @@ class _Data:
     obs: dict[str, np.ndarray]
     phases: list[str]
     events_only: bool
+    z: np.ndarray  # the discrete states at each sample
 
     @property
     def empty(self) -> bool:
@@ -164,11 +165,13 @@ class _Data:
 def _data(traj: Trajectory) -> _Data:
     phases = list(traj.phase_names)
     t, y, mode = np.asarray(traj.t, float), np.asarray(traj.y, float), np.asarray(traj.mode)
+    z = np.asarray(traj.z, float)
     events_only = False
     if t.size == 0 and traj.events:  # dt_sample = 0: draw the event states
         events_only = True
         t = np.repeat([e.t for e in traj.events], 2)
         y = np.array([v for e in traj.events for v in (e.y_before, e.y_after)])
+        z = np.array([v for e in traj.events for v in (e.z_before, e.z_after)])
         mode = np.array(
             [
                 phases.index(p) if p in phases else 0
@@ -179,12 +182,13 @@ def _data(traj: Trajectory) -> _Data:
         )
     if t.size == 0:
         y = np.zeros((0, len(traj.state_names)))
+        z = np.zeros((0, len(traj.discrete_names)))
         mode = np.zeros(0, dtype=np.int64)
         obs: dict[str, np.ndarray] = {}
     else:
         mode = mode.astype(np.int64)
-        obs = traj.observables if not events_only else traj.model.observe(y, mode, t)
-    return _Data(t, y, mode, dict(obs), phases, events_only)
+        obs = traj.observables if not events_only else traj.model.observe(y, mode, t, z)
+    return _Data(t, y, mode, dict(obs), phases, events_only, z)
 
 
 def _event_kind(e) -> str:

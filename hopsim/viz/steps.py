@@ -66,9 +66,9 @@ def angle_names(traj: Trajectory) -> tuple[str, ...]:
 
 
 def event_values(traj: Trajectory, kind: str, name: str, after: bool) -> np.ndarray:
-    """State ``name`` at every event of ``kind``, after or before its reset."""
-    states = traj.event_states(kind, after=after)
-    return states[:, traj.state_names.index(name)] if states.size else np.zeros(0)
+    """State or discrete state ``name`` at every event of ``kind``, after or
+    before its reset and update."""
+    return traj.event_values(kind, name, after)
 
 
 def step_angles(traj: Trajectory, name: str, kind: str, after: bool) -> tuple[np.ndarray, ...]:
@@ -88,7 +88,7 @@ def declared(traj: Trajectory, attribute: str) -> tuple[str, ...]:
     """The controller's ``step_states`` or ``time_states`` (empty if it declares
     none, or for a passive run), restricted to states the run has."""
     names = getattr(controller_of(traj), attribute, ())
-    return tuple(n for n in names if n in traj.state_names)
+    return tuple(n for n in names if traj.has(n))
 
 
 def step_values(traj: Trajectory, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -98,11 +98,19 @@ def step_values(traj: Trajectory, name: str) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(1, v.size + 1), v
 
 
+def _column(traj: Trajectory, d, name: str) -> np.ndarray:
+    """State or discrete state ``name`` at the plotted samples ``d``."""
+    if name in traj.discrete_names:
+        return d.z[:, traj.discrete_names.index(name)]
+    return d.y[:, traj.state_names.index(name)]
+
+
 def _label(traj: Trajectory, name: str) -> str:
     units = getattr(controller_of(traj), "state_units", None) or getattr(
         traj.model, "state_units", None
     )
-    return state_label(name, traj.state_names, {name: (units or {}).get(name, "-")})
+    names = (*traj.state_names, *traj.discrete_names)
+    return state_label(name, names, {name: (units or {}).get(name, "-")})
 
 
 # --------------------------------------------------------------------------- figures
@@ -172,7 +180,7 @@ def plot_time_states(traj: Trajectory) -> Figure:
         if d.empty:
             _message(ax, "no samples")
         else:
-            ax.plot(d.t, d.y[:, traj.state_names.index(name)], color="k", lw=1.2)
+            ax.plot(d.t, _column(traj, d, name), color="k", lw=1.2)
         ax.set_ylabel(_label(traj, name))
         ax.grid(alpha=0.3, lw=0.5)
         _time_xlim(ax, d)
