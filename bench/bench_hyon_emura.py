@@ -71,8 +71,10 @@ def main() -> None:
     t_dense, _ = best("compiled", 1e-3, args.repeat)
     t_ref, tr_r = best("reference", 0.0, 1)
     steps = len(tr_c.events_of("liftoff"))
-    i_kh = tr_c.state_names.index("K_h")
-    y_c, y_r = tr_c.events[-1].y_after, tr_r.events[-1].y_after
+    last_c, last_r = tr_c.events[-1], tr_r.events[-1]
+    y_c = np.concatenate([last_c.y_after, last_c.z_after])
+    y_r = np.concatenate([last_r.y_after, last_r.z_after])
+    k_c, k_r = (tr.event_value(tr.events[-1], "K_h", after=True) for tr in (tr_c, tr_r))
     same_steps = steps == len(tr_r.events_of("liftoff"))
     rows = [
         ("compiled, event log only", t_events),
@@ -90,7 +92,7 @@ def main() -> None:
     diff = float(np.max(np.abs(y_c - y_r))) if same_steps else float("nan")
     print(
         f"same step count on both paths: {same_steps}; max |Δ state| at the last event "
-        f"{diff:.2e}; final K_h {y_c[i_kh]:.6f} (compiled), {y_r[i_kh]:.6f} (reference)"
+        f"{diff:.2e}; final K_h {k_c:.6f} (compiled), {k_r:.6f} (reference)"
     )
     result = {
         "benchmark": "hyon-emura closed loop, adaptive, 60 s",
@@ -105,7 +107,7 @@ def main() -> None:
         "ratio_reference_over_compiled": t_ref / t_events,
         "same_step_count": same_steps,
         "max_state_difference_last_event": diff if same_steps else None,
-        "final_K_h": {"compiled": float(y_c[i_kh]), "reference": float(y_r[i_kh])},
+        "final_K_h": {"compiled": k_c, "reference": k_r},
     }
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "hyon_emura.json").write_text(json.dumps(result, indent=2) + "\n")
