@@ -25,7 +25,6 @@ def test_positions_follow_the_declared_names():
     L = lay.slots
     assert (L.state.x_c, L.state.r, L.plant.g, L.phase.stance, L.guard.liftoff) == (0, 1, 2, 3, 4)
     assert (L.memory.l, L.param.k1, L.param.k2, L.discrete.z1, L.tail) == (5, 6, 7, 8, 9)
-    assert lay.size == 10
 
 
 def test_resolution_on_the_monopod():

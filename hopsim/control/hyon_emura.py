@@ -88,6 +88,7 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
+# short names: plant state, plant parameter, own parameter, continuous and discrete state
 Y, PL, Q, S, Z = L.state, L.plant, L.param, L.memory, L.discrete
 
 

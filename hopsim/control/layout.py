@@ -78,10 +78,6 @@ class Layout:
             start += len(names)
         return namedtuple("Slots", (*KINDS, "tail"))(*groups, start)
 
-    @property
-    def size(self) -> int:
-        return self.slots.tail + 1
-
 
 def _offsets(kind: str, wanted: tuple[str, ...], known: tuple[str, ...], owner: str) -> list[int]:
     """Index of each of ``wanted`` in ``known``; an unknown name raises."""

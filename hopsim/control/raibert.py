@@ -194,6 +194,7 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
+# short names: plant state, plant parameter, own parameter, discrete state
 Y, PL, Q, Z = L.state, L.plant, L.param, L.discrete
 
 
