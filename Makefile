@@ -26,6 +26,8 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_sweep.py
 	$(BIN)/python bench/bench_hyon_emura.py
 	$(BIN)/python bench/bench_monopod_map.py
+	$(BIN)/python bench/bench_aslip_map.py
+	$(BIN)/python bench/bench_cold_start.py
 
 lint: $(STAMP)
 	$(BIN)/ruff format --check hopsim tests bench
