@@ -4,7 +4,6 @@ and every number in the thesis column of a scenario file printed in a seed."""
 from __future__ import annotations
 
 import re
-import tomllib
 from pathlib import Path
 
 import pytest
@@ -99,16 +98,9 @@ def test_misuse_says_what_to_fix(kw, message):
         row(**kw)
 
 
-def _scenario_rows() -> list[tuple[str, dict]]:
-    """Every [[compare]] table of every scenario file (gaits and variants too)."""
-    out = []
-    for name in scenarios.names():
-        data = tomllib.loads(scenarios._path(name).read_text())
-        tables = [data, *data.get("variant", [])]
-        gaits = data.get("gait", [])
-        tables += gaits if isinstance(gaits, list) else []
-        out += [(name, r) for t in tables for r in t.get("compare", [])]
-    return out
+def _scenario_rows() -> list[tuple[str, Compare]]:
+    """Every thesis row of every scenario file (gaits and variants too)."""
+    return [(name, c) for name in scenarios.names() for c in scenarios.load(name).claims()]
 
 
 def _printed(value: float, text: str) -> bool:
@@ -136,8 +128,8 @@ def test_every_thesis_number_is_printed_in_a_seed():
     rows = _scenario_rows()
     assert len(rows) > 150
     missing = [
-        (name, r["quantity"], r["thesis"])
-        for name, r in rows
-        if "thesis" in r and not r.get("derived") and not _printed(float(r["thesis"]), text)
+        (name, c.quantity, c.thesis)
+        for name, c in rows
+        if c.thesis is not None and not c.derived and not _printed(c.thesis, text)
     ]
     assert not missing, missing

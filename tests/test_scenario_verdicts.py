@@ -36,13 +36,7 @@ EXPLAINED_ROWS = {
 
 def with_rows() -> list[str]:
     """The scenarios that hold thesis rows (a basin scan holds none)."""
-    out = []
-    for name in scenarios.names():
-        sc = scenarios.load(name)
-        nested = [*sc.gaits, *(v for _, v in sc.variants)]
-        if sc.compare or any(g.compare for g in nested):
-            out.append(name)
-    return out
+    return [name for name in scenarios.names() if scenarios.load(name).claims()]
 
 
 def test_explained_rows_name_existing_scenarios():

@@ -95,6 +95,11 @@ class Scenario:
     # kind = "comparison": (label, control scenario) per [[variant]]
     variants: tuple[tuple[str, Scenario], ...] = ()
 
+    def claims(self) -> tuple[Compare, ...]:
+        """Every thesis row: the scenario's own, its gaits' and its variants'."""
+        nested = [*self.gaits, *(v for _, v in self.variants)]
+        return (*self.compare, *(c for g in nested for c in g.compare))
+
     def build_model(self) -> Model:
         return _model_class(self.model)(**self.params)
 
