@@ -6,10 +6,17 @@ from .energy import EnergyRegulator
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 from .raibert import RaibertController
+from .slip_embedding import SLIPEmbedding
 
 CONTROLLERS: dict[str, type[Controller]] = {
     c.name: c
-    for c in (EnergyMomentumController, EnergyRegulator, HyonEmuraController, RaibertController)
+    for c in (
+        EnergyMomentumController,
+        EnergyRegulator,
+        HyonEmuraController,
+        RaibertController,
+        SLIPEmbedding,
+    )
 }
 
 __all__ = [
@@ -20,5 +27,6 @@ __all__ = [
     "EnergyRegulator",
     "HyonEmuraController",
     "RaibertController",
+    "SLIPEmbedding",
     "close_loop",
 ]

@@ -5,12 +5,13 @@ from __future__ import annotations
 from ..params import ParameterError
 from .aslip import ASLIP
 from .base import Model
+from .es_slip import ESSLIP
 from .hopper1d import Hopper1D
 from .monopod import Monopod
 from .slip import SLIP, BodySLIP, PitchingSLIP
 
 MODELS: dict[str, type[Model]] = {
-    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP)
+    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP, ESSLIP)
 }
 
 

@@ -63,8 +63,22 @@ X, DX, Y, DY, TH, DTH, LEG, DLEG, PHI, DPHI = range(10)
 STATE_NAMES = ("x_cm", "xd_cm", "y_cm", "yd_cm", "theta", "thetad", "l", "ld", "phi", "phid")
 
 # flat parameter array; the first four are the generated module's
-P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU = range(11)
-N_P = 11
+P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU, P_UNLOADED = range(12)
+N_P = 12
+PARAM_SLOTS = (
+    "m",
+    "J",
+    "L",
+    "g",
+    "l0",
+    "l_nat",
+    "k_A",
+    "r0",
+    "l_td",
+    "phi_td",
+    "mu_s",
+    "unloaded_liftoff",
+)  # pack(), by name for controllers; fmt: skip
 assert eqs.PARAMETERS == ("m", "J", "L", "g")
 
 FLIGHT, STANCE = 0, 1
@@ -162,8 +176,8 @@ def actuated_guard(k, t, y, p, u):
         return y[Y]
     if k in (TORSO_FLIGHT, TORSO_STANCE):  # θ leaves (0, π): torso past horizontal
         return math.sin(y[TH])
-    if k == UNLOADED:
-        return y[LEG] - p[P_LNAT]
+    if k == UNLOADED:  # HGA6's open-loop rule; off in closed loop (lift-off at r = r0 only)
+        return y[LEG] - p[P_LNAT] if p[P_UNLOADED] != 0.0 else -1.0
     if k == LIFTOFF:  # (3.12), as r − r0 rising
         return toe_to_com(y, p) - p[P_R0]
     if k == LEG_HORIZONTAL:
@@ -379,6 +393,10 @@ class ASLIPParams(Params):
         strict=False, max=math.pi,
     )  # fmt: skip
     mu_s: float = param(0.7, "-", "static friction coefficient of (3.11) (P's Thumper value)")
+    unloaded_liftoff: float = param(
+        1.0, "-", "1: stance also ends when the spring is unloaded (HGA6, open loop); "
+        "0: only at r = r0 (3.12), the closed loop's control decision", strict=False, max=1.0,
+    )  # fmt: skip
 
 
 class ASLIP(Model):
@@ -387,6 +405,7 @@ class ASLIP(Model):
     source = "Poulakakis (2009) §3, eq. (3.1)–(3.19), Table 4.1"
     ParamsType = ASLIPParams
     system = SYSTEM
+    param_slots = PARAM_SLOTS
     conservative = False  # only with l_td = l_nat and lift-off when unloaded
     input_names = INPUT_NAMES
     input_rates: ClassVar[dict[str, str]] = {"u1a": "ld", "u2": "phid"}
@@ -399,6 +418,7 @@ class ASLIP(Model):
         p[P_M], p[P_J], p[P_L], p[P_G] = pr.m, pr.J, pr.L, pr.g
         p[P_L0], p[P_LNAT], p[P_KA], p[P_R0] = pr.l0, pr.l_nat, pr.k_A, pr.r0
         p[P_LTD], p[P_PHITD], p[P_MU] = pr.l_td, pr.phi_td, pr.mu_s
+        p[P_UNLOADED] = pr.unloaded_liftoff
         return p
 
     def default_state(self) -> dict[str, float]:
