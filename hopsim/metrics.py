@@ -31,6 +31,9 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
     last stance of a run that ends in stance is cut short and left out).
 ``touchdown_loss:I``
     energy lost at the I-th touchdown, E⁻ − E⁺.
+``peak:NAME``
+    largest |NAME| over the samples of the run (a state coordinate or an
+    observable, e.g. a closed loop's input).
 """
 
 from __future__ import annotations
@@ -122,4 +125,11 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
         if ev is None:
             return None
         return event_value(traj, ev, "E_total", False) - event_value(traj, ev, "E_total", True)
+    if head == "peak" and len(args) == 1:
+        name = args[0]
+        values = traj.x(name) if name in traj.state_names else traj.observables.get(name)
+        if values is None:
+            known = ", ".join([*traj.state_names, *traj.observables])
+            raise ParameterError(f"peak: unknown quantity {name!r}; known: {known}")
+        return float(np.max(np.abs(values))) if len(values) else None
     raise ParameterError(f"cannot read metric {expr!r}; see hopsim.metrics for the forms")

@@ -25,7 +25,7 @@ from hopsim.models import MODELS
 from hopsim.models import es_slip as es
 from hopsim.models.es_slip import ESSLIP
 
-NOMINAL = {"xd_c": 2.2876856442043, "z_c": 1.15 * math.cos(0.2), "zd_c": 0.6}
+NOMINAL = {"xd_c": 2.402410503915, "z_c": 1.15 * math.cos(0.2), "zd_c": 1.2}
 TIGHT = {"rtol": 1e-12, "atol": 1e-13}
 
 
@@ -174,9 +174,9 @@ def test_gait_with_P_gains_is_exponentially_stable(gait):
     assert y[es.AL] == pytest.approx(m.params.psi_bar, abs=1e-10)
     assert fp.x[0] == pytest.approx(m.params.xd_bar, abs=1e-9)
     lam = np.sort(np.abs(st.multipliers))
-    assert st.stable and lam[-1] < 0.8
+    assert st.stable and lam[-1] < 0.6
     assert lam[0] < 1e-5
-    np.testing.assert_allclose(lam[1:], [0.6912, 0.7775], atol=1e-3)  # ours, recorded
+    np.testing.assert_allclose(lam[1:], [0.3971, 0.5593], atol=1e-3)  # ours, recorded
 
 
 def test_apex_section_has_the_two_nonzero_multipliers(gait):
@@ -184,7 +184,7 @@ def test_apex_section_has_the_two_nonzero_multipliers(gait):
     (to the accuracy of central differences, about 3e-6 here)."""
     _, _, st = gait
     rmap = ReturnMap(ESSLIP(), "apex")
-    fp = find_fixed_point(rmap, {"xd_c": NOMINAL["xd_c"], "z_c": 1.15 * math.cos(0.2) + 0.0183})
+    fp = find_fixed_point(rmap, {"xd_c": NOMINAL["xd_c"], "z_c": 1.15 * math.cos(0.2) + 0.0734})
     assert fp.converged
     lam = np.sort(np.abs(stability(rmap, fp.x, conservative=False).multipliers))
     np.testing.assert_allclose(lam, np.sort(np.abs(st.multipliers))[1:], atol=1e-5)
@@ -195,7 +195,7 @@ def test_gaits_continue_along_the_energy_set_point():
     is a fixed point with E = Ē."""
     m = ESSLIP()
     fam = continue_family(m, NOMINAL, along="E_bar", section="liftoff", direction="up",
-                          max_points=4, method="fd", bounds={"E_bar": (370.0, 390.0)})  # fmt: skip
+                          max_points=4, method="fd", bounds={"E_bar": (390.0, 410.0)})  # fmt: skip
     assert len(fam) >= 3, fam.message
     values = fam.parameter_values
     assert max(values) > m.params.E_bar + 0.5

@@ -28,7 +28,7 @@ from hopsim.models.aslip import ASLIP
 from hopsim.params import ParameterError
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-13}
-XD_BAR = 2.2876856442043
+XD_BAR = 2.402410503915
 # two parameter sets: the nominal one (an upright torso, the ES-SLIP of
 # hopsim.models.es_slip), and another plant and target (a leaning torso, a
 # softer pretensioned spring, another touchdown angle); the identity (4.64)

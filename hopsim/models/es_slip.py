@@ -27,8 +27,9 @@ l0 = 0.9 m below a torso whose COM is L = 0.25 m above the hip), k = k_A =
 7578 N/m and Δr = l_nat − l0 = 0.01 m (with a vertical leg F_el is then the
 ASLIP's spring force k_A (l_nat − l)), ψ̄ = 0.2 rad, and (ẋ̄, Ē) the lift-off
 speed and energy of the conservative SLIP gait with that touchdown angle and
-ż = 0.6 m/s at lift-off (ẋ̄ ≈ 2.29 m/s, Ē ≈ 374.42 J, above the 1.4 m/s of P's largest speed
-perturbation). On that gait E ≡ Ē, so u^M ≡ 0 and ψ ≡ ψ̄. K_P^E = 2 and
+ż = 1.2 m/s at lift-off (ẋ̄ ≈ 2.40 m/s, above the 1.4 m/s of P's largest
+speed perturbation; Ē ≈ 396.26 J; its peak leg force, about 900 N, is that
+of P's Fig. 4.5). On that gait E ≡ Ē, so u^M ≡ 0 and ψ ≡ ψ̄. K_P^E = 2 and
 K_ẋ = 0.2 are P's (§4.6.3).
 """
 
@@ -153,16 +154,18 @@ SYSTEM = HybridSystem(
 
 @njit(cache=True, error_model="numpy")
 def _observe(y, mode, p):
-    """Per sample: derivative rows, energy, u^M and F_ES-SLIP (0 in flight)."""
+    """Per sample: derivative rows, energy, u^M, F_ES-SLIP (0 in flight) and
+    the angular momentum about the toe (:func:`~.slip.foot_momentum`)."""
     n = y.shape[0]
     acc = np.empty_like(y)
-    out = np.empty((n, 3))
+    out = np.empty((n, 4))
     for i in range(n):
         vector_field(mode[i], 0.0, y[i], p, acc[i])
         out[i, 0] = energy(mode[i], y[i], p)
         stance = mode[i] == STANCE
         out[i, 1] = energy_feedback(y[i], p) if stance else 0.0
         out[i, 2] = leg_force(y[i], p) if stance else 0.0
+        out[i, 3] = slip.foot_momentum(mode[i], y[i], p)
     return acc, out
 
 
@@ -178,13 +181,11 @@ class ESSLIPParams(Params):
     r0: float = param(1.15, "m", "leg length at touchdown and lift-off (4.21); ours: l0 + L",
                       max=MAX_LENGTH)  # fmt: skip
     dr: float = param(0.01, "m", "spring pretension Δr (4.19); ours: l_nat − l0", min=None)
-    E_bar: float = param(374.41999533417, "J", "energy set point Ē of (4.14); ours", min=None)
+    E_bar: float = param(396.263948739509, "J", "energy set point Ē of (4.14); ours", min=None)
     K_E: float = param(2.0, "s/m^2", "energy gain K_P^E of (4.14) (P §4.6.3)", strict=False)
     psi_bar: float = param(0.2, "rad", "nominal touchdown angle ψ̄ of (4.15); ours",
                            min=-1.5707963, max=1.5707963)  # fmt: skip
-    xd_bar: float = param(
-        2.2876856442043, "m/s", "nominal lift-off speed of (4.15); ours", min=None
-    )
+    xd_bar: float = param(2.402410503915, "m/s", "nominal lift-off speed of (4.15); ours", min=None)
     K_xd: float = param(0.2, "rad s/m", "speed gain K_ẋ of (4.15) (P §4.6.3)", strict=False)
 
 
@@ -211,13 +212,13 @@ class ESSLIP(Model):
         return float(touchdown_angle(xd, self.pack()))
 
     def default_state(self) -> dict[str, float]:
-        """The apex of the nominal gait (lift-off speed ẋ̄, ż = 0.6 m/s at
+        """The apex of the nominal gait (lift-off speed ẋ̄, ż = 1.2 m/s at
         r0 cos ψ̄), the leg at ψ̄."""
         pr = self.params
         return {
             "x_c": 0.0,
             "xd_c": pr.xd_bar,
-            "z_c": pr.r0 * math.cos(pr.psi_bar) + 0.6**2 / (2.0 * pr.g),
+            "z_c": pr.r0 * math.cos(pr.psi_bar) + 1.2**2 / (2.0 * pr.g),
             "zd_c": 0.0,
             "alpha": pr.psi_bar,
             "alphad": 0.0,
@@ -249,11 +250,27 @@ class ESSLIP(Model):
         return {"liftoff": liftoff, "apex": apex}
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
+        """The SLIP's checks (:meth:`.slip.SLIP.validate_state`), except that a
+        flight start may have its foot on the ground to round-off: the state
+        just after a lift-off (the ``liftoff`` section) has it there."""
+        pr = self.params
+        if mode == FLIGHT:
+            foot = y[ZC] - pr.r0 * math.cos(y[AL])
+            if foot < -1e-12 * pr.r0:
+                raise ParameterError(
+                    f"initial state has the foot {-foot:.4g} m below the ground "
+                    f"(z_c = {y[ZC]:.6g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.6g} m); "
+                    "raise z_c or change alpha"
+                )
+            if y[R] != pr.r0 or y[DR] != 0.0 or y[DAL] != 0.0:
+                raise ParameterError("in flight the leg is held at r0: r = r0, rd = alphad = 0")
+            return
         _slip_checker(self).validate_state(y, mode)
 
     def observables(self, y: np.ndarray, mode: np.ndarray) -> dict[str, np.ndarray]:
         """Toe, the total energy E (4.61), the energy feedback u^M (4.14), the
-        leg force F_ES-SLIP (4.60) and the ground force m (ẍ, z̈ + g) in stance."""
+        leg force F_ES-SLIP (4.60), the ground force m (ẍ, z̈ + g) in stance and
+        the angular momentum l_f about the toe."""
         p = self.pack()
         m, g = p[P_M], p[P_G]
         mode = np.asarray(mode, dtype=np.int64)
@@ -266,6 +283,7 @@ class ESSLIP(Model):
             "E_total": out[:, 0],
             "u_M": out[:, 1],
             "F_leg": out[:, 2],
+            "l_f": out[:, 3],
             "F_x": np.where(stance, m * acc[:, DXC], 0.0),
             "F_z": np.where(stance, m * (acc[:, DZC] + g), 0.0),
         }
