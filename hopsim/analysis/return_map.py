@@ -9,6 +9,21 @@ Lift, map and reduce run in one compiled call (:mod:`.return_map_template`),
 for one point (:meth:`ReturnMap.__call__`) or for N points
 (:meth:`ReturnMap.batch`, one outcome per point as a status code, its
 :class:`~hopsim.hybrid.outcomes.Outcome` built on demand).
+
+**Event inputs.** ``ReturnMap(model, section, inputs=names)`` is P(x, β): β
+are the values an event update at the section would set (P (4.73)), each a
+model parameter (a plant slot such as the SLIP's ``alpha_TD``, a controller
+parameter or discrete state of a closed loop) or a state coordinate that is
+not reduced (the leg rate in flight, set at apex). A coordinate the section
+ties to a parameter input (:attr:`Section.tied`) is lifted with β too.
+
+**Closed loops.** A model whose events update a controller
+(:attr:`HybridSystem.on_event`) is mapped from the state *at* the section
+event before the controller's update: the lift applies the update of the
+section event, and the stride ends on the state after the event's reset but
+before its update. Discrete states the update writes at the section are thus
+functions of the point; the others are held at their values in ``z0`` (fixed
+parameters of the map; by default the controller's starting values).
 """
 
 from __future__ import annotations
@@ -22,13 +37,30 @@ from ..hybrid import kernel_cache
 from ..hybrid.compiled import build_section_map
 from ..hybrid.outcomes import REMEDY, Outcome, Status
 from ..hybrid.sections import Section
+from ..hybrid.system import no_update
 from ..hybrid.validation import STATE_BOUND, check_state
+from ..params import ParameterError
 from . import return_map_template
 
 if TYPE_CHECKING:
     from ..models.base import Model
 
 RETURNED = Outcome(Status.COMPLETED, "returned to the section")
+
+
+def parameter_index(model: Model, name: str) -> int:
+    """The slot of the parameter ``name`` in a run's parameter array of
+    ``model``: a named entry of ``model.pack()`` (:attr:`Model.param_slots`)
+    or a discrete state (after them)."""
+    slots = tuple(getattr(model, "param_slots", ()))
+    if name in slots:
+        return slots.index(name)
+    if name in model.discrete_names:
+        return len(model.pack()) + model.discrete_names.index(name)
+    raise ParameterError(
+        f"{name!r} is no parameter of {model.name}; known: "
+        f"{', '.join((*slots, *model.discrete_names)) or 'none'}"
+    )
 
 
 def stride_outcome(status: int, t: float, section: str) -> Outcome:
@@ -90,6 +122,11 @@ class ReturnMap:
 
     Observation guards (apex, bottom: events that return to their own phase)
     other than the section's are switched off: they do not change the flow.
+    ``inputs``: names of the event inputs β (module docstring); ``z0``: the
+    discrete state a stride starts with (a closed loop's; default its
+    controller's starting values); ``disable``: further guards to ignore
+    (e.g. ``("contact_lost",)`` for a law that pulls on the ground, as the
+    thesis's runs of S §4.2.4 do).
     """
 
     def __init__(
@@ -99,42 +136,129 @@ class ReturnMap:
         rtol: float = 1e-12,
         atol: float = 1e-13,
         t_max: float = 60.0,
+        inputs: tuple[str, ...] = (),
+        z0: np.ndarray | None = None,
+        disable: tuple[str, ...] = (),
     ) -> None:
         self.model = model
         self.section = sec = model.sections()[section] if isinstance(section, str) else section
         system = model.system
         self.mode0 = system.phase_index(sec.phase)
-        disable = tuple(
+        observing = tuple(
             g.name for g in system.guards if g.target == g.phase and g.name != sec.guard
         )
-        self._map = build_section_map(system, sec.guard, disable)
-        self.p = model.pack()
+        self.disable = (*observing, *(g for g in disable if g not in observing))
+        self._map = build_section_map(system, sec.guard, self.disable)
         self.rtol, self.atol, self.t_max = float(rtol), float(atol), float(t_max)
         names = model.state_names
+        self.inputs = tuple(inputs)
+        set_p, set_y = self._resolve_inputs()
+        tie_y = [names.index(c) for c in sec.tied]
+        tie_p = [parameter_index(model, v) for v in sec.tied.values()]
+        self.event_update = system.on_event is not no_update
+        if z0 is None:
+            z0 = model.discrete_state(sec.lift(names, np.zeros(len(sec.coords))))
+        self.p = np.concatenate([model.pack(), np.asarray(z0, dtype=float)])
         self._compiled = kernel_cache.load(
             return_map_template,
             {
                 "SECTION_MAP": self._map,
+                "UPDATE": system.on_event,
+                "RESET": system.reset,
                 "MODE0": self.mode0,
+                "STOP": system.guard_index(sec.guard),
+                "N": system.n,
                 "IDX": np.array([names.index(c) for c in sec.coords], dtype=np.int64),
                 "IS_ANGLE": np.array([c in sec.angles for c in sec.coords], dtype=np.bool_),
+                "SET_P": np.array(set_p, dtype=np.int64),
+                "SET_Y": np.array(set_y, dtype=np.int64),
+                "TIE_Y": np.array(tie_y, dtype=np.int64),
+                "TIE_P": np.array(tie_p, dtype=np.int64),
                 "AFTER": bool(sec.after),
                 "LIFT": sec.complete is None,
+                "EVENT_UPDATE": self.event_update,
             },
         )
         # the lift of every point of a section without a complete function
         self._y_fixed = self.lift(np.zeros(len(sec.coords))) if sec.complete is None else None
 
+    def _resolve_inputs(self) -> tuple[list[int], list[int]]:
+        """Per input, its parameter slot and its state coordinate (−1: none)."""
+        names, sec = self.model.state_names, self.section
+        set_p, set_y = [], []
+        for name in self.inputs:
+            if name in sec.coords:
+                raise ParameterError(
+                    f"event input {name!r} is a reduced coordinate of section {sec.name!r}; "
+                    "an input sets a parameter or a coordinate the section fixes"
+                )
+            if self.inputs.count(name) > 1:
+                raise ParameterError(f"event input {name!r} given twice")
+            if name in names:
+                set_p.append(-1)
+                set_y.append(names.index(name))
+            else:
+                set_p.append(parameter_index(self.model, name))
+                set_y.append(-1)
+        return set_p, set_y
+
     @property
     def coords(self) -> tuple[str, ...]:
         return self.section.coords
 
-    def lift(self, x: np.ndarray) -> np.ndarray:
-        return self.section.lift(self.model.state_names, x)
+    def input_values(self) -> np.ndarray:
+        """β of the map's own parameters and fixed coordinates (the inputs'
+        values when none are given)."""
+        set_p, set_y = self._resolve_inputs()
+        y = self._y_fixed if self._y_fixed is not None else None
+        out = []
+        for name, ip, iy in zip(self.inputs, set_p, set_y, strict=True):
+            if ip >= 0:
+                out.append(self.p[ip])
+            else:
+                out.append(self.section.fixed[name] if y is None else y[iy])
+        return np.array(out, dtype=float)
 
-    def _run(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _lift_values(self, beta: np.ndarray | None) -> dict[str, float]:
+        """Coordinates an input sets (tied ones with their parameter's value)."""
+        sec = self.section
+        by_param = {}
+        values = {}
+        if beta is not None:
+            for name, b in zip(self.inputs, np.asarray(beta, dtype=float).tolist(), strict=True):
+                if name in self.model.state_names:
+                    values[name] = b
+                else:
+                    by_param[name] = b
+        for coord, param in sec.tied.items():
+            values[coord] = by_param.get(param, float(self.p[parameter_index(self.model, param)]))
+        return values
+
+    def lift(self, x: np.ndarray, beta: np.ndarray | None = None) -> np.ndarray:
+        """The full state of the reduced point ``x`` with the inputs ``beta``
+        (default: the map's own values)."""
+        return self.section.lift(self.model.state_names, x, self._lift_values(beta))
+
+    def _inputs(self, B: np.ndarray | None, n: int) -> np.ndarray:
+        m = len(self.inputs)
+        if B is None:
+            return np.ascontiguousarray(np.tile(self.input_values(), (n, 1)).reshape(n, m))
+        B = np.ascontiguousarray(np.atleast_2d(np.asarray(B, dtype=float)))
+        if B.shape != (n, m):
+            raise ParameterError(
+                f"event inputs {self.inputs}: need {n} rows of {m} values, got shape {B.shape}"
+            )
+        if not np.all(np.isfinite(B)):
+            raise ParameterError(f"event inputs {self.inputs} must be finite")
+        return B
+
+    def _run(
+        self, X: np.ndarray, B: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(next points, return times, status codes, section states) of the
-        rows of ``X`` (N × d reduced points), in one compiled call."""
+        rows of ``X`` (N × d reduced points) with the inputs of the rows of
+        ``B`` (N × number of inputs; default the map's own values), in one
+        compiled call."""
         X = np.ascontiguousarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != len(self.coords):
             raise self.section.shape_error(X.shape[1:] if X.ndim == 2 else X.shape)
@@ -143,27 +267,33 @@ class ReturnMap:
             i = int(np.flatnonzero(bad.any(axis=1))[0])
             check_state(X[i], self.coords, f"reduced point on section {self.section.name!r}")
         n = len(X)
+        Bn = self._inputs(B, n)
         if self._y_fixed is not None:  # every point lifts to the same fixed values
             Y_lift = self._y_fixed[None, :]
         else:
-            Y_lift = np.array([self.lift(x) for x in X]).reshape(n, self.model.system.n)
+            rows = [self.lift(x, None if B is None else b) for x, b in zip(X, Bn, strict=True)]
+            Y_lift = np.array(rows).reshape(n, self.model.system.n)
         X1, T = np.empty_like(X), np.empty(n)
         ST, Y = np.empty(n, np.int64), np.empty((n, self.model.system.n))
-        self._compiled.batch_map(X, Y_lift, self.p, self.t_max, self.rtol, self.atol, X1, T, ST, Y)
+        P = self.p[None, :]
+        self._compiled.batch_map(X, Bn, Y_lift, P, self.t_max, self.rtol, self.atol, X1, T, ST, Y)
         return X1, T, ST, Y
 
-    def __call__(self, x: np.ndarray) -> MapResult:
+    def __call__(self, x: np.ndarray, beta: np.ndarray | None = None) -> MapResult:
+        """P(x) (or P(x, β) with the event inputs ``beta``)."""
         x = np.asarray(x, dtype=float)
         if x.ndim != 1:
             raise self.section.shape_error(x.shape)
-        X1, T, ST, Y = self._run(x[None, :])
+        B = None if beta is None else np.asarray(beta, dtype=float)[None, :]
+        X1, T, ST, Y = self._run(x[None, :], B)
         t = float(T[0])
         return MapResult(X1[0], t, stride_outcome(int(ST[0]), t, self.section.name), Y[0])
 
-    def batch(self, X: np.ndarray) -> MapBatch:
-        """P at every row of ``X`` (N × d reduced points) in one compiled call;
-        row i of the result equals ``self(X[i])`` bit for bit."""
-        return MapBatch(*self._run(X), self.section.name)
+    def batch(self, X: np.ndarray, B: np.ndarray | None = None) -> MapBatch:
+        """P at every row of ``X`` (N × d reduced points), with the event
+        inputs of the rows of ``B``, in one compiled call; row i of the
+        result equals ``self(X[i], B[i])`` bit for bit."""
+        return MapBatch(*self._run(X, B), self.section.name)
 
     def residual(self, x: np.ndarray) -> np.ndarray:
         """P(x) − x (S eq. (3)); NaN where the stride does not return."""

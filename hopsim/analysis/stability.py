@@ -32,6 +32,29 @@ def jacobian(rmap: ReturnMap, x: np.ndarray, step: float | None = None) -> np.nd
     return J
 
 
+def input_jacobians(
+    rmap: ReturnMap, x: np.ndarray, beta: np.ndarray | None = None, step: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """(∂P/∂x, ∂P/∂β) at ``(x, beta)`` (``beta``: the map's event inputs,
+    default their own values) by central differences, the step chosen as in
+    :func:`jacobian`; the 2 (d + m) strides run in one :meth:`ReturnMap.batch`
+    call. NaN columns where a stride fails."""
+    x = np.asarray(x, dtype=float)
+    beta = rmap.input_values() if beta is None else np.asarray(beta, dtype=float)
+    h_rel = step if step is not None else max(rmap.rtol, 1e-15) ** (1.0 / 3.0)
+    d, m = len(x), len(beta)
+    v = np.concatenate([x, beta])
+    h = h_rel * np.maximum(1.0, np.abs(v))
+    E = np.diag(h)
+    V = np.concatenate([v + E, v - E])
+    mapped = rmap.batch(V[:, :d], V[:, d:])
+    n = d + m
+    plus, minus = mapped.x[:n], mapped.x[n:]
+    J = ((plus - minus) / (2.0 * h[:, None])).T
+    J[:, ~(mapped.ok[:n] & mapped.ok[n:])] = np.nan
+    return J[:, :d], J[:, d:]
+
+
 @dataclass(frozen=True)
 class Stability:
     """Multipliers of a periodic gait and the verdict."""

@@ -18,6 +18,7 @@ import dataclasses
 import numpy as np
 
 from ..hybrid import kernel_cache
+from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
 from ..models.base import Model
 from ..params import ParameterError
@@ -93,6 +94,8 @@ class ClosedLoop(Model):
         self.system = _closed_system(plant, controller, module)
         self._observe_inputs = module.inputs
         self._p = np.concatenate([plant.pack(), controller.pack()])
+        # named entries of pack(): the plant's slots, then the controller's parameters
+        self.param_slots = (*getattr(plant, "param_slots", ()), *controller.param_names)
 
     def pack(self) -> np.ndarray:
         return self._p.copy()
@@ -197,8 +200,18 @@ class ClosedLoop(Model):
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
         return self.plant.drawing(y[: len(self.plant.state_names)], mode)
 
-    def sections(self):  # the plant's sections do not fix the controller's states
-        return {}
+    def sections(self) -> dict[str, Section]:
+        """The plant's sections with the controller's continuous states as
+        further reduced coordinates. A return map of the closed loop starts
+        from the state at the section event before the controller's update
+        and applies it (:class:`hopsim.analysis.return_map.ReturnMap`): a
+        continuous state the update resets there (the set-point integral of
+        :mod:`.momentum` at touchdown) has no influence on the next point."""
+        memory = self.controller.state_names
+        return {
+            name: dataclasses.replace(sec, coords=(*sec.coords, *memory))
+            for name, sec in self.plant.sections().items()
+        }
 
 
 def close_loop(plant: Model, controller: Controller) -> ClosedLoop:

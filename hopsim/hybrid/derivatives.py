@@ -17,9 +17,19 @@ class Derivatives:
     ``dRdy(k, t, y, p) -> (n, n)``: ∂R/∂y of ``reset`` k;
     ``dflow(mode, tau, y0, p) -> (n, n)``: optional ∂flow/∂y0 of a closed-form
     phase (otherwise that phase's Φ is integrated like any other).
+
+    Derivatives in the parameters named ``params`` (slots of ``p``, for the
+    event inputs of a return map, P (4.73)): ``dfdp(mode, t, y, p) -> (n, m)``,
+    ``dgdp(k, t, y, p) -> (m,)``, ``dRdp(k, t, y, p) -> (n, m)`` and, with
+    ``dflow``, ``dflowdp(mode, tau, y0, p) -> (n, m)``, one column per name.
     """
 
     dfdy: Callable
     dgdy: Callable
     dRdy: Callable
     dflow: Callable | None = None
+    params: tuple[str, ...] = ()
+    dfdp: Callable | None = None
+    dgdp: Callable | None = None
+    dRdp: Callable | None = None
+    dflowdp: Callable | None = None

@@ -27,7 +27,11 @@ class Section:
     before it (TD⁻). ``fixed``: values every section point has (the lift map).
     ``complete``: optional function filling coordinates that depend on the
     reduced ones (e.g. z_c = r0 cos α at touchdown). ``angles``: coordinates
-    compared modulo 2π.
+    compared modulo 2π. ``tied``: coordinates that equal a model parameter on
+    the section (coordinate -> parameter slot name; the SLIP's leg angle at
+    apex is α_TD): their ``fixed`` value is the parameter's, and a return map
+    whose event input sets that parameter lifts them with the input's value
+    (:class:`hopsim.analysis.return_map.ReturnMap`).
     """
 
     name: str
@@ -40,13 +44,19 @@ class Section:
     complete: Callable[[dict[str, float]], dict[str, float]] | None = field(
         default=None, compare=False
     )
+    tied: dict[str, str] = field(default_factory=dict)
 
-    def lift(self, state_names: tuple[str, ...], x: np.ndarray) -> np.ndarray:
-        """Full state of the reduced point ``x``."""
+    def lift(
+        self, state_names: tuple[str, ...], x: np.ndarray, values: dict[str, float] | None = None
+    ) -> np.ndarray:
+        """Full state of the reduced point ``x``; ``values`` replace fixed
+        coordinates (an event input's: a tied coordinate, a coordinate the
+        input sets) before ``complete`` fills the dependent ones."""
         x = np.asarray(x, dtype=float)
         if x.shape != (len(self.coords),):
             raise self.shape_error(x.shape)
-        values = {**self.fixed, **dict(zip(self.coords, x.tolist(), strict=True))}
+        given = dict(zip(self.coords, x.tolist(), strict=True))
+        values = {**self.fixed, **(values or {}), **given}
         if self.complete is not None:
             values.update(self.complete(values))
         missing = [s for s in state_names if s not in values]

@@ -384,7 +384,7 @@ class _SLIPFamily(Model):
         """``apex``: S eq. (28) with the reduced state (29) (SLIP) or (35);
         ``touchdown``: just after the impact (TD⁺), reduced to the stance
         coordinates (α, α̇, ṙ) with r = r0 and the COM from the stance
-        kinematics (α held at α_TD for the SLIP)."""
+        kinematics (α held at α_TD for the SLIP: tied to that parameter)."""
         r0 = self.params.r0
         leg = {"r": r0, "rd": 0.0}
         if self.fixed_angle:
@@ -394,9 +394,11 @@ class _SLIPFamily(Model):
                 "flight",
                 ("xd_c", "z_c"),
                 {"x_c": 0.0, "zd_c": 0.0, "alpha": self.params.alpha_TD, "alphad": 0.0, **leg},
+                tied={"alpha": "alpha_TD"},
             )
             td_coords: tuple[str, ...] = ("alphad", "rd")
             td_fixed = {"x_c": 0.0, "alpha": self.params.alpha_TD, "r": r0}
+            tied = {"alpha": "alpha_TD"}  # the leg is held at α_TD in flight (eq. (23))
         else:
             apex = Section(
                 "apex",
@@ -407,6 +409,7 @@ class _SLIPFamily(Model):
             )
             td_coords = ("alpha", "alphad", "rd")
             td_fixed = {"x_c": 0.0, "r": r0}
+            tied = {}
 
         def stance_com(v: dict[str, float]) -> dict[str, float]:
             s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
@@ -417,9 +420,37 @@ class _SLIPFamily(Model):
             }
 
         touchdown = Section(
-            "touchdown", "touchdown", "stance", td_coords, td_fixed, after=True, complete=stance_com
-        )
+            "touchdown", "touchdown", "stance", td_coords, td_fixed, after=True,
+            complete=stance_com, tied=tied,
+        )  # fmt: skip
         return {"apex": apex, "touchdown": touchdown}
+
+    def energy_section(self, E: float, fixed: dict[str, float] | None = None) -> Section:
+        """The apex section (S eq. (28)) on the energy level ``E`` of a
+        conservative model: z_c from E = ½ m ẋ_c² + ½ J_c α̇² + m g z_c (the
+        spring at rest length, with its preload energy), so the energy
+        direction, the trivial multiplier 1, is left out. Reduced
+        coordinates: the apex section's without z_c and without those held
+        at the values ``fixed`` (a coordinate an event input sets)."""
+        apex = self.sections()["apex"]
+        fixed = dict(fixed or {})
+        unknown = sorted(set(fixed) - set(apex.coords))
+        if unknown or "z_c" in fixed:
+            raise ParameterError(
+                f"fixed coordinates must be reduced apex coordinates other than z_c "
+                f"({', '.join(c for c in apex.coords if c != 'z_c')}), got {sorted(fixed)}"
+            )
+        p = self.pack()
+        m, K_r, g, J_c, pre = p[P_M], p[P_KR], p[P_G], p[P_JC], p[P_PRELOAD]
+        spring = 0.5 * K_r * (pre * m * g / K_r) ** 2
+
+        def level(v: dict[str, float]) -> dict[str, float]:
+            kinetic = 0.5 * m * v["xd_c"] ** 2 + 0.5 * J_c * v["alphad"] ** 2
+            return {"z_c": (E - kinetic - spring) / (m * g)}
+
+        coords = tuple(c for c in apex.coords if c != "z_c" and c not in fixed)
+        return Section("apex_E", "apex", "flight", coords, {**apex.fixed, **fixed},
+                       angles=apex.angles, complete=level, tied=apex.tied)  # fmt: skip
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         pr = self.params

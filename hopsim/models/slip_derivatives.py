@@ -16,6 +16,10 @@ flags ``J_c``, ``preload`` and ``fixed_angle``):
 ``dflow(mode, tau, y0, p)``
     ∂flow/∂y0 (8 × 8) of the closed-form flight: I + τ A, A = ∂f/∂y in flight
     (A² = 0, so exp(τ A) = I + τ A exactly).
+``dfdp``, ``dgdp``, ``dRdp``, ``dflowdp``
+    the derivatives in the touchdown angle α_TD (the event input of the
+    SLIP, S §4.1.4): only the lift-off reset of the SLIP reads it (α⁺ = α_TD,
+    eq. (25)); the fields, guards and the flight do not.
 
 Everything is written out by hand (no sympy in simulation code); the tests check
 each function against central differences and a sympy derivation.
@@ -231,4 +235,34 @@ def dRdy(k, t, y, p):
     return np.eye(N)
 
 
-DERIVATIVES = Derivatives(dfdy, dgdy, dRdy, dflow)
+@njit(cache=True)
+def dfdp(mode, t, y, p):
+    """∂f/∂α_TD: no field reads α_TD."""
+    return np.zeros((N, 1))
+
+
+@njit(cache=True)
+def dflowdp(mode, tau, y0, p):
+    """∂flow/∂α_TD of the closed-form flight: 0."""
+    return np.zeros((N, 1))
+
+
+@njit(cache=True)
+def dgdp(k, t, y, p):
+    """∂g/∂α_TD: no guard reads α_TD."""
+    return np.zeros(1)
+
+
+@njit(cache=True)
+def dRdp(k, t, y, p):
+    """∂R/∂α_TD: the SLIP's lift-off sets α⁺ = α_TD (eq. (25))."""
+    J = np.zeros((N, 1))
+    if k == LIFTOFF and p[P_FIXED] != 0.0:
+        J[AL, 0] = 1.0
+    return J
+
+
+DERIVATIVES = Derivatives(
+    dfdy, dgdy, dRdy, dflow, params=("alpha_TD",), dfdp=dfdp, dgdp=dgdp, dRdp=dRdp,
+    dflowdp=dflowdp,
+)  # fmt: skip
