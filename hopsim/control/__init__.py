@@ -3,13 +3,20 @@
 from .base import Controller
 from .closed_loop import ClosedLoop, close_loop
 from .energy import EnergyRegulator
+from .event_lqr import EventLQRController
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 from .raibert import RaibertController
 
 CONTROLLERS: dict[str, type[Controller]] = {
     c.name: c
-    for c in (EnergyMomentumController, EnergyRegulator, HyonEmuraController, RaibertController)
+    for c in (
+        EnergyMomentumController,
+        EnergyRegulator,
+        EventLQRController,
+        HyonEmuraController,
+        RaibertController,
+    )
 }
 
 __all__ = [
@@ -18,6 +25,7 @@ __all__ = [
     "Controller",
     "EnergyMomentumController",
     "EnergyRegulator",
+    "EventLQRController",
     "HyonEmuraController",
     "RaibertController",
     "close_loop",
