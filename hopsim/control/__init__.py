@@ -3,6 +3,7 @@
 from .base import Controller
 from .closed_loop import ClosedLoop, close_loop
 from .energy import EnergyRegulator
+from .event_lqr import EventLQRController
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 from .raibert import RaibertController
@@ -13,6 +14,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     for c in (
         EnergyMomentumController,
         EnergyRegulator,
+        EventLQRController,
         HyonEmuraController,
         RaibertController,
         SLIPEmbedding,
@@ -25,6 +27,7 @@ __all__ = [
     "Controller",
     "EnergyMomentumController",
     "EnergyRegulator",
+    "EventLQRController",
     "HyonEmuraController",
     "RaibertController",
     "SLIPEmbedding",
