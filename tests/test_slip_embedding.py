@@ -8,7 +8,9 @@ ES-SLIP's), θ̈ = 0, the ground force through the COM, u1 = cos χ F_ES-SLIP
 strides for three ε and two parameter sets (P_NOTES C2, the central claim),
 the pitch error follows η̇ = A(ε) η (4.49) off Z, the energy law holds along
 the closed-loop stance, hybrid invariance (Lemma 4.13) with (4.67)–(4.68) and
-the enlarged rule (4.75)–(4.76), compiled against reference engine.
+the enlarged rule (4.75)–(4.76), compiled against reference engine. The
+closed-loop return map on P's 5-dim lift-off section has the ES-SLIP's three
+multipliers plus two pitch multipliers that vanish as ε → 0 (Cor. 4.4).
 """
 
 from __future__ import annotations
@@ -17,8 +19,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
 
 from hopsim import simulate
+from hopsim.analysis.fixed_points import find_fixed_point
+from hopsim.analysis.return_map import ReturnMap
+from hopsim.analysis.stability import jacobian
 from hopsim.control import CONTROLLERS, close_loop
 from hopsim.control import slip_embedding as se
 from hopsim.control.slip_embedding import SLIPEmbedding
@@ -357,3 +363,50 @@ def test_compiled_and_reference_closed_loop_agree():
     for e, f in zip(c.events, r.events, strict=True):
         assert abs(e.t - f.t) < 1e-9
         np.testing.assert_allclose(e.y_after, f.y_after, atol=1e-7)
+
+
+@pytest.fixture(scope="module")
+def target_gait():
+    """The ES-SLIP's fixed point on its lift-off section, its FD Jacobian and
+    the flight and stance times of its stride."""
+    _, _, target, _ = embedding()
+    rmap = ReturnMap(target, "liftoff")
+    fp = find_fixed_point(rmap, {"xd_c": XD_BAR, "z_c": 1.15 * math.cos(0.2), "zd_c": 1.2})
+    assert fp.converged
+    stride = simulate(target, rmap.lift(fp.x), phase="flight", stop_at="liftoff", dt_sample=0.0)
+    t_f = stride.events_of("touchdown")[0].t
+    return fp, jacobian(rmap, fp.x), t_f, fp.T - t_f
+
+
+@pytest.mark.parametrize("enlarged", [False, True])
+def test_closed_loop_multipliers_are_the_es_slips_plus_two_pitch_ones(target_gait, enlarged):
+    """P Cor. 4.4 and the text after (4.31) (P_NOTES C4): on the 5-dim lift-off
+    section the closed loop's fixed point is the ES-SLIP's on Z; its Jacobian
+    is block-triangular (Z is hybrid invariant: a COM perturbation on Z stays on
+    Z), its COM block is the ES-SLIP's Jacobian, so its multipliers are the
+    ES-SLIP's three (to 1e-6) plus two pitch multipliers, the eigenvalues of
+    e^{A(ε) T_s} [[1, T_f], [0, 1]] (η̇ = A(ε) η in stance, constant θ̇ in
+    flight), which go to 0 as ε → 0. Jacobians by central differences on the
+    closed-loop return map (hopsim.analysis.return_map), with the same steps
+    in the COM coordinates for both models."""
+    fp, J_target, t_f, t_s = target_gait
+    lam_target = np.linalg.eigvals(J_target)
+    pitch = []
+    for eps in (1.2, 0.6, 0.3):
+        plant, ctrl, _, loop = embedding(eps=eps, enlarged=enlarged)
+        rmap = ReturnMap(loop, se.liftoff_section(plant))
+        x = np.array([*fp.x, ctrl.params["theta_bar"], 0.0])
+        assert np.max(np.abs(rmap.residual(x))) < 1e-10  # the ES-SLIP's fixed point, on Z
+        J = jacobian(rmap, x)
+        assert np.max(np.abs(J[3:, :3])) < 1e-9
+        np.testing.assert_allclose(J[:3, :3], J_target, atol=1e-8)
+        om = math.sqrt(ctrl.params["K_P"]) / eps
+        A = np.array([[0.0, 1.0], [-om * om, -2.0 * om]])  # (4.49) with K_V = 2√K_P
+        predicted = expm(A * t_s) @ np.array([[1.0, t_f], [0.0, 1.0]])
+        np.testing.assert_allclose(J[3:, 3:], predicted, atol=1e-7)
+        lam = np.linalg.eigvals(J)
+        expected = np.concatenate([lam_target, np.linalg.eigvals(predicted)])
+        np.testing.assert_allclose(np.sort(np.abs(lam)), np.sort(np.abs(expected)), atol=1e-6)
+        pitch.append(np.max(np.abs(np.linalg.eigvals(J[3:, 3:]))))
+    assert pitch[0] > pitch[1] > pitch[2] and pitch[2] < 1e-2
+    np.testing.assert_allclose(pitch, [0.45791, 0.12688, 0.0017482], rtol=1e-4)  # ours, recorded

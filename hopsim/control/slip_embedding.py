@@ -43,6 +43,10 @@ r0 (−sin ψ, cos ψ) from the toe off Z too; on Z it is (4.67)–(4.68)
 (Remark 4.14).
 
 The discrete state ``psi`` holds the last ψ of (4.66) (for reports).
+
+:func:`liftoff_section` is P's Poincaré section S_s→f of the closed loop
+(text after (4.31)), five-dimensional against the ES-SLIP's three: Cor. 4.4
+says its map restricted to Z is the ES-SLIP's.
 """
 
 from __future__ import annotations
@@ -53,6 +57,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from ..hybrid.sections import Section
 from ..models.es_slip import ESSLIP, ESSLIPParams
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
@@ -278,3 +283,16 @@ class SLIPEmbedding(Controller):
         ld = -xd * s + yd * c  # (3.15) with θ̇ = 0
         phid = -(xd * c + yd * s) / leg
         return plant.stance_state(leg, psi - th, th, ld, phid, 0.0, x_toe=x_toe)
+
+
+def liftoff_section(plant) -> Section:
+    """P's section S_s→f = {r = r0} (3.13) of the ASLIP under this controller,
+    taken just after lift-off (the COM and pitch states are continuous there)
+    and reduced to (ẋ_cm, y_cm, ẏ_cm, θ, θ̇) with x_cm = 0: five-dimensional,
+    the ES-SLIP's lift-off section (ẋ_c, z_c, ż_c) plus the pitch. The leg
+    slots are the controller's to set: a closed-loop return map applies its
+    lift-off update to the lifted point (:mod:`hopsim.analysis.return_map`)."""
+    pr = plant.params
+    fixed = {"x_cm": 0.0, "l": pr.l_td, "ld": 0.0, "phi": pr.phi_td, "phid": 0.0}
+    return Section("liftoff", "liftoff", "flight", ("xd_cm", "y_cm", "yd_cm", "theta", "thetad"),
+                   fixed, angles=("theta",))  # fmt: skip
