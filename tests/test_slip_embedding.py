@@ -410,3 +410,12 @@ def test_closed_loop_multipliers_are_the_es_slips_plus_two_pitch_ones(target_gai
         pitch.append(np.max(np.abs(np.linalg.eigvals(J[3:, 3:]))))
     assert pitch[0] > pitch[1] > pitch[2] and pitch[2] < 1e-2
     np.testing.assert_allclose(pitch, [0.45791, 0.12688, 0.0017482], rtol=1e-4)  # ours, recorded
+
+
+def test_unloaded_liftoff_off_leaves_stance_at_r0_only():
+    """With ``unloaded_liftoff = 0`` the ASLIP's HGA6 guard l = l_nat never
+    fires (a closed loop lifts off at r = r0, (3.12)); with 1 it is l − l_nat."""
+    y = ASLIP().stance_state(0.95, -1.4, math.pi / 2)
+    for flag, value in ((1.0, 0.95 - 0.91), (0.0, -1.0)):
+        p = ASLIP(unloaded_liftoff=flag).pack()
+        assert a.guard(a.UNLOADED, 0.0, y, p) == pytest.approx(value)

@@ -29,7 +29,9 @@ One state for both phases, [x_cm, ẋ_cm, y_cm, ẏ_cm, θ, θ̇, l, l̇, φ, φ
   derivatives (J q̇ and J q̈ + J̇ q̇) so every sample holds the full state.
 * Lift-off, (3.12)–(3.13): r = √(L² + l² − 2 L l sin φ) reaches r0; the
   passive model leaves stance earlier, when the spring is unloaded (l = l_nat,
-  where u1 = 0 and the ground force vanishes: HGA6's open-loop rule).
+  where u1 = 0 and the ground force vanishes: HGA6's open-loop rule;
+  ``unloaded_liftoff = 0`` switches that rule off for closed loops, whose
+  lift-off is the control decision r = r0, e.g. SLIP embedding).
 * Stance-to-flight map (3.15), then the leg is set to (l^td, φ^td).
 * Ground reaction (3.9) with its sign fixed (P_NOTES E1): F^T = −u1 sin ψ −
   (u2/l) cos ψ, F^N = u1 cos ψ − (u2/l) sin ψ; the checks (3.10) F^N > 0 and
