@@ -100,7 +100,7 @@ def zero_dynamics_coordinates(leg, phi, ld, phid, thd, m, J, L):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def target_force(z1, z2, z3, z4, m, L, g, r0, theta_bar, k, dr, E_bar, K_E):
-    """(F_ES-SLIP, cos χ, r, ṙ, E) of z, P (4.56)–(4.61), (4.65)."""
+    """(F_ES-SLIP, cos χ) of z, P (4.56)–(4.61), (4.65)."""
     s, c = math.sin(z2), math.cos(z2)
     r = math.sqrt(L * L + z1 * z1 - 2.0 * L * z1 * s)
     cos_chi = (z1 - L * s) / r
@@ -108,7 +108,7 @@ def target_force(z1, z2, z3, z4, m, L, g, r0, theta_bar, k, dr, E_bar, K_E):
     y_z = z1 * math.cos(z2 + theta_bar) + L * math.sin(theta_bar)
     spring = r0 + dr - r
     E = 0.5 * m * (z3 * z3 + z1 * z1 * z4 * z4) + m * g * y_z + 0.5 * k * spring * spring
-    return k * spring - K_E * rd * (E - E_bar), cos_chi, r, rd, E
+    return k * spring - K_E * rd * (E - E_bar), cos_chi
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -125,7 +125,9 @@ def pitch_input(th, thd, theta_bar, K_P, K_V, eps):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def hip_torque(u1, leg, phi, th, thd, J, L, theta_bar, K_P, K_V, eps):
-    """u2 of P (4.42): θ̈ = v^ε for any leg force u1."""
+    """u2 of P (4.42): θ̈ = v^ε for any leg force u1. Singular where
+    l = L sin φ (L_g2 L_f h = 0), which Thm 4.3 excludes and a leg longer than
+    L never reaches (Remark 4.5)."""
     a1, a2 = decoupling(leg, phi, J, L)
     return (pitch_input(th, thd, theta_bar, K_P, K_V, eps) - a1 * u1) / a2
 
@@ -137,7 +139,7 @@ def stance_forces(y, p, at):
     leg, phi, th, thd = y[at[S.l]], y[at[S.phi]], y[at[S.theta]], y[at[S.thetad]]
     theta_bar = p[at[Q.theta_bar]]
     z1, z2, z3, z4 = zero_dynamics_coordinates(leg, phi, y[at[S.ld]], y[at[S.phid]], thd, m, J, L)
-    F, cos_chi, _, _, _ = target_force(
+    F, cos_chi = target_force(
         z1, z2, z3, z4, m, L, g, p[at[PL.r0]], theta_bar, p[at[Q.k]], p[at[Q.dr]],
         p[at[Q.E_bar]], p[at[Q.K_E]],
     )  # fmt: skip
@@ -161,8 +163,9 @@ def law(mode, t, y, p, at):
 def touchdown_leg(psi, theta, L, r0):
     """(l^td, φ^td) of P (4.67)–(4.68) for the pitch ``theta``: the leg that
     puts the COM at r0 (−sin ψ, cos ψ) from the toe. φ^td = atan2(...) − θ
-    from the toe's position relative to the hip, which is (4.68)'s arcsin on
-    its branch cos φ > 0 where the toe lands ahead of the hip line."""
+    from the toe's position relative to the hip; cos φ^td = r0 cos(ψ − θ)/l^td,
+    so it is (4.68)'s arcsin on its branch cos φ > 0 where |ψ − θ| < π/2 and
+    −π − arcsin elsewhere."""
     leg = math.sqrt(L * L + r0 * r0 + 2.0 * L * r0 * math.sin(psi - theta))
     ahead = r0 * math.sin(psi) + L * math.cos(theta)  # toe − hip, (3.6)
     below = r0 * math.cos(psi) - L * math.sin(theta)

@@ -46,20 +46,7 @@ from ..hybrid.system import HybridSystem
 from ..params import MAX_GRAVITY, MAX_LENGTH, MAX_MASS, MAX_STIFFNESS, ParameterError, Params, param
 from . import slip
 from .base import Model
-
-XC, DXC, ZC, DZC, AL, DAL, R, DR = (
-    slip.XC,
-    slip.DXC,
-    slip.ZC,
-    slip.DZC,
-    slip.AL,
-    slip.DAL,
-    slip.R,
-    slip.DR,
-)
-STATE_NAMES = slip.STATE_NAMES
-FLIGHT, STANCE = slip.FLIGHT, slip.STANCE
-TOUCHDOWN, LIFTOFF = slip.TOUCHDOWN, slip.LIFTOFF
+from .slip import AL, DAL, DR, DXC, DZC, FLIGHT, LIFTOFF, STANCE, STATE_NAMES, XC, ZC, R
 
 # the SLIP family's slots (J_c = 0, no preload, the leg held in flight), then ours
 P_M, P_K, P_R0, P_G = slip.P_M, slip.P_KR, slip.P_R0, slip.P_G
