@@ -419,3 +419,36 @@ def test_unloaded_liftoff_off_leaves_stance_at_r0_only():
     for flag, value in ((1.0, 0.95 - 0.91), (0.0, -1.0)):
         p = ASLIP(unloaded_liftoff=flag).pack()
         assert a.guard(a.UNLOADED, 0.0, y, p) == pytest.approx(value)
+
+
+def _converges(rmap, x, x_star, strides=20):
+    """Whether ``strides`` returns from ``x`` end within 1e-4 of ``x_star``."""
+    for _ in range(strides):
+        r = rmap(x)
+        if not r.ok:
+            return False
+        x = r.x
+    return bool(np.max(np.abs(x - x_star)) < 1e-4)
+
+
+def test_enlarged_rule_rejects_larger_pitch_errors(target_gait):
+    """P §4.6.1 (P_NOTES C5): the touchdown rule with the actual pitch
+    (4.75)–(4.76) enlarges the basin. A pitch error δθ at lift-off (P Fig. 4.6
+    perturbs there): with (4.67)–(4.68) δθ = +0.2 and −0.1 rad fall within a
+    few strides (the leg lands δθ off its angle); with (4.75)–(4.76) the same
+    errors, and ±0.3 rad, return to the gait. (On a 0.05 rad grid ours rejects
+    up to +0.10 / −0.05 rad with the first rule, beyond +0.40 / −0.30 with the
+    second.)"""
+    fp, _, _, _ = target_gait
+    x_star = np.array([*fp.x, math.pi / 2, 0.0])
+    maps = {}
+    for enlarged in (False, True):
+        plant, _, _, loop = embedding(enlarged=enlarged)
+        maps[enlarged] = ReturnMap(loop, se.liftoff_section(plant))
+    for d_theta in (0.2, -0.1):
+        x = x_star + np.array([0.0, 0.0, 0.0, d_theta, 0.0])
+        assert not _converges(maps[False], x, x_star)
+        assert _converges(maps[True], x, x_star)
+    for d_theta in (0.3, -0.3, 0.05):
+        assert _converges(maps[True], x_star + np.array([0, 0, 0, d_theta, 0]), x_star)
+    assert _converges(maps[False], x_star + np.array([0, 0, 0, 0.05, 0]), x_star)
