@@ -282,8 +282,6 @@ class ESSLIP(Model):
 
 
 def _slip_checker(model: ESSLIP) -> slip.SLIP:
-    """The SLIP with the ES-SLIP's leg (r0, ψ̄): its start checks are ours."""
+    """The SLIP with the ES-SLIP's leg (r0, ψ̄): its stance checks are ours."""
     pr = model.params
-    if not abs(pr.psi_bar) < math.pi / 2:
-        raise ParameterError(f"psi_bar must lie in (−π/2, π/2), got {pr.psi_bar}")
     return slip.SLIP(m=pr.m, K_r=pr.k, r0=pr.r0, g=pr.g, alpha_TD=pr.psi_bar)
