@@ -67,7 +67,7 @@ STATE_NAMES = ("x_cm", "xd_cm", "y_cm", "yd_cm", "theta", "thetad", "l", "ld", "
 # flat parameter array; the first four are the generated module's
 P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU, P_UNLOADED = range(12)
 N_P = 12
-PARAM_SLOTS = (
+PARAM_SLOTS = (  # the entries of pack(), by name (controllers read them)
     "m",
     "J",
     "L",
@@ -80,7 +80,7 @@ PARAM_SLOTS = (
     "phi_td",
     "mu_s",
     "unloaded_liftoff",
-)  # pack(), by name for controllers; fmt: skip
+)
 assert eqs.PARAMETERS == ("m", "J", "L", "g")
 
 FLIGHT, STANCE = 0, 1
