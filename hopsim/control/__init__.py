@@ -7,6 +7,7 @@ from .event_lqr import EventLQRController
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 from .raibert import RaibertController
+from .slip_embedding import SLIPEmbedding
 
 CONTROLLERS: dict[str, type[Controller]] = {
     c.name: c
@@ -16,6 +17,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
         EventLQRController,
         HyonEmuraController,
         RaibertController,
+        SLIPEmbedding,
     )
 }
 
@@ -28,5 +30,6 @@ __all__ = [
     "EventLQRController",
     "HyonEmuraController",
     "RaibertController",
+    "SLIPEmbedding",
     "close_loop",
 ]
