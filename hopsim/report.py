@@ -136,6 +136,10 @@ def _run_kind(
         from .comparison import run_comparison_scenario
 
         return run_comparison_scenario(scenario, out, backend, figures)
+    if scenario.kind == "event-lqr":
+        from .event_lqr_scenario import run_event_lqr_scenario
+
+        return run_event_lqr_scenario(scenario, out, backend, figures, animation)
     model = scenario.build_model()
     y0 = scenario.initial_state(model)
     log.info(

@@ -24,6 +24,8 @@ along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
 of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17. ``kind =
 "passive-gaits"`` computes the monopod's passive gaits over speed, S Fig. 60–62
 (``[passive-gaits]``, see :class:`hopsim.analysis.passive_gaits.Options`).
+``kind = "event-lqr"`` stabilises a gait by an event-based LQR
+(``[event-lqr]``, see :mod:`hopsim.event_lqr_scenario`).
 
 A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
 Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
@@ -301,12 +303,13 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
     kind = str(data.get("kind", "simulate"))
-    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits", "comparison")
+    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits", "comparison",
+             "event-lqr")  # fmt: skip
     if kind not in kinds:
         raise ParameterError(f"{source}: kind must be one of {kinds}, got {kind!r}")
-    with_options = ("family", "basin", "passive-gaits", "comparison")
+    with_options = ("family", "basin", "passive-gaits", "comparison", "event-lqr")
     options = dict(data.get(kind, {})) if kind in with_options else {}
-    if kind in ("family", "basin") and not options:
+    if kind in ("family", "basin", "event-lqr") and not options:
         raise ParameterError(f"{source}: a {kind} scenario needs a [{kind}] table")
     if kind == "passive-gaits":  # S §5.3.1; bad options fail here, at load
         from ..analysis.passive_gaits import Options
