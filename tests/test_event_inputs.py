@@ -16,7 +16,7 @@ import pytest
 from hopsim import SLIP, ParameterError, PitchingSLIP, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, jacobian
 from hopsim.analysis.stability import input_jacobians
-from hopsim.analysis.variational import exact_input_jacobian, stride_sensitivity
+from hopsim.analysis.variational import exact_input_jacobian
 from hopsim.control import EnergyMomentumController, close_loop
 
 ALPHA = 0.3011  # S §4.1.4, the unstable gait
@@ -138,5 +138,3 @@ def test_closed_loop_map_stabilises_the_gait(pitching_loop):
     tr = simulate(loop, rmap.lift(x), stop_at="apex", disable=rmap.disable,
                   rtol=rmap.rtol, atol=rmap.atol, dt_sample=0.0)  # fmt: skip
     assert r.ok and np.array_equal(r.y, tr.events[-1].y_before)
-    with pytest.raises(ParameterError, match="updates a controller"):
-        stride_sensitivity(rmap, x)

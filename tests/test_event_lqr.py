@@ -16,6 +16,7 @@ import pytest
 from hopsim import SLIP, ParameterError, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, jacobian
 from hopsim.analysis.event_lqr import design_event_lqr, dlqr
+from hopsim.analysis.variational import exact_jacobian
 from hopsim.control import CONTROLLERS, close_loop
 from hopsim.control.event_lqr import EventLQRController
 from hopsim.models.slip import energy
@@ -129,3 +130,5 @@ def test_registered_and_misuse(slip_design):
         EventLQRController.for_design(model, design, model.sections()["apex"])
     with pytest.raises(ParameterError, match="no event inputs"):
         design_event_lqr(ReturnMap(model, section), design.x_bar)
+    with pytest.raises(ParameterError, match="declares no derivatives"):
+        exact_jacobian(ReturnMap(slip_design[4], section), design.x_bar)

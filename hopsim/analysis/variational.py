@@ -105,6 +105,10 @@ def saltation_matrix(
     else:
         f_plus = _field(system, system.phase_index(guard.target), t, y_plus, p)
     dR = np.asarray(der.dRdy(k, t, y_minus, p), dtype=float)
+    if der.dupdate is not None and guard.target is not None:  # then the event update
+        y_reset = np.empty(len(y_minus))
+        system.reset(k, t, y_minus, p, y_reset)
+        dR = np.asarray(der.dupdate(k, t, y_reset, p), dtype=float) @ dR
     dg = np.asarray(der.dgdy(k, t, y_minus, p), dtype=float)
     rate = float(dg @ f_minus)  # dg/dt along the flow; 0 means grazing
     return dR + np.outer(f_plus - dR @ f_minus, dg) / rate
@@ -306,30 +310,36 @@ def stride_sensitivity(
     the stride's event log comes from :func:`hopsim.simulate`."""
     x = np.asarray(x, dtype=float)
     model, section = rmap.model, rmap.section
-    if rmap.event_update:
-        raise ParameterError(
-            f"{model.name} updates a controller at events; exact Jacobians hold for a fixed "
-            "parameter array (for an event-based gain use hopsim.analysis.event_lqr)"
-        )
     system = model.system
-    der = derivatives_of(model)
+    der = derivatives_of(model) if not rmap.event_update or model.derivatives else None
+    if der is None:
+        raise ParameterError(
+            f"{model.name} updates a controller at events that declares no derivatives "
+            "(for an event-based gain use A - B K of hopsim.analysis.event_lqr)"
+        )
     beta = rmap.input_values() if beta is None else np.asarray(beta, dtype=float)
     where, slots, cols = _parameter_inputs(rmap, der)
+    if slots and der.dupdate is not None:
+        raise ParameterError("exact ∂P/∂β of a closed loop's parameters is not implemented")
     n, d, m = system.n, len(x), len(beta)
     nan = np.full((d, d), np.nan)
     nan_b = np.full((d, m), np.nan)
     y0 = rmap.lift(x, beta)
     L = lift_jacobian(rmap, x, beta)
+    k_section = system.guard_index(section.guard)
+    if rmap.event_update:  # the point is before the section's update: apply it
+        L = np.asarray(der.dupdate(k_section, 0.0, y0, rmap.p), dtype=float) @ L
+        y0 = y0.copy()
+        system.on_event(k_section, 0.0, y0, rmap.p.copy())
     changes = {rmap.inputs[j]: float(beta[j]) for j in where}
     run_model = type(model)(model.params.replace(**changes)) if changes else model
     try:
         tr = simulate(run_model, y0, phase=section.phase, t_end=rmap.t_max,
                       stop_at=section.guard, disable=rmap.disable, rtol=rmap.rtol, atol=rmap.atol,
-                      dt_sample=0.0)  # fmt: skip
+                      dt_sample=0.0, z0=rmap.p[len(model.pack()):])  # fmt: skip
     except ParameterError as err:  # the lifted point is no admissible start
         return Sensitivity(x, nan, np.full((n, n), np.nan), L, np.nan, y0, Status.FELL, str(err),
                            input_jacobian=nan_b)  # fmt: skip
-    k_section = system.guard_index(section.guard)
     last = tr.events[-1] if tr.events else None
     if tr.outcome.status != Status.COMPLETED or last is None or last.guard != section.guard:
         y_end = last.y_after if last is not None else y0

@@ -50,12 +50,22 @@ def no_memory(mode, t, y, p, u, dy, at):  # pragma: no cover - trivial
 class ControlFunctions:
     """A controller's module-level jitted law, update and memory rates;
     ``acts_in_flight``: the law gives inputs in flight (then the closed-form
-    flight of the plant no longer holds)."""
+    flight of the plant no longer holds). Optional first derivatives, for
+    exact Jacobians of its closed loops
+    (:attr:`hopsim.control.closed_loop.ClosedLoop.derivatives`):
+    ``dudy(mode, t, y, p, at) -> (n_u, n)`` of the law, ``drates(mode, t, y,
+    p, at) -> (n_memory, n)`` of the memory rates (which must not read the
+    inputs) and ``dupdate(k, t, y, p, at) -> (n, n)`` of the update's action
+    on the state (an update that writes discrete states read by the law is
+    not differentiated)."""
 
     law: Callable
     update: Callable
     memory_rates: Callable = no_memory
     acts_in_flight: bool = False
+    dudy: Callable | None = None
+    drates: Callable | None = None
+    dupdate: Callable | None = None
 
 
 class Controller:

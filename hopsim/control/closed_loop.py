@@ -24,6 +24,7 @@ from ..models.base import Model
 from ..params import ParameterError
 from . import closed_loop_template
 from .base import Controller
+from .closed_loop_derivatives import closed_loop_derivatives
 from .layout import resolve
 
 
@@ -199,6 +200,13 @@ class ClosedLoop(Model):
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
         return self.plant.drawing(y[: len(self.plant.state_names)], mode)
+
+    @property
+    def derivatives(self):
+        """Exact ∂f/∂y, ∂g/∂y, ∂R/∂y and the update's ∂U/∂y of the closed loop
+        (:mod:`.closed_loop_derivatives`), or ``None`` where the plant or the
+        controller declares none."""
+        return closed_loop_derivatives(self)
 
     def sections(self) -> dict[str, Section]:
         """The plant's sections with the controller's continuous states as

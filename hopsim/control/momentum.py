@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..models.slip import energy, foot_momentum
+from ..models.slip_derivatives import denergy, dfoot_momentum
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .layout import Layout
@@ -70,13 +72,53 @@ def update(k, t, y, p, at):
         y[at[L.memory.l_int]] = 0.0
 
 
+@njit
+def dudy(mode, t, y, p, at):
+    """∂(f, τ)/∂y of :func:`law`: in stance ∂f = −γ_E (ṙ ∂E + (E − E_des) ∂ṙ),
+    ∂τ = sign D_l (∂l_f − tracking ∂l_int); 0 in flight."""
+    J = np.zeros((2, y.shape[0]))
+    if mode != at[L.phase.stance]:
+        return J
+    gamma, D = p[at[L.param.gamma_E]], p[at[L.param.sign]] * p[at[L.param.D_l]]
+    rd = y[at[L.state.rd]]
+    dE, dl = denergy(mode, y, p), dfoot_momentum(mode, y, p)
+    J[0, : dE.shape[0]] = -gamma * rd * dE
+    J[0, at[L.state.rd]] -= gamma * (energy(mode, y, p) - p[at[L.param.E_des]])
+    J[1, : dl.shape[0]] = D * dl
+    if p[at[L.param.tracking]] != 0.0:
+        J[1, at[L.memory.l_int]] -= D
+    return J
+
+
+@njit
+def drates(mode, t, y, p, at):
+    """∂/∂y of :func:`memory_rates`: of m g r sin α in stance."""
+    J = np.zeros((1, y.shape[0]))
+    if mode == at[L.phase.stance]:
+        mg = p[at[L.plant.m]] * p[at[L.plant.g]]
+        al, r = y[at[L.state.alpha]], y[at[L.state.r]]
+        J[0, at[L.state.alpha]] = mg * r * math.cos(al)
+        J[0, at[L.state.r]] = mg * math.sin(al)
+    return J
+
+
+@njit
+def dupdate(k, t, y, p, at):
+    """∂/∂y of :func:`update`: l_int ← 0 at touchdown."""
+    J = np.eye(y.shape[0])
+    if k == at[L.guard.touchdown]:
+        J[at[L.memory.l_int], at[L.memory.l_int]] = 0.0
+    return J
+
+
 class EnergyMomentumController(Controller):
     name = "energy-momentum"
     title = "energy and angular-momentum regulation"
     source = "Stivala (2023) §4.2.4, eq. (41)–(47)"
     input_names = ("f", "tau")
     layout = LAYOUT
-    functions = ControlFunctions(law, update, memory_rates)
+    functions = ControlFunctions(law, update, memory_rates, dudy=dudy, drates=drates,
+                                 dupdate=dupdate)  # fmt: skip
 
     def __init__(
         self,

@@ -22,6 +22,11 @@ class Derivatives:
     event inputs of a return map, P (4.73)): ``dfdp(mode, t, y, p) -> (n, m)``,
     ``dgdp(k, t, y, p) -> (m,)``, ``dRdp(k, t, y, p) -> (n, m)`` and, with
     ``dflow``, ``dflowdp(mode, tau, y0, p) -> (n, m)``, one column per name.
+
+    ``dupdate(k, t, y, p) -> (n, n)``: ∂/∂y of an event update that writes the
+    state after the reset (a closed loop's controller,
+    :mod:`hopsim.control.closed_loop_derivatives`); ``dRdy`` is then the
+    reset's alone.
     """
 
     dfdy: Callable
@@ -33,3 +38,22 @@ class Derivatives:
     dgdp: Callable | None = None
     dRdp: Callable | None = None
     dflowdp: Callable | None = None
+    dupdate: Callable | None = None
+
+
+@dataclass(frozen=True)
+class ActuatedDerivatives:
+    """First derivatives of a plant with inputs u (a tuple, one entry per
+    input), for exact Jacobians of its closed loops
+    (:attr:`hopsim.control.closed_loop.ClosedLoop.derivatives`):
+    ``dfdy(mode, t, y, p, u)`` and ``dfdu(mode, t, y, p, u) -> (n, n_u)`` of
+    ``dynamics``, ``dgdy(k, t, y, p, u)`` and ``dgdu(k, t, y, p, u) -> (n_u,)``
+    of ``actuated_guard``; ``dRdy`` and ``dflow`` as in :class:`Derivatives`
+    (resets and closed-form phases take no inputs)."""
+
+    dfdy: Callable
+    dfdu: Callable
+    dgdy: Callable
+    dgdu: Callable
+    dRdy: Callable
+    dflow: Callable | None = None

@@ -353,6 +353,13 @@ class _SLIPFamily(Model):
 
         return DERIVATIVES
 
+    @property
+    def actuated_derivatives(self):
+        """The same with inputs, for closed loops (:mod:`.slip_derivatives`)."""
+        from .slip_derivatives import ACTUATED
+
+        return ACTUATED
+
     J_c_default = 0.0
     preload = 0.0
     fixed_angle = 0.0

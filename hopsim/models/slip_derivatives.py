@@ -32,7 +32,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..hybrid.derivatives import Derivatives
+from ..hybrid.derivatives import ActuatedDerivatives, Derivatives
 from .slip import (
     AL,
     APEX,
@@ -52,7 +52,9 @@ from .slip import (
     P_JC,
     P_KR,
     P_M,
+    P_PRELOAD,
     P_R0,
+    STANCE,
     TOUCHDOWN,
     XC,
     ZC,
@@ -75,16 +77,17 @@ def _flight_matrix():
 
 
 @njit(cache=True)
-def stance_acceleration_gradients(y, p):
-    """∂(α̈, r̈)/∂(α, α̇, r, ṙ) of S eq. (49) (eq. (24)/(31) for J_c = 0, no preload):
+def stance_acceleration_gradients(y, p, f=0.0, tau=0.0):
+    """∂(α̈, r̈)/∂(α, α̇, r, ṙ) of S eq. (49) (eq. (24)/(31) for J_c = 0, no
+    preload) with leg force f and torque τ held (eq. (36)):
 
-        α̈ = (−2 m r ṙ α̇ + m g r sin α) / (J_c + m r²),
-        r̈ = r α̇² − g cos α + preload·g − (K_r/m)(r − r0).
+        α̈ = (−2 m r ṙ α̇ + m g r sin α + τ) / (J_c + m r²),
+        r̈ = r α̇² − g cos α + preload·g − (K_r/m)(r − r0) + f/m.
 
     Returns (α̈, r̈, grad α̈, grad r̈), the gradients in the order (α, α̇, r, ṙ)."""
     m, K_r, g, J_c = p[P_M], p[P_KR], p[P_G], p[P_JC]
     dal, r, dr = y[DAL], y[R], y[DR]
-    ddal, ddr, s, c = stance_accelerations(y, p)
+    ddal, ddr, s, c = stance_accelerations(y, p, f, tau)
     inertia = J_c + m * r * r
     d_ddal = np.empty(4)
     d_ddal[0] = m * g * r * c / inertia
@@ -101,8 +104,8 @@ def stance_acceleration_gradients(y, p):
 
 
 @njit(cache=True)
-def _stance_matrix(y, p):
-    """∂f/∂y in stance. Only (α, α̇, r, ṙ) enter the stance field; the COM slots
+def _stance_matrix(y, p, f=0.0, tau=0.0):
+    """∂f/∂y in stance (inputs f, τ held). Only (α, α̇, r, ṙ) enter the stance field; the COM slots
     are the kinematics of x_c = x_f − r sin α, z_c = r cos α:
 
         ẋ_c = −ṙ s − r α̇ c,                      ż_c = ṙ c − r α̇ s,
@@ -111,7 +114,7 @@ def _stance_matrix(y, p):
     differentiated explicitly in (α, α̇, r, ṙ) and through (α̈, r̈) by the chain rule."""
     dal, r, dr = y[DAL], y[R], y[DR]
     s, c = math.sin(y[AL]), math.cos(y[AL])
-    ddal, ddr, d_ddal, d_ddr = stance_acceleration_gradients(y, p)
+    ddal, ddr, d_ddal, d_ddr = stance_acceleration_gradients(y, p, f, tau)
     cols = (AL, DAL, R, DR)
     J = np.zeros((N, N))
     # velocity rows: ∂/∂α of (ẋ_c, ż_c) is (−ż_c, ẋ_c) (a rotation of the leg)
@@ -235,6 +238,86 @@ def dRdy(k, t, y, p):
     return np.eye(N)
 
 
+# --------------------------------------------------------------------------- with inputs
+
+
+@njit(cache=True)
+def dfdy_u(mode, t, y, p, u):
+    """∂f/∂y of ``slip.dynamics`` with the inputs u = (f, τ) held."""
+    if mode == FLIGHT:
+        return _flight_matrix()
+    return _stance_matrix(y, p, u[0], u[1])
+
+
+@njit(cache=True)
+def dfdu(mode, t, y, p, u):
+    """∂f/∂u (8 × 2) of ``slip.dynamics`` (S eq. (36), (49)): in stance
+    ∂α̈/∂τ = 1/(J_c + m r²), ∂r̈/∂f = 1/m, into the COM accelerations through
+    ẍ_c = … − r c α̈ − s r̈, z̈_c = … − r s α̈ + c r̈; no effect in flight."""
+    J = np.zeros((N, 2))
+    if mode == FLIGHT:
+        return J
+    m, J_c = p[P_M], p[P_JC]
+    r, s, c = y[R], math.sin(y[AL]), math.cos(y[AL])
+    dal_tau = 1.0 / (J_c + m * r * r)
+    dr_f = 1.0 / m
+    J[DAL, 1], J[DR, 0] = dal_tau, dr_f
+    J[DXC, 0], J[DXC, 1] = -s * dr_f, -r * c * dal_tau
+    J[DZC, 0], J[DZC, 1] = c * dr_f, -r * s * dal_tau
+    return J
+
+
+@njit(cache=True)
+def dgdy_u(k, t, y, p, u):
+    """∂g/∂y of ``slip.actuated_guard`` k with the inputs held: only the
+    normal force (contact lost) reads them."""
+    if k == CONTACT_LOST:
+        return p[P_M] * _stance_matrix(y, p, u[0], u[1])[DZC]
+    return dgdy(k, t, y, p)
+
+
+@njit(cache=True)
+def dgdu(k, t, y, p, u):
+    """∂g/∂u of ``slip.actuated_guard`` k: m ∂z̈_c/∂u for the normal force."""
+    if k == CONTACT_LOST:
+        return p[P_M] * dfdu(STANCE, t, y, p, u)[DZC]
+    return np.zeros(2)
+
+
+@njit(cache=True)
+def denergy(mode, y, p):
+    """∂E/∂y of ``slip.energy`` (S eq. (37) with J_c and the preload)."""
+    m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
+    G = np.zeros(N)
+    G[DAL] = J_c * y[DAL]
+    G[R] = K_r * (y[R] - r0 - pre * m * g / K_r)
+    if mode == STANCE:
+        r, s, c = y[R], math.sin(y[AL]), math.cos(y[AL])
+        G[DR] = m * y[DR]
+        G[DAL] += m * r * r * y[DAL]
+        G[R] += m * r * y[DAL] * y[DAL] + m * g * c
+        G[AL] = -m * g * r * s
+    else:
+        G[DXC], G[DZC], G[ZC] = m * y[DXC], m * y[DZC], m * g
+    return G
+
+
+@njit(cache=True)
+def dfoot_momentum(mode, y, p):
+    """∂l_f/∂y of ``slip.foot_momentum`` (S eq. (39))."""
+    m, r0, J_c = p[P_M], p[P_R0], p[P_JC]
+    G = np.zeros(N)
+    if mode == STANCE:
+        G[DAL] = J_c + m * y[R] * y[R]
+        G[R] = 2.0 * m * y[R] * y[DAL]
+        return G
+    s, c = math.sin(y[AL]), math.cos(y[AL])
+    G[DAL] = J_c
+    G[DZC], G[DXC] = -m * r0 * s, -m * r0 * c
+    G[AL] = -m * r0 * (c * y[DZC] - s * y[DXC])
+    return G
+
+
 @njit(cache=True)
 def dfdp(mode, t, y, p):
     """∂f/∂α_TD: no field reads α_TD."""
@@ -266,3 +349,4 @@ DERIVATIVES = Derivatives(
     dfdy, dgdy, dRdy, dflow, params=("alpha_TD",), dfdp=dfdp, dgdp=dgdp, dRdp=dRdp,
     dflowdp=dflowdp,
 )  # fmt: skip
+ACTUATED = ActuatedDerivatives(dfdy_u, dfdu, dgdy_u, dgdu, dRdy, dflow)
