@@ -91,6 +91,8 @@ def test_misuse_raises(slip_gait):
         ReturnMap(model, "apex", inputs=("xd_c",))
     with pytest.raises(ParameterError, match="no parameter"):
         ReturnMap(model, "apex", inputs=("gain",))
+    with pytest.raises(ParameterError, match="z0 must hold 0"):
+        ReturnMap(model, "apex", z0=[1.0])
     rmap = ReturnMap(model, "apex", inputs=("alpha_TD",))
     with pytest.raises(ParameterError, match="rows"):
         rmap.batch(np.zeros((2, 2)) + slip_gait[2], np.zeros((1, 1)))

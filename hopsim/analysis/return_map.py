@@ -158,7 +158,13 @@ class ReturnMap:
         self.event_update = system.on_event is not no_update
         if z0 is None:
             z0 = model.discrete_state(sec.lift(names, np.zeros(len(sec.coords))))
-        self.p = np.concatenate([model.pack(), np.asarray(z0, dtype=float)])
+        z0 = np.asarray(z0, dtype=float)
+        if z0.shape != (len(model.discrete_names),) or not np.all(np.isfinite(z0)):
+            raise ParameterError(
+                f"z0 must hold {len(model.discrete_names)} finite discrete state(s) "
+                f"({', '.join(model.discrete_names) or 'none'}) for {model.name}, got {z0}"
+            )
+        self.p = np.concatenate([model.pack(), z0])
         self._compiled = kernel_cache.load(
             return_map_template,
             {

@@ -280,7 +280,7 @@ class Sensitivity:
     ``jacobian``: ∂P/∂x (NaN if the stride does not return); ``input_jacobian``:
     ∂P/∂β in the map's event inputs (d × number of inputs); ``phi``: the full
     state sensitivity from the lifted start to the section state (projected, and
-    after the reset if the section is after it); ``lift``: ∂y0/∂x; ``events``:
+    after the reset if the section is after it); ``lift``: ∂y0/∂(x, β); ``events``:
     the guards passed, in order; ``T``: return time; ``y``: the section state
     reached; ``status`` and ``reason``: how the stride ended.
     """
