@@ -18,6 +18,7 @@ from hopsim.analysis import ReturnMap, find_fixed_point, jacobian
 from hopsim.analysis.stability import input_jacobians
 from hopsim.analysis.variational import exact_input_jacobian
 from hopsim.control import EnergyMomentumController, close_loop
+from hopsim.models.slip import energy
 
 ALPHA = 0.3011  # S §4.1.4, the unstable gait
 MAP_TOL = 1e-6  # exact vs central differences, relative to max(1, max |J|)
@@ -140,3 +141,28 @@ def test_closed_loop_map_stabilises_the_gait(pitching_loop):
     tr = simulate(loop, rmap.lift(x), stop_at="apex", disable=rmap.disable,
                   rtol=rmap.rtol, atol=rmap.atol, dt_sample=0.0)  # fmt: skip
     assert r.ok and np.array_equal(r.y, tr.events[-1].y_before)
+
+
+def test_state_input_on_the_energy_level(pitching_loop):
+    """An input that sets a coordinate the section fixes (the pitching-SLIP's
+    leg rate at apex) on the apex section on the gait's energy level (z_c
+    completed from E): P(x, β) equals the plain map from the point with that
+    coordinate, and exact ∂P/∂x, ∂P/∂β agree with central differences."""
+    plant, (xd, z, al, dal) = pitching_loop[0].plant, pitching_loop[1]
+    E = float(energy(0, ReturnMap(plant, "apex").lift(pitching_loop[1]), plant.pack()))
+    section = plant.energy_section(E, {"alphad": dal})
+    assert section.coords == ("xd_c", "alpha")
+    rmap = ReturnMap(plant, section, inputs=("alphad",))
+    x = np.array([xd, al])
+    r = rmap(x, [dal + 0.1])
+    full = ReturnMap(plant, "apex")(np.array([xd, z, al, dal + 0.1]))
+    np.testing.assert_allclose(r.x, full.x[[0, 2]], rtol=0, atol=1e-9)  # z_c from E, to roundoff
+    # the map is strongly curved in ẋ_c here (the central difference's error,
+    # h², is 2e-2 at the default step h = 1e-4 relative and falls 100× per 10×
+    # smaller step, 2e-6 at 1e-6, for |J| up to 173): the exact one is the reference
+    A_fd, B_fd = input_jacobians(rmap, x, step=1e-6)
+    A, B = exact_input_jacobian(rmap, x)
+    assert_close(A, A_fd)
+    assert_close(B, B_fd)
+    with pytest.raises(ParameterError, match="fixed coordinates"):
+        plant.energy_section(E, {"z_c": z})
