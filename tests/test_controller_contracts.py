@@ -146,3 +146,26 @@ def test_discrete_state_held_between_events(runs, name):
         at_t = int(np.searchsorted(times, t, side="right"))  # and at t
         candidates = [values[k] for k in range(before, at_t + 1)]
         assert any(np.array_equal(z, c) for c in candidates), (t, z)
+
+
+@pytest.mark.parametrize("name", sorted(CONTROLLERS))
+def test_closed_loop_sections_reduce_and_lift_back(runs, name):
+    """The loop's sections (the plant's plus the controller's continuous
+    states): a state the run reaches there, reduced, lifted and reduced again
+    gives the same point."""
+    loop, traj, _ = runs[name]
+    names = loop.state_names
+    checked = 0
+    for sec in loop.sections().values():
+        assert sec.coords[len(sec.coords) - len(loop.controller.state_names) :] == (
+            loop.controller.state_names
+        )
+        hits = [e for e in traj.events if e.guard == sec.guard]
+        if not hits:
+            continue
+        y = hits[0].y_after if sec.after else hits[0].y_before
+        x = sec.reduce(names, y)
+        x_again = sec.reduce(names, ReturnMap(loop, sec).lift(x), reference=x)
+        np.testing.assert_allclose(x_again, x, rtol=0, atol=1e-12)
+        checked += 1
+    assert checked or not loop.plant.sections(), f"{name}: the run reaches no section"
