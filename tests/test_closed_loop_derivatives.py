@@ -6,7 +6,8 @@ functions; then the return maps of the S §4.2.4 closed loop (the regulator
 on the pitching-SLIP's Table 12 gait and on the body-SLIP, with and without
 the tracked set point of eq. (45)–(47)) by the variational equations against
 central differences, to 1e-6 (relative to max(1, max |J|)), on the apex and
-TD⁺ sections (the integral's reset at touchdown is the controller's update)."""
+TD⁺ sections (the integral's reset at touchdown is the controller's update),
+in the state and in the regulator's set points and gains."""
 
 from __future__ import annotations
 
@@ -15,7 +16,9 @@ import pytest
 
 from hopsim import BodySLIP, PitchingSLIP, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, jacobian
-from hopsim.analysis.variational import exact_jacobian
+from hopsim.analysis.event_lqr import design_event_lqr
+from hopsim.analysis.stability import input_jacobians
+from hopsim.analysis.variational import exact_input_jacobian, exact_jacobian
 from hopsim.control import EnergyMomentumController, close_loop
 from hopsim.models import slip
 from hopsim.models import slip_derivatives as sd
@@ -113,3 +116,44 @@ def test_closed_loop_map_exact_against_central_differences(loop_and_point, secti
     assert np.max(np.abs(J - J_fd)) <= MAP_TOL * max(1.0, float(np.abs(J).max()))
     if section == "touchdown" or not loop.controller.params["tracking"]:
         assert np.all(J[:, -1] == 0.0)  # l_int is reset before it acts
+
+
+SET_POINTS = ("E_des", "l_f_des", "gamma_E", "D_l")
+
+
+@pytest.mark.parametrize("section", ["apex", "touchdown"])
+def test_closed_loop_input_jacobian_in_the_set_points(loop_and_point, section):
+    """∂P/∂β with β the regulator's set points and gains (∂f/∂p = ∂f/∂u ∂u/∂p
+    through the law's dudp), exact against central differences."""
+    loop, x_apex = loop_and_point
+    disable = ("contact_lost",)
+    rmap = ReturnMap(loop, section, inputs=SET_POINTS, disable=disable)
+    x = x_apex
+    if section == "touchdown":
+        tr = simulate(loop, ReturnMap(loop, "apex").lift(x_apex), stop_at="touchdown",
+                      dt_sample=0.0, disable=disable)  # fmt: skip
+        x = rmap.section.reduce(loop.state_names, tr.events[-1].y_after)
+    A, B = exact_input_jacobian(rmap, x)
+    A_fd, B_fd = input_jacobians(rmap, x)
+    assert np.max(np.abs(B)) > 0.1  # the set points act within one stride
+    for J, J_fd in ((A, A_fd), (B, B_fd)):
+        assert np.max(np.abs(J - J_fd)) <= MAP_TOL * max(1.0, float(np.abs(J).max()))
+    np.testing.assert_array_equal(A, exact_jacobian(rmap, x))
+
+
+def test_event_lqr_on_the_set_points():
+    """Per-stride updates of E_des and l_f,des on top of the regulator of
+    S §4.2.4 on the Table 12 gait (a design only: no controller writes another
+    controller's parameters yet): the closed loop's multipliers shrink."""
+    cls, guess = GAITS["pitching-slip"]
+    plant = cls()
+    apex = ReturnMap(plant, "apex")
+    fp = find_fixed_point(apex, guess, hold=["xd_c"])
+    stride = simulate(plant, apex.lift(fp.x), stop_at="apex")
+    loop = close_loop(plant, EnergyMomentumController.for_gait(plant, stride, gamma_E=3.0, D_l=6.0))
+    rmap = ReturnMap(loop, "apex", inputs=("E_des", "l_f_des"), disable=("contact_lost",))
+    design = design_event_lqr(rmap, np.concatenate([fp.x, [0.0]]))
+    assert design.method == "exact"
+    regulator = float(np.max(np.abs(design.open_loop_multipliers)))
+    assert 0.8 < regulator < 0.9  # the regulator alone
+    assert design.max_abs < 0.6

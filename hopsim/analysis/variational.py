@@ -226,6 +226,15 @@ class _WithInputs:
         self.base.flow(mode, tau, y0[: self.n], p, out[: self.n])
         out[self.n :] = y0[self.n :]
 
+    def reset(self, k, t, y, p, out):
+        self.base.reset(k, t, y[: self.n], p, out[: self.n])
+        out[self.n :] = y[self.n :]
+
+    def dupdate(self, k, t, y, p):
+        out = np.eye(self.n + self.m)
+        out[: self.n, : self.n] = self.der.dupdate(k, t, y[: self.n], p)
+        return out
+
     def dfdy(self, mode, t, y, p):
         A = self._grow(
             self.der.dfdy(mode, t, y[: self.n], p), self.der.dfdp(mode, t, y[: self.n], p)
@@ -247,7 +256,8 @@ class _WithInputs:
 
     @property
     def derivatives(self) -> Derivatives:
-        return Derivatives(self.dfdy, self.dgdy, self.dRdy, self.dflow if self.der.dflow else None)
+        return Derivatives(self.dfdy, self.dgdy, self.dRdy, self.dflow if self.der.dflow else None,
+                           dupdate=self.dupdate if self.der.dupdate else None)  # fmt: skip
 
 
 def _parameter_inputs(rmap: ReturnMap, der: Derivatives) -> tuple[list[int], list[int], list[int]]:
@@ -319,20 +329,25 @@ def stride_sensitivity(
         )
     beta = rmap.input_values() if beta is None else np.asarray(beta, dtype=float)
     where, slots, cols = _parameter_inputs(rmap, der)
-    if slots and der.dupdate is not None:
-        raise ParameterError("exact ∂P/∂β of a closed loop's parameters is not implemented")
+
     n, d, m = system.n, len(x), len(beta)
     nan = np.full((d, d), np.nan)
     nan_b = np.full((d, m), np.nan)
     y0 = rmap.lift(x, beta)
     L = lift_jacobian(rmap, x, beta)
     k_section = system.guard_index(section.guard)
+    p = rmap.p.copy()
+    p[slots] = beta[where]
     if rmap.event_update:  # the point is before the section's update: apply it
-        L = np.asarray(der.dupdate(k_section, 0.0, y0, rmap.p), dtype=float) @ L
+        L = np.asarray(der.dupdate(k_section, 0.0, y0, p), dtype=float) @ L
         y0 = y0.copy()
-        system.on_event(k_section, 0.0, y0, rmap.p.copy())
+        system.on_event(k_section, 0.0, y0, p.copy())
     changes = {rmap.inputs[j]: float(beta[j]) for j in where}
-    run_model = type(model)(model.params.replace(**changes)) if changes else model
+    run_model = model
+    if changes and hasattr(model, "with_controller_params"):  # a closed loop's set points
+        run_model = model.with_controller_params(**changes)
+    elif changes:
+        run_model = type(model)(model.params.replace(**changes))
     try:
         tr = simulate(run_model, y0, phase=section.phase, t_end=rmap.t_max,
                       stop_at=section.guard, disable=rmap.disable, rtol=rmap.rtol, atol=rmap.atol,
@@ -346,8 +361,6 @@ def stride_sensitivity(
         return Sensitivity(x, nan, np.full((n, n), np.nan), L, tr.t_final, y_end,
                            tr.outcome.status, tr.outcome.reason,
                            tuple(e.guard for e in tr.events), input_jacobian=nan_b)  # fmt: skip
-    p = rmap.p.copy()
-    p[slots] = beta[where]
     if slots:  # β appended to the state as constants
         aug = _WithInputs(system, der, cols)
         sys_a, der_a = aug, aug.derivatives

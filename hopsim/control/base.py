@@ -55,9 +55,11 @@ class ControlFunctions:
     (:attr:`hopsim.control.closed_loop.ClosedLoop.derivatives`):
     ``dudy(mode, t, y, p, at) -> (n_u, n)`` of the law, ``drates(mode, t, y,
     p, at) -> (n_memory, n)`` of the memory rates (which must not read the
-    inputs) and ``dupdate(k, t, y, p, at) -> (n, n)`` of the update's action
-    on the state (an update that writes discrete states read by the law is
-    not differentiated)."""
+    inputs or the controller's parameters), ``dupdate(k, t, y, p, at) -> (n, n)``
+    of the update's action on the state (an update that writes discrete
+    states read by the law is not differentiated) and ``dudp(mode, t, y, p,
+    at) -> (n_u, number of params)`` of the law in the controller's named
+    parameters (for event inputs that set them)."""
 
     law: Callable
     update: Callable
@@ -66,6 +68,7 @@ class ControlFunctions:
     dudy: Callable | None = None
     drates: Callable | None = None
     dupdate: Callable | None = None
+    dudp: Callable | None = None
 
 
 class Controller:

@@ -201,6 +201,12 @@ class ClosedLoop(Model):
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
         return self.plant.drawing(y[: len(self.plant.state_names)], mode)
 
+    def with_controller_params(self, **changes: float) -> ClosedLoop:
+        """The same plant under the controller with the named parameters
+        changed (a controller built from its ``params``)."""
+        ctrl = self.controller
+        return ClosedLoop(self.plant, type(ctrl)(**{**ctrl.params, **changes}))
+
     @property
     def derivatives(self):
         """Exact ∂f/∂y, ∂g/∂y, ∂R/∂y and the update's ∂U/∂y of the closed loop

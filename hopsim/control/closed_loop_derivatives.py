@@ -16,7 +16,10 @@ phase (the law gives no inputs there) holds the memory: blockdiag(∂flow_p, I).
 The plant declares ∂f_p/∂y_p, ∂f_p/∂u, ∂g/∂y_p, ∂g/∂u with inputs
 (:class:`~hopsim.hybrid.derivatives.ActuatedDerivatives`), the controller
 ∂u/∂y, ∂r/∂y and ∂U/∂y (:class:`~.base.ControlFunctions`); without either
-the closed loop has no exact derivatives.
+the closed loop has no exact derivatives. With the law's ∂u/∂p in the
+controller's named parameters (``dudp``) the loop also has derivatives in
+them (``Derivatives.params``): ∂f/∂p = ∂f_p/∂u ∂u/∂p, ∂g/∂p = ∂g/∂u ∂u/∂p
+(resets, memory rates and closed-form phases do not read them).
 """
 
 from __future__ import annotations
@@ -80,4 +83,26 @@ def closed_loop_derivatives(loop: ClosedLoop) -> Derivatives | None:
         """∂U/∂y of the controller's update at event ``k``."""
         return np.asarray(dupdate(int(k), t, y, p.copy(), at))
 
-    return Derivatives(dfdy, dgdy, dRdy, dflow, dupdate=update)
+    if fns.dudp is None:
+        return Derivatives(dfdy, dgdy, dRdy, dflow, dupdate=update)
+    dudp, m = fns.dudp, len(loop.controller.param_names)
+
+    def dfdp(mode, t, y, p):
+        out = np.zeros((n, m))
+        u = inputs(mode, t, y, p)
+        out[:n_p] = np.asarray(plant_der.dfdu(mode, t, y, p, u)) @ dudp(int(mode), t, y, p, at)
+        return out
+
+    def dgdp(k, t, y, p):
+        mode = int(guard_mode[k])
+        u = inputs(mode, t, y, p)
+        return np.asarray(plant_der.dgdu(k, t, y, p, u)) @ dudp(mode, t, y, p, at)
+
+    def dRdp(k, t, y, p):
+        return np.zeros((n, m))
+
+    def dflowdp(mode, tau, y0, p):
+        return np.zeros((n, m))
+
+    return Derivatives(dfdy, dgdy, dRdy, dflow, params=loop.controller.param_names, dfdp=dfdp,
+                       dgdp=dgdp, dRdp=dRdp, dflowdp=dflowdp, dupdate=update)  # fmt: skip

@@ -91,6 +91,24 @@ def dudy(mode, t, y, p, at):
 
 
 @njit
+def dudp(mode, t, y, p, at):
+    """∂(f, τ)/∂(γ_E, D_l, E_des, l_f,des, tracking, sign) of :func:`law`
+    (``tracking`` is a switch: its column is 0)."""
+    J = np.zeros((2, 6))
+    if mode != at[L.phase.stance]:
+        return J
+    P = L.param
+    gamma, D, sign = p[at[P.gamma_E]], p[at[P.D_l]], p[at[P.sign]]
+    rd, e = y[at[L.state.rd]], energy(mode, y, p) - p[at[P.E_des]]
+    err = foot_momentum(mode, y, p) - p[at[P.l_f_des]]
+    if p[at[P.tracking]] != 0.0:
+        err -= y[at[L.memory.l_int]]
+    J[0, 0], J[0, 2] = -e * rd, gamma * rd
+    J[1, 1], J[1, 3], J[1, 5] = sign * err, -sign * D, D * err
+    return J
+
+
+@njit
 def drates(mode, t, y, p, at):
     """∂/∂y of :func:`memory_rates`: of m g r sin α in stance."""
     J = np.zeros((1, y.shape[0]))
@@ -118,7 +136,7 @@ class EnergyMomentumController(Controller):
     input_names = ("f", "tau")
     layout = LAYOUT
     functions = ControlFunctions(law, update, memory_rates, dudy=dudy, drates=drates,
-                                 dupdate=dupdate)  # fmt: skip
+                                 dupdate=dupdate, dudp=dudp)  # fmt: skip
 
     def __init__(
         self,
