@@ -39,6 +39,7 @@ from scipy.linalg import solve_discrete_are
 from ..params import ParameterError
 from .return_map import ReturnMap
 from .stability import input_jacobians
+from .variational import exact_input_jacobian
 
 
 def linearise(
@@ -50,8 +51,6 @@ def linearise(
     if method not in ("auto", "exact", "fd"):
         raise ValueError(f"method must be 'auto', 'exact' or 'fd', got {method!r}")
     if method in ("auto", "exact"):
-        from .variational import exact_input_jacobian
-
         try:
             A, B = exact_input_jacobian(rmap, x_bar, beta_bar)
             return A, B, "exact"

@@ -58,7 +58,7 @@ from ..hybrid.derivatives import Derivatives
 from ..hybrid.outcomes import Status
 from ..hybrid.simulate import simulate
 from ..params import ParameterError
-from .return_map import ReturnMap
+from .return_map import ReturnMap, parameter_index
 
 if TYPE_CHECKING:
     from ..hybrid.system import HybridSystem
@@ -263,8 +263,6 @@ class _WithInputs:
 def _parameter_inputs(rmap: ReturnMap, der: Derivatives) -> tuple[list[int], list[int], list[int]]:
     """(positions among the inputs, parameter slots, derivative columns) of
     the inputs that set parameters; an input without exact derivatives raises."""
-    from .return_map import parameter_index
-
     where, slots, cols = [], [], []
     for j, name in enumerate(rmap.inputs):
         if name in rmap.model.state_names:
