@@ -58,7 +58,7 @@ from ..hybrid.derivatives import Derivatives
 from ..hybrid.outcomes import Status
 from ..hybrid.simulate import simulate
 from ..params import ParameterError
-from .return_map import ReturnMap
+from .return_map import ReturnMap, parameter_index
 
 if TYPE_CHECKING:
     from ..hybrid.system import HybridSystem
@@ -105,6 +105,10 @@ def saltation_matrix(
     else:
         f_plus = _field(system, system.phase_index(guard.target), t, y_plus, p)
     dR = np.asarray(der.dRdy(k, t, y_minus, p), dtype=float)
+    if der.dupdate is not None and guard.target is not None:  # then the event update
+        y_reset = np.empty(len(y_minus))
+        system.reset(k, t, y_minus, p, y_reset)
+        dR = np.asarray(der.dupdate(k, t, y_reset, p), dtype=float) @ dR
     dg = np.asarray(der.dgdy(k, t, y_minus, p), dtype=float)
     rate = float(dg @ f_minus)  # dg/dt along the flow; 0 means grazing
     return dR + np.outer(f_plus - dR @ f_minus, dg) / rate
@@ -222,6 +226,15 @@ class _WithInputs:
         self.base.flow(mode, tau, y0[: self.n], p, out[: self.n])
         out[self.n :] = y0[self.n :]
 
+    def reset(self, k, t, y, p, out):
+        self.base.reset(k, t, y[: self.n], p, out[: self.n])
+        out[self.n :] = y[self.n :]
+
+    def dupdate(self, k, t, y, p):
+        out = np.eye(self.n + self.m)
+        out[: self.n, : self.n] = self.der.dupdate(k, t, y[: self.n], p)
+        return out
+
     def dfdy(self, mode, t, y, p):
         A = self._grow(
             self.der.dfdy(mode, t, y[: self.n], p), self.der.dfdp(mode, t, y[: self.n], p)
@@ -243,14 +256,13 @@ class _WithInputs:
 
     @property
     def derivatives(self) -> Derivatives:
-        return Derivatives(self.dfdy, self.dgdy, self.dRdy, self.dflow if self.der.dflow else None)
+        return Derivatives(self.dfdy, self.dgdy, self.dRdy, self.dflow if self.der.dflow else None,
+                           dupdate=self.dupdate if self.der.dupdate else None)  # fmt: skip
 
 
 def _parameter_inputs(rmap: ReturnMap, der: Derivatives) -> tuple[list[int], list[int], list[int]]:
     """(positions among the inputs, parameter slots, derivative columns) of
     the inputs that set parameters; an input without exact derivatives raises."""
-    from .return_map import parameter_index
-
     where, slots, cols = [], [], []
     for j, name in enumerate(rmap.inputs):
         if name in rmap.model.state_names:
@@ -276,7 +288,7 @@ class Sensitivity:
     ``jacobian``: ∂P/∂x (NaN if the stride does not return); ``input_jacobian``:
     ∂P/∂β in the map's event inputs (d × number of inputs); ``phi``: the full
     state sensitivity from the lifted start to the section state (projected, and
-    after the reset if the section is after it); ``lift``: ∂y0/∂x; ``events``:
+    after the reset if the section is after it); ``lift``: ∂y0/∂(x, β); ``events``:
     the guards passed, in order; ``T``: return time; ``y``: the section state
     reached; ``status`` and ``reason``: how the stride ended.
     """
@@ -306,38 +318,47 @@ def stride_sensitivity(
     the stride's event log comes from :func:`hopsim.simulate`."""
     x = np.asarray(x, dtype=float)
     model, section = rmap.model, rmap.section
-    if rmap.event_update:
-        raise ParameterError(
-            f"{model.name} updates a controller at events; exact Jacobians hold for a fixed "
-            "parameter array (for an event-based gain use hopsim.analysis.event_lqr)"
-        )
     system = model.system
-    der = derivatives_of(model)
+    der = derivatives_of(model) if not rmap.event_update or model.derivatives else None
+    if der is None:
+        raise ParameterError(
+            f"{model.name} updates a controller at events that declares no derivatives "
+            "(for an event-based gain use A - B K of hopsim.analysis.event_lqr)"
+        )
     beta = rmap.input_values() if beta is None else np.asarray(beta, dtype=float)
     where, slots, cols = _parameter_inputs(rmap, der)
+
     n, d, m = system.n, len(x), len(beta)
     nan = np.full((d, d), np.nan)
     nan_b = np.full((d, m), np.nan)
     y0 = rmap.lift(x, beta)
     L = lift_jacobian(rmap, x, beta)
+    k_section = system.guard_index(section.guard)
+    p = rmap.p.copy()
+    p[slots] = beta[where]
+    if rmap.event_update:  # the point is before the section's update: apply it
+        L = np.asarray(der.dupdate(k_section, 0.0, y0, p), dtype=float) @ L
+        y0 = y0.copy()
+        system.on_event(k_section, 0.0, y0, p.copy())
     changes = {rmap.inputs[j]: float(beta[j]) for j in where}
-    run_model = type(model)(model.params.replace(**changes)) if changes else model
+    run_model = model
+    if changes and hasattr(model, "with_controller_params"):  # a closed loop's set points
+        run_model = model.with_controller_params(**changes)
+    elif changes:
+        run_model = type(model)(model.params.replace(**changes))
     try:
         tr = simulate(run_model, y0, phase=section.phase, t_end=rmap.t_max,
                       stop_at=section.guard, disable=rmap.disable, rtol=rmap.rtol, atol=rmap.atol,
-                      dt_sample=0.0)  # fmt: skip
+                      dt_sample=0.0, z0=rmap.p[len(model.pack()):])  # fmt: skip
     except ParameterError as err:  # the lifted point is no admissible start
         return Sensitivity(x, nan, np.full((n, n), np.nan), L, np.nan, y0, Status.FELL, str(err),
                            input_jacobian=nan_b)  # fmt: skip
-    k_section = system.guard_index(section.guard)
     last = tr.events[-1] if tr.events else None
     if tr.outcome.status != Status.COMPLETED or last is None or last.guard != section.guard:
         y_end = last.y_after if last is not None else y0
         return Sensitivity(x, nan, np.full((n, n), np.nan), L, tr.t_final, y_end,
                            tr.outcome.status, tr.outcome.reason,
                            tuple(e.guard for e in tr.events), input_jacobian=nan_b)  # fmt: skip
-    p = rmap.p.copy()
-    p[slots] = beta[where]
     if slots:  # β appended to the state as constants
         aug = _WithInputs(system, der, cols)
         sys_a, der_a = aug, aug.derivatives
