@@ -30,6 +30,7 @@ SCENARIOS = {
     "energy-momentum": "pitching-slip-closed-loop",
     "hyon-emura": "hyon-emura-p1",
     "raibert": "raibert-constant-speed",
+    "slip-embedding": "slip-embedding-nominal",
 }
 
 
