@@ -370,6 +370,22 @@ def test_compiled_matches_reference(pair_runs, key):
     assert np.max(np.abs(comp.y - ref.y)) <= 1e-8
 
 
+@pytest.mark.parametrize(
+    "name", ["N_STAGES", "N_STAGES_EXTENDED", "INTERPOLATOR_POWER", "A", "B", "C", "E3", "E5", "D"]
+)
+def test_dop853_tableau_is_scipys(name):
+    """The compiled stepper's copy of the DOP853 tableau (kept so that a process
+    need not import scipy.integrate) equals the one scipy's reference path
+    steps with, bit for bit."""
+    from scipy.integrate._ivp import dop853_coefficients as scipys
+
+    from hopsim.hybrid import dop853_tableau as ours
+
+    theirs, mine = np.asarray(getattr(scipys, name)), np.asarray(getattr(ours, name))
+    assert mine.dtype == theirs.dtype and mine.shape == theirs.shape
+    assert mine.tobytes() == theirs.tobytes()
+
+
 def test_very_unstable_gait_to_the_fall():
     """Table 14 start until it falls (8 strides): same events and outcome; the
     engine difference grows with the gait's instability but stays below 1e-7."""

@@ -4,6 +4,7 @@ folders, and the same table serially, on local processes and on Dask."""
 from __future__ import annotations
 
 import argparse
+import concurrent.futures as cf
 import io
 import json
 import logging
@@ -11,6 +12,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -25,6 +27,7 @@ from hopsim.analysis.sweep import (
     Grid,
     Progress,
     SweepMismatch,
+    _finished,
     batched,
     load_manifest,
     load_results,
@@ -217,6 +220,39 @@ def test_two_local_workers_same_table(tmp_path, reference):
     )
     assert res.backend == "2 local processes" and sorted(res.computed) == list(range(8))
     assert same_table(res.table, reference)
+
+
+def test_this_process_computes_while_the_workers_start():
+    """With ``here``, the runner computes payloads itself while no submitted one
+    has finished (here: a worker that only answers once this process has
+    computed one), and yields every payload's result once."""
+    answered = threading.Event()
+
+    def worker(payload):
+        assert answered.wait(timeout=30), "this process never computed a chunk"
+        return "worker", payload[-1]
+
+    def here(payload):
+        answered.set()
+        return "here", payload[-1]
+
+    payloads = iter([(c,) for c in range(10)])
+    with cf.ThreadPoolExecutor(1) as pool:
+        got = list(_finished(lambda pl: pool.submit(worker, pl), payloads, 2, here=here))
+    assert sorted(c for _, c in got) == list(range(10))
+    assert {who for who, _ in got} == {"here", "worker"}
+
+
+def test_a_chunk_failing_here_names_its_chunk():
+    def here(payload):
+        raise ValueError("bad point")
+
+    busy = threading.Event()  # chunk 0 stays with the worker until the test ends
+    with cf.ThreadPoolExecutor(1) as pool:
+        with pytest.raises(ValueError) as err:
+            list(_finished(lambda pl: pool.submit(busy.wait, 30), iter([(0,), (1,)]), 1, here=here))
+        busy.set()
+    assert "(in sweep chunk 1; finished chunks are kept)" in err.value.__notes__
 
 
 def test_dask_local_cluster_same_table(tmp_path, reference):

@@ -1,10 +1,29 @@
-"""Poincaré sections, return maps, fixed points and their stability."""
+"""Poincaré sections, return maps, fixed points and their stability.
+
+The fixed-point search (scipy.optimize) and the variational equations
+(scipy.integrate) are imported when first asked for (:mod:`hopsim.lazy`), so
+that importing a submodule, e.g. :mod:`.sweep` in every sweep worker, does
+not load scipy.
+"""
+
+from typing import TYPE_CHECKING
 
 from ..hybrid.sections import Section
-from .fixed_points import FixedPoint, find_fixed_point
+from ..lazy import exports
 from .return_map import MapBatch, MapResult, ReturnMap
 from .stability import Stability, jacobian, multipliers, stability
-from .variational import exact_jacobian, stride_sensitivity
+
+if TYPE_CHECKING:
+    from .fixed_points import FixedPoint, find_fixed_point
+    from .variational import exact_jacobian, stride_sensitivity
+
+__getattr__, __dir__ = exports(
+    __name__,
+    {
+        ".fixed_points": ("FixedPoint", "find_fixed_point"),
+        ".variational": ("exact_jacobian", "stride_sensitivity"),
+    },
+)
 
 __all__ = [
     "FixedPoint",

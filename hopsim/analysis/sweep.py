@@ -10,9 +10,10 @@ once per chunk, so compiled code can run the whole chunk in one loop.
 The points are cut into chunks of ``chunk_size`` (the last one shorter) that run
 
 * serially in this process (``workers=1``),
-* on local worker processes (``workers=N``; a ``spawn`` process pool: numba and
-  ``fork`` do not mix; every worker loads the compiled kernels from the kernel
-  cache, :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
+* on local processes (``workers=N``: this one and a ``spawn`` pool of N − 1
+  workers, numba and ``fork`` do not mix; this process computes chunks while
+  the workers start, and every worker loads the compiled kernels from the
+  kernel cache, :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
 * on a Dask cluster (``scheduler="tcp://host:port"``; ``hopsim`` must be
   importable on the workers),
 * or on any ``concurrent.futures.Executor`` passed as ``executor``.
@@ -637,10 +638,20 @@ def _intact(out: Path, manifest: dict[str, Any], digest: str, chunk: int, rows: 
     return False
 
 
+def _note(chunk: int, exc: BaseException) -> None:
+    exc.add_note(f"(in sweep chunk {chunk}; finished chunks are kept)")
+
+
 def _finished(
-    submit: Callable[[tuple], cf.Future], payloads: Iterator[tuple], in_flight: int
+    submit: Callable[[tuple], cf.Future],
+    payloads: Iterator[tuple],
+    in_flight: int,
+    here: Callable[[tuple], tuple[int, pa.Table, float]] | None = None,
 ) -> Iterator[tuple[int, pa.Table, float]]:
-    """Results of ``payloads`` as they finish, at most ``in_flight`` submitted at once."""
+    """Results of ``payloads`` as they finish, at most ``in_flight`` submitted
+    at once. With ``here``, this process computes too: whenever no submitted
+    payload has finished it runs the next one itself (``here(payload)``), so it
+    works while the workers start instead of waiting for them."""
     running: dict[cf.Future, int] = {}
     exhausted = False
     try:
@@ -651,15 +662,29 @@ def _finished(
                     exhausted = True
                 else:
                     running[submit(payload)] = payload[-1]
+            done = {fut for fut in running if fut.done()}
+            if not done and here is not None and not exhausted:
+                payload = next(payloads, None)
+                if payload is None:
+                    exhausted = True
+                    continue
+                try:
+                    res = here(payload)
+                except Exception as exc:
+                    _note(payload[-1], exc)
+                    raise
+                yield res
+                continue
             if not running:
                 return
-            done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+            if not done:
+                done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
             for fut in done:
                 chunk = running.pop(fut)
                 try:
                     res = fut.result()
                 except Exception as exc:
-                    exc.add_note(f"(in sweep chunk {chunk}; finished chunks are kept)")
+                    _note(chunk, exc)
                     raise
                 yield res
     finally:
@@ -685,10 +710,11 @@ def run_sweep(
     """Evaluate ``task`` at every point of ``grid`` (with ``constants`` added to
     each point), writing chunk files to ``out``; resumes a matching sweep there.
 
-    ``workers``: local processes (default ``os.cpu_count()``; 1 runs serially in
-    this process). ``scheduler``: a Dask scheduler address (needs
-    ``dask[distributed]``). ``executor``: run on this executor instead (it is not
-    shut down). ``meta``: extra JSON fields for the manifest (not hashed).
+    ``workers``: local processes computing chunks, this one included (default
+    ``os.cpu_count()``; 1 runs serially in this process). ``scheduler``: a Dask
+    scheduler address (needs ``dask[distributed]``). ``executor``: run on this
+    executor instead (it is not shut down). ``meta``: extra JSON fields for the
+    manifest (not hashed).
     """
     t_start = time.perf_counter()
     out = Path(out)
@@ -722,6 +748,7 @@ def run_sweep(
         )
         bar = Progress(n, n - sum(rows_of(c) for c in pending), label, enabled=progress)
         close: Callable[[], None] = lambda: None  # noqa: E731
+        computed: dict[int, pa.Table] = {}  # this run's chunks, as written
         try:
             if not pending:
                 finished: Iterator = iter(())
@@ -736,13 +763,19 @@ def run_sweep(
                 n_workers = max(1, sum(client.nthreads().values()))
                 finished = _finished(lambda pl: ex.submit(run_chunk, pl), payloads, 2 * n_workers)
             elif workers > 1 and len(pending) > 1:
-                result.backend = f"{workers} local processes"
-                pool = local_executor(min(workers, len(pending)))
-                close = lambda: pool.shutdown(wait=True, cancel_futures=True)  # noqa: E731
-                finished = _finished(lambda pl: pool.submit(run_chunk, pl), payloads, 2 * workers)
+                # this process and workers - 1 others: it computes while they start
+                spawned = min(workers, len(pending)) - 1
+                result.backend = f"{spawned + 1} local processes"
+                pool = local_executor(spawned)
+                # not waiting for the workers to exit: they do while the results are combined
+                close = lambda: pool.shutdown(wait=False, cancel_futures=True)  # noqa: E731
+                finished = _finished(
+                    lambda pl: pool.submit(run_chunk, pl), payloads, 2 * spawned, here=run_chunk
+                )
             else:
                 finished = (run_chunk(pl) for pl in payloads)
             for c, table, seconds in finished:
+                computed[c] = table
                 table = table.replace_schema_metadata(
                     {_META_HASH: digest.encode(), _META_CHUNK: str(c).encode()}
                 )
@@ -755,8 +788,10 @@ def run_sweep(
             bar.close()
             close()
         tables = [
-            pq.read_table(chunk_path(out, c)).replace_schema_metadata(None) for c in range(n_chunks)
+            computed[c] if c in computed else pq.read_table(chunk_path(out, c))
+            for c in range(n_chunks)
         ]
+        tables = [t.replace_schema_metadata(None) for t in tables]
         combined = pa.concat_tables(tables, promote_options="permissive")
         _write_atomic(
             combined.replace_schema_metadata({_META_HASH: digest.encode()}), out / RESULTS

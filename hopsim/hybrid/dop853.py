@@ -1,8 +1,8 @@
 """Compiled Dormand–Prince 8(5,3) stepper with 7th-order dense output.
 
 The tableau is the one scipy's ``DOP853`` uses (Hairer, Nørsett & Wanner,
-*Solving ODEs I*, §II.5), taken from scipy so that the compiled and the
-reference paths integrate with the same method. This module only steps and
+*Solving ODEs I*, §II.5), copied from scipy (:mod:`.dop853_tableau`) so that
+the compiled and the reference paths integrate with the same method. This module only steps and
 interpolates: it knows nothing about guards, phases or resets.
 
 The functions that evaluate the vector field take it, ``f(mode, t, y, p, dy)``,
@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _c
+
+from . import dop853_tableau as _c
 
 N_STAGES = _c.N_STAGES  # 12
 N_STAGES_EXTENDED = _c.N_STAGES_EXTENDED  # 16

@@ -9,7 +9,6 @@ import numpy as np
 from .compiled import build_kernel
 from .outcomes import REMEDY, Outcome, Status
 from .raw import RawRun, RunOptions
-from .reference import run_reference
 from .trajectory import Event, Trajectory
 from .validation import (
     MAX_SAMPLES,
@@ -162,7 +161,12 @@ def simulate(
         stop_count=stop_count, enabled=enabled, rtol=rtol, atol=atol, max_steps=max_steps,
         dt_sample=dt_sample, chatter_n=chatter_n, chatter_window=chatter_window,
     )  # fmt: skip
-    engine = _run_compiled if backend == "compiled" else run_reference
+    if backend == "compiled":
+        engine = _run_compiled
+    else:  # scipy's solve_ivp: imported only when asked for (it costs a process ~0.3 s)
+        from .reference import run_reference
+
+        engine = run_reference
     run = engine(system, y0, mode0, p, options)
     events = [
         Event(
