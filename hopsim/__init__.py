@@ -6,9 +6,9 @@ The names below are imported on first use, so that the command line starts
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from .lazy import exports
 from .params import ParameterError
 
 if TYPE_CHECKING:
@@ -16,10 +16,13 @@ if TYPE_CHECKING:
     from .models import MODELS, SLIP, BodySLIP, PitchingSLIP, get_model
 
 __version__ = "0.1.0"
-_LAZY = {
-    **dict.fromkeys(("Outcome", "Status", "Trajectory", "simulate"), ".hybrid"),
-    **dict.fromkeys(("MODELS", "SLIP", "BodySLIP", "PitchingSLIP", "get_model"), ".models"),
-}
+__getattr__, __dir__ = exports(
+    __name__,
+    {
+        ".hybrid": ("Outcome", "Status", "Trajectory", "simulate"),
+        ".models": ("MODELS", "SLIP", "BodySLIP", "PitchingSLIP", "get_model"),
+    },
+)
 __all__ = [
     "MODELS",
     "SLIP",
@@ -32,12 +35,3 @@ __all__ = [
     "get_model",
     "simulate",
 ]
-
-
-def __getattr__(name: str) -> Any:
-    """``hopsim.simulate`` and the others of :data:`_LAZY`, imported when first asked for."""
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(_LAZY[name], __name__), name)
-    globals()[name] = value
-    return value

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 from pathlib import Path
 
 from .cli_args import assignments
@@ -26,16 +27,21 @@ def _settings(pairs: list[str] | None) -> dict[str, float]:
 
 
 def cmd_basin(args: argparse.Namespace) -> int:
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    if args.chunk < 1:
+        raise ParameterError(f"--chunk must be >= 1, got {args.chunk}")
+    if not args.scheduler:
+        from .processes import start_early
+
+        # the workers (all but this process, which computes too) start importing now
+        start_early((args.workers or os.cpu_count() or 1) - 1, "hopsim.analysis.basin")
     from .analysis.basin import run_basin, summarize
     from .analysis.sweep import parse_values
 
     alphas = parse_values(args.alpha, "--alpha")
     xd0 = parse_values(args.xd, "--xd")
     z0 = parse_values(args.z, "--z")
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
-    if args.chunk < 1:
-        raise ParameterError(f"--chunk must be >= 1, got {args.chunk}")
     out = Path(args.out)
     res = run_basin(
         alphas,

@@ -20,7 +20,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from hopsim import ParameterError
+from hopsim import ParameterError, processes
 from hopsim.analysis.basin import basin_task
 from hopsim.analysis.sweep import (
     CHUNK_DIR,
@@ -37,6 +37,7 @@ from hopsim.analysis.sweep import (
 )
 from hopsim.cli import main as hopsim_main
 from hopsim.cli_sweep import register
+from hopsim.processes import local_executor, start_early
 
 HERE = Path(__file__).resolve().parent
 # a basin grid with every outcome: converged, fell, not converged, foot below ground
@@ -253,6 +254,30 @@ def test_a_chunk_failing_here_names_its_chunk():
             list(_finished(lambda pl: pool.submit(busy.wait, 30), iter([(0,), (1,)]), 1, here=here))
         busy.set()
     assert "(in sweep chunk 1; finished chunks are kept)" in err.value.__notes__
+
+
+def _imported(module: str) -> bool:
+    return module in sys.modules
+
+
+def test_a_pool_started_early_is_handed_over():
+    """start_early's workers import the named module before any task; the next
+    local_executor of that size is that pool, one of another size a new one."""
+    start_early(1, "colorsys")
+    pool = local_executor(1)
+    try:
+        assert pool.submit(_imported, "colorsys").result(timeout=120)
+    finally:
+        pool.shutdown()
+    start_early(1, "colorsys")
+    early = processes._early[1, "spawn"]
+    other = local_executor(2)
+    try:
+        assert other is not early and not processes._early
+        assert not other.submit(_imported, "colorsys").result(timeout=120)
+    finally:
+        other.shutdown()
+        early.shutdown()
 
 
 def test_dask_local_cluster_same_table(tmp_path, reference):

@@ -11,9 +11,10 @@ The points are cut into chunks of ``chunk_size`` (the last one shorter) that run
 
 * serially in this process (``workers=1``),
 * on local processes (``workers=N``: this one and a ``spawn`` pool of N − 1
-  workers, numba and ``fork`` do not mix; this process computes chunks while
-  the workers start, and every worker loads the compiled kernels from the
-  kernel cache, :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
+  workers, :mod:`hopsim.processes`, which a command may start before its own
+  imports; this process computes chunks while the workers start, and every
+  worker loads the compiled kernels from the kernel cache,
+  :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
 * on a Dask cluster (``scheduler="tcp://host:port"``; ``hopsim`` must be
   importable on the workers),
 * or on any ``concurrent.futures.Executor`` passed as ``executor``.
@@ -47,10 +48,8 @@ import importlib
 import json
 import logging
 import math
-import multiprocessing
 import os
 import sys
-import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -63,6 +62,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..params import ParameterError
+from ..processes import local_executor
 
 FORMAT = "hopsim-sweep/1"
 MANIFEST = "manifest.json"
@@ -308,30 +308,6 @@ def run_chunk(payload: tuple) -> tuple[int, pa.Table, float]:
     for k, v in cols.items():
         arrays[k] = _as_column(k, v, n)
     return chunk, pa.table(arrays), time.perf_counter() - t0
-
-
-def _watch_parent(parent: int) -> None:
-    """Worker initializer: exit when the sweep process is gone (killed), so that
-    no orphaned worker keeps computing."""
-
-    def watch() -> None:
-        while True:
-            if os.getppid() != parent:
-                os._exit(1)
-            time.sleep(0.5)
-
-    threading.Thread(target=watch, daemon=True, name="hopsim-sweep-watchdog").start()
-
-
-def local_executor(workers: int, context: str = "spawn") -> cf.ProcessPoolExecutor:
-    """A process pool for sweeps (``spawn`` or ``forkserver``; not ``fork``)."""
-    if context not in ("spawn", "forkserver"):
-        raise ParameterError(f"start method must be 'spawn' or 'forkserver', got {context!r}")
-    ctx = multiprocessing.get_context(context)
-    init = _watch_parent if context == "spawn" else None
-    return cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=init, initargs=(os.getpid(),)
-    )
 
 
 # --------------------------------------------------------------------------- progress

@@ -1,0 +1,72 @@
+"""Local worker processes: a ``spawn`` pool, startable before the heavy imports.
+
+A spawned worker is a new interpreter that imports numpy, numba and the task's
+modules and loads its compiled kernels, about a second of work. A command
+that will run a sweep on local processes calls :func:`start_early` first
+thing, so the workers do that while the command itself imports the same
+modules; :func:`local_executor` then hands that pool over instead of starting
+another. This module imports only the standard library, so calling it costs
+the command nothing.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import importlib
+import multiprocessing
+import os
+import threading
+import time
+
+from .params import ParameterError
+
+_early: dict[tuple[int, str], cf.ProcessPoolExecutor] = {}  # started by start_early
+
+
+def _watch_parent(parent: int) -> None:
+    """Worker initializer: exit when the process that started the pool is gone
+    (killed), so that no orphaned worker keeps computing."""
+
+    def watch() -> None:
+        while True:
+            if os.getppid() != parent:
+                os._exit(1)
+            time.sleep(0.5)
+
+    threading.Thread(target=watch, daemon=True, name="hopsim-worker-watchdog").start()
+
+
+def _new_pool(workers: int, context: str) -> cf.ProcessPoolExecutor:
+    if context not in ("spawn", "forkserver"):
+        raise ParameterError(f"start method must be 'spawn' or 'forkserver', got {context!r}")
+    ctx = multiprocessing.get_context(context)
+    init = _watch_parent if context == "spawn" else None
+    return cf.ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=init, initargs=(os.getpid(),)
+    )
+
+
+def local_executor(workers: int, context: str = "spawn") -> cf.ProcessPoolExecutor:
+    """A process pool of ``workers`` processes (``spawn`` or ``forkserver``; not
+    ``fork``: numba and ``fork`` do not mix): the one :func:`start_early`
+    started with that size, else a new one. Pools started early with another
+    size are shut down."""
+    pool = _early.pop((workers, context), None)
+    for other in _early.values():
+        other.shutdown(wait=False, cancel_futures=True)
+    _early.clear()
+    return pool if pool is not None else _new_pool(workers, context)
+
+
+def _import(module: str) -> None:
+    importlib.import_module(module)
+
+
+def start_early(workers: int, module: str, context: str = "spawn") -> None:
+    """Start ``workers`` pool processes now, each importing ``module`` (the
+    task's), for the next :func:`local_executor` of that size to take over."""
+    if workers < 1 or (workers, context) in _early:
+        return
+    pool = _early[workers, context] = _new_pool(workers, context)
+    for _ in range(workers):  # a spawn pool starts one process per submission
+        pool.submit(_import, module)
