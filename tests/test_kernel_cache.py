@@ -217,18 +217,30 @@ def test_an_unusable_folder_compiles_in_memory_with_one_warning(tmp_path, monkey
     assert not first.CACHE and not hasattr(first, "__file__")
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
 def test_a_read_only_folder_compiles_in_memory(tmp_path, monkeypatch, tiny):
+    """A folder that exists but takes no files (a read-only file system:
+    creating a file there fails with EROFS, for root too; simulated, as file
+    permissions do not stop root) gives one warning and a module compiled in
+    memory, and nothing is written there."""
+    import errno
+    import tempfile
+
     folder = tmp_path / "ro"
     folder.mkdir()
-    folder.chmod(0o500)
+    mkstemp = tempfile.mkstemp
+
+    def read_only(*args, dir=None, **kwargs):
+        if dir is not None and Path(dir) == folder:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(folder))
+        return mkstemp(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
     monkeypatch.setenv(kernel_cache.ENV_VAR, str(folder))
-    try:
-        with pytest.warns(kernel_cache.KernelCacheWarning):
-            module = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 5.0})
-        assert module.apply(0, np.zeros(1), np.zeros(1)) == np.inf
-    finally:
-        folder.chmod(0o700)
+    with pytest.warns(kernel_cache.KernelCacheWarning, match="Read-only file system"):
+        module = kernel_cache.load(tiny, {"F": compiled.no_event_time, "SCALE": 5.0})
+    assert module.apply(0, np.zeros(1), np.zeros(1)) == np.inf
+    assert not module.CACHE and not hasattr(module, "__file__")
+    assert not list(folder.iterdir())
 
 
 def test_a_usable_folder_gets_the_module_file(tmp_path, monkeypatch, tiny):
