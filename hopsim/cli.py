@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import cli_gaits, cli_reproduce, cli_sweep, scenarios
+from . import cli_cache, cli_gaits, cli_reproduce, cli_sweep, scenarios
 from .cli_args import assignments
 from .params import ParameterError
 
@@ -139,6 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     cli_gaits.register(sub)
     cli_sweep.register(sub)
     cli_reproduce.register(sub)
+    cli_cache.register(sub)
     return ap
 
 

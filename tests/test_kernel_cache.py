@@ -284,3 +284,55 @@ def test_the_key_follows_user_modules_but_not_installed_packages(tmp_path, monke
     assert not any(name.startswith(("numpy", "numba")) for name in files)
     for name in ("user_helpers", "user_model", "user_main"):
         sys.modules.pop(name)
+
+
+def test_prune_removes_the_kernels_no_longer_produced(tmp_path, monkeypatch, tiny, capsys):
+    """Each kernel's header records its sources: after an edit of one of them
+    its kernels are stale and ``prune`` removes them with numba's files, while
+    the others stay (and a file of an older hopsim, without a record, goes)."""
+    from hopsim.cli import main
+
+    folder = tmp_path / "k"
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(folder))
+    for name, scale in (("user_a", 2.0), ("user_b", 3.0)):
+        (tmp_path / f"{name}.py").write_text(
+            f"from numba import njit\n\n\n@njit\ndef f(k, y, p):\n    return {scale} * k\n"
+        )
+    import user_a
+    import user_b
+
+    try:
+        a = kernel_cache.load(tiny, {"F": user_a.f, "SCALE": 1.0})
+        b = kernel_cache.load(tiny, {"F": user_b.f, "SCALE": 1.0})
+        assert a.apply(1, np.zeros(1), np.zeros(1)) == 2.0  # numba writes its cache files
+        assert b.apply(1, np.zeros(1), np.zeros(1)) == 3.0
+        old = folder / f"{kernel_cache.MODULE_PREFIX}{'0' * 32}.py"
+        old.write_text(f"# hopsim kernel {'0' * 64}\n'''written before records'''\n")
+        states = {e.name: e.state for e in kernel_cache.entries(folder)}
+        assert states == {
+            a.__name__: kernel_cache.CURRENT,
+            b.__name__: kernel_cache.CURRENT,
+            old.stem: kernel_cache.STALE,
+        }
+        a_files = next(e.files for e in kernel_cache.entries(folder) if e.name == a.__name__)
+        assert any(f.suffix == ".nbc" for f in a_files)  # numba's compiled code counts in
+
+        (tmp_path / "user_a.py").write_text((tmp_path / "user_a.py").read_text() + "# edited\n")
+        by_name = {e.name: e for e in kernel_cache.entries(folder)}
+        assert by_name[a.__name__].state == kernel_cache.STALE
+        assert by_name[a.__name__].reason == "user_a changed"
+        assert by_name[b.__name__].state == kernel_cache.CURRENT
+
+        assert main(["cache", "prune"]) == 0
+        assert "removed 2 stale kernels" in capsys.readouterr().out
+        assert not any(f.exists() for f in a_files) and not old.exists()
+        assert [e.name for e in kernel_cache.entries(folder)] == [b.__name__]
+        assert Path(b.__file__).exists()
+
+        assert main(["cache", "info"]) == 0
+        assert "current      1 kernels" in capsys.readouterr().out
+        assert main(["cache", "prune", "--all"]) == 0
+        assert kernel_cache.entries(folder) == [] and not list(folder.glob("__pycache__/*"))
+    finally:
+        for name in ("user_a", "user_b"):
+            sys.modules.pop(name, None)

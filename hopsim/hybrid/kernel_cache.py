@@ -23,10 +23,17 @@ index checks the source's time and size; a content-addressed file never
 changes), so processes filling the same entry at once all succeed. A folder
 that cannot be created or written gives one warning and modules compiled in
 memory, never an error.
+
+Each generated module's header records what its key covers (the versions and
+every source file's sha256, by module name), so :func:`entries` tells which
+kernels this installation no longer produces (an edited or removed source,
+other versions) and :func:`prune` removes them with numba's files beside them
+(``hopsim cache info``, ``hopsim cache prune``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import importlib.util
@@ -35,9 +42,11 @@ import os
 import sys
 import sysconfig
 import tempfile
+import time
 import types
 import warnings
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numba
@@ -46,6 +55,7 @@ import numpy as np
 ENV_VAR = "HOPSIM_CACHE_DIR"
 MODULE_PREFIX = "hopsim_kernel_"
 BEGIN, END = "# --- bindings", "# --- end of bindings"
+VERSIONS, SOURCE = "# built by: ", "# source: "  # header lines of a generated module
 _MTIME = 1_000_000_000  # the fixed modification time of every generated file
 
 
@@ -166,6 +176,18 @@ def key_of(text: str, modules: set[str]) -> str:
         h.update(f"\0{name}\0".encode())
         h.update(read_source(path))
     return h.hexdigest()
+
+
+def _record(modules: set[str]) -> str:
+    """Header lines of a generated module naming what its key covers: the
+    versions and the sha256 of every source file, by module name (not path:
+    the same key must give the same file wherever the sources live), so that
+    :func:`entries` can tell later whether this installation still produces
+    the kernel."""
+    lines = [f"{VERSIONS}{versions()}"]
+    for name, path in sorted(source_files(modules).items()):
+        lines.append(f"{SOURCE}{hashlib.sha256(read_source(path)).hexdigest()} {name}")
+    return "".join(f"{line}\n" for line in lines)
 
 
 # --------------------------------------------------------------------------- rendering
@@ -290,7 +312,110 @@ def _generate(template: types.ModuleType, bindings: Mapping[str, object]) -> typ
     name = f"{MODULE_PREFIX}{key[:32]}"
     if name in sys.modules:
         return sys.modules[name]
-    header = f"# hopsim kernel {key}\n"
+    header = f"# hopsim kernel {key}\n{_record(modules)}"
     path = folder / f"{name}.py"
     _write_once(path, header + text)
     return _import_file(name, path)
+
+
+# --------------------------------------------------------------------------- pruning
+
+CURRENT, STALE, UNKNOWN = "current", "stale", "unknown"
+_TMP_AGE = 3600.0  # s: a temporary file this old belongs to no write in progress
+
+
+@dataclass(frozen=True)
+class Entry:
+    """A generated module in the cache folder: its files (the module, its
+    bytecode, numba's index and compiled code), their size, and whether this
+    installation still produces it: ``CURRENT``; ``STALE`` (a source file it
+    was built from changed or is gone, other versions or an older hopsim that
+    recorded no sources built it); ``UNKNOWN`` (a user module it binds is not
+    importable here, so it cannot tell)."""
+
+    name: str
+    files: tuple[Path, ...]
+    bytes: int
+    state: str
+    reason: str
+
+
+def _source_now(module: str) -> Path | None:
+    """The file ``module`` would be imported from now, or None."""
+    try:
+        spec = importlib.util.find_spec(module)
+    except (ImportError, ValueError):
+        return None
+    origin = getattr(spec, "origin", None)
+    return Path(origin) if origin and os.path.isfile(origin) else None
+
+
+def _state(path: Path) -> tuple[str, str]:
+    """(state, reason) of the generated module at ``path``, from its header."""
+    header = []
+    with path.open(encoding="utf-8", errors="replace") as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            header.append(line.rstrip("\n"))
+    built = [h.removeprefix(VERSIONS) for h in header if h.startswith(VERSIONS)]
+    if not built:
+        return STALE, "written by an older hopsim (no record of its sources)"
+    if built[0] != versions():
+        return STALE, f"built by {built[0]}"
+    for line in header:
+        if not line.startswith(SOURCE):
+            continue
+        digest, module = line.removeprefix(SOURCE).split(" ", 1)
+        source = _source_now(module)
+        if source is None:
+            if module.startswith("hopsim."):
+                return STALE, f"{module} is gone"
+            return UNKNOWN, f"{module} is not importable here"
+        if hashlib.sha256(read_source(source)).hexdigest() != digest:
+            return STALE, f"{module} changed"
+    return CURRENT, "every source file as built"
+
+
+def _size(files: tuple[Path, ...]) -> int:
+    total = 0
+    for f in files:
+        with contextlib.suppress(OSError):
+            total += f.stat().st_size
+    return total
+
+
+def entries(folder: Path | None = None) -> list[Entry]:
+    """The generated modules in ``folder`` (default :func:`default_folder`),
+    by name, with files numba left for modules that are gone (``STALE``) and
+    temporary files of writes that never finished."""
+    folder = default_folder() if folder is None else Path(folder)
+    if not folder.is_dir():
+        return []
+    cached: dict[str, list[Path]] = {}
+    for f in (folder / "__pycache__").glob(f"{MODULE_PREFIX}*"):
+        cached.setdefault(f.name.split(".", 1)[0], []).append(f)
+    out = []
+    for path in sorted(folder.glob(f"{MODULE_PREFIX}*.py")):
+        files = (path, *sorted(cached.pop(path.stem, [])))
+        out.append(Entry(path.stem, files, _size(files), *_state(path)))
+    for name, files in sorted(cached.items()):
+        out.append(Entry(name, tuple(sorted(files)), _size(tuple(files)), STALE, "module gone"))
+    old = time.time() - _TMP_AGE
+    for tmp in sorted(folder.glob(f".{MODULE_PREFIX}*.tmp")):
+        with contextlib.suppress(OSError):
+            if tmp.stat().st_mtime < old:
+                out.append(Entry(tmp.name, (tmp,), _size((tmp,)), STALE, "unfinished write"))
+    return out
+
+
+def prune(folder: Path | None = None, everything: bool = False) -> list[Entry]:
+    """Remove the ``STALE`` entries of ``folder`` (all of them with
+    ``everything``) and return them. A process that still uses a removed
+    module compiles it again."""
+    removed = [e for e in entries(folder) if everything or e.state == STALE]
+    for entry in removed:
+        for f in sorted(entry.files, key=lambda f: f.suffix == ".py"):  # the module last
+            with contextlib.suppress(FileNotFoundError):
+                f.unlink()
+    return removed
