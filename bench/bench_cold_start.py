@@ -7,10 +7,14 @@ and compiles every kernel (writing them to the folder), the second loads them.
 Reported per scenario and cache state: the wall time of the whole command and
 of its simulation stage (from the stage times ``hopsim run`` prints), and the
 ratios. The default basin sweep (3 × 100 × 100 initial apexes, 30 strides)
-runs on 1 and on 2 worker processes, each with an empty and a filled cache.
-Results go to bench/results/cold_start.json with the date and machine.
+runs on 1 and on 2 worker processes, first with an empty cache, then
+``--repeat`` times each with the filled cache, alternating, so that a change
+of the machine's load hits both alike: reported are the medians, the spread
+and the ratio 1 worker / 2 workers of each pair. Results go to
+bench/results/cold_start.json with the date, the machine and its load average
+before and after.
 
-    python bench/bench_cold_start.py [--scenario slip-stable --scenario ...] [--no-sweep]
+    python bench/bench_cold_start.py [--scenario slip-stable ...] [--no-runs] [--no-sweep]
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import argparse
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -66,27 +71,56 @@ def sweep_once(workers: int, cache: Path, out: Path) -> float:
     return time.perf_counter() - t
 
 
+def spread(values: list[float]) -> str:
+    """``median (min–max)``."""
+    return f"{statistics.median(values):.2f} ({min(values):.2f}–{max(values):.2f})"
+
+
+def sweeps(tmp: Path, repeat: int) -> dict:
+    """The basin sweep on 1 and 2 workers: an empty cache once each, then the
+    filled cache ``repeat`` times each, alternating."""
+    caches = {w: tmp / f"cache-sweep-{w}" for w in (1, 2)}
+    empty = {w: sweep_once(w, caches[w], tmp / f"sweep-{w}-empty") for w in (1, 2)}
+    filled: dict[int, list[float]] = {1: [], 2: []}
+    for r in range(repeat):
+        for w in (1, 2):
+            filled[w].append(sweep_once(w, caches[w], tmp / f"sweep-{w}-filled-{r}"))
+    ratios = [a / b for a, b in zip(filled[1], filled[2], strict=True)]
+    return {
+        "wall_s": {
+            f"{w} worker(s)": {
+                "empty cache": empty[w],
+                "filled cache": statistics.median(filled[w]),
+                "filled cache runs": filled[w],
+            }
+            for w in (1, 2)
+        },
+        "speedup_2_workers_filled": {"median": statistics.median(ratios), "runs": ratios},
+        "speedup_2_workers_empty": empty[1] / empty[2],
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", action="append", help=f"default: {', '.join(SCENARIOS)}")
+    ap.add_argument("--no-runs", action="store_true", help="skip the hopsim run scenarios")
     ap.add_argument("--no-sweep", action="store_true", help="skip the basin sweep")
+    ap.add_argument("--repeat", type=int, default=5, help="filled-cache sweeps per worker count")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     args = ap.parse_args()
 
-    rows, sweeps = {}, {}
+    load_before = os.getloadavg()
+    rows, sweep = {}, {}
     with tempfile.TemporaryDirectory(prefix="hopsim-cold-start-") as tmp:
-        for scenario in args.scenario or SCENARIOS:
+        for scenario in () if args.no_runs else args.scenario or SCENARIOS:
             cache = Path(tmp) / f"cache-{scenario}"
             rows[scenario] = {
                 state: run_once(scenario, cache, Path(tmp) / f"{scenario}-{state}")
                 for state in ("empty cache", "filled cache")
             }
-        for workers in () if args.no_sweep else (1, 2):
-            cache = Path(tmp) / f"cache-sweep-{workers}"
-            sweeps[f"{workers} worker(s)"] = {
-                state: sweep_once(workers, cache, Path(tmp) / f"sweep-{workers}-{state}")
-                for state in ("empty cache", "filled cache")
-            }
+        if not args.no_sweep:
+            sweep = sweeps(Path(tmp), args.repeat)
+    load_after = os.getloadavg()
     print(f"{'scenario':<22} {'cache':<13} {'total':>9} {'simulation':>11}")
     for scenario, by_state in rows.items():
         for state, r in by_state.items():
@@ -96,17 +130,27 @@ def main() -> None:
             f"{'':<22} {'ratio':<13} {cold['total_s'] / warm['total_s']:>8.1f}× "
             f"{cold['simulation_s'] / warm['simulation_s']:>9.1f}×"
         )
-    if sweeps:
-        print(f"\nhopsim sweep basin (3 × 100 × 100, 30 strides) {'empty cache':>13} {'filled':>9}")
-        for name, by_state in sweeps.items():
-            cold, warm = by_state["empty cache"], by_state["filled cache"]
-            print(f"{name:<46} {cold:>7.1f} s {warm:>7.1f} s")
+    if sweep:
+        print("\nhopsim sweep basin (3 × 100 × 100, 30 strides), wall s; filled: median (min–max)")
+        for name, r in sweep["wall_s"].items():
+            print(
+                f"  {name:<12} empty {r['empty cache']:6.2f}   "
+                f"filled {spread(r['filled cache runs'])}"
+            )
+        print(
+            f"  1 worker / 2 workers: filled {spread(sweep['speedup_2_workers_filled']['runs'])}×, "
+            f"empty {sweep['speedup_2_workers_empty']:.2f}×"
+        )
+    print(f"load average (1, 5, 15 min) before {load_before}, after {load_after}")
     result = {
-        "benchmark": "hopsim run in a new process, empty vs filled kernel cache",
+        "benchmark": "hopsim run and hopsim sweep basin in new processes, "
+        "empty vs filled kernel cache",
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
+        "load_average_before": load_before,
+        "load_average_after": load_after,
         "runs": rows,
-        "sweep_basin_wall_s": sweeps,
+        "sweep_basin": sweep,
     }
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "cold_start.json").write_text(json.dumps(result, indent=2) + "\n")

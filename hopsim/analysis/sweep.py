@@ -28,13 +28,15 @@ Results folder (``out``)::
 A chunk file is written under a temporary name and renamed into place when it is
 complete, so a run killed at any moment (even by SIGKILL) never leaves a partial
 chunk behind under its final name; its SHA-256 then goes into the manifest
-(``chunk_sha256``). Started again with the same spec, a sweep skips every chunk
-whose file is intact (its checksum matches, or, for a chunk whose checksum was
-not recorded yet, it reads back whole) and computes the rest: a corrupted chunk
-is reported on the ``hopsim`` logger and recomputed, never trusted and never
-fatal. The combined table, replaced atomically, equals that of an uninterrupted
-run. A different spec on the same folder
-raises :class:`SweepMismatch` (choose another folder, or ``restart=True`` /
+(``chunk_sha256``, rewritten at most every :data:`MANIFEST_EVERY` seconds and at
+the end; the manifest is synced to disk, chunk files are not: the check below
+also finds a chunk torn by a crash of the machine). Started again with the same
+spec, a sweep skips every chunk whose file is intact (its checksum matches, or,
+for a chunk whose checksum was not recorded yet, it reads back whole) and
+computes the rest: a corrupted chunk is reported on the ``hopsim`` logger and
+recomputed, never trusted and never fatal. The combined table, replaced
+atomically, equals that of an uninterrupted run. A different spec on the same
+folder raises :class:`SweepMismatch` (choose another folder, or ``restart=True`` /
 ``--restart`` to discard the old results).
 """
 
@@ -72,6 +74,7 @@ LOCK = ".lock"
 INDEX = "index"  # column of the point's position in the grid
 _META_HASH = b"hopsim.sweep.hash"
 _META_CHUNK = b"hopsim.sweep.chunk"
+MANIFEST_EVERY = 1.0  # s between rewrites of the manifest's chunk checksums
 
 Scalar = float | int | str | bool
 log = logging.getLogger("hopsim")
@@ -488,17 +491,18 @@ def _chunk_complete(path: Path, digest: str, chunk: int, rows: int, sha256: str 
         return False
 
 
-def _write_atomic(table: pa.Table, path: Path) -> str:
-    """Write ``table`` to ``path`` through a temporary file; returns the SHA-256
-    of the bytes written."""
+def _write_atomic(table: pa.Table, path: Path, sync: bool = True) -> str:
+    """Write ``table`` to ``path`` through a temporary file (synced to disk
+    first if ``sync``); returns the SHA-256 of the bytes written."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     sink = pa.BufferOutputStream()
     pq.write_table(table, sink)
     data = sink.getvalue().to_pybytes()
     with open(tmp, "wb") as f:
         f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
+        if sync:
+            f.flush()
+            os.fsync(f.fileno())
     os.replace(tmp, path)
     return hashlib.sha256(data).hexdigest()
 
@@ -725,6 +729,7 @@ def run_sweep(
         bar = Progress(n, n - sum(rows_of(c) for c in pending), label, enabled=progress)
         close: Callable[[], None] = lambda: None  # noqa: E731
         computed: dict[int, pa.Table] = {}  # this run's chunks, as written
+        recorded = time.perf_counter()  # when the manifest was last written
         try:
             if not pending:
                 finished: Iterator = iter(())
@@ -755,14 +760,18 @@ def run_sweep(
                 table = table.replace_schema_metadata(
                     {_META_HASH: digest.encode(), _META_CHUNK: str(c).encode()}
                 )
-                checksums[str(c)] = _write_atomic(table, chunk_path(out, c))
-                _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
+                checksums[str(c)] = _write_atomic(table, chunk_path(out, c), sync=False)
+                if time.perf_counter() - recorded >= MANIFEST_EVERY:
+                    _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
+                    recorded = time.perf_counter()
                 result.computed.append(c)
                 result.compute_seconds += seconds
                 bar.update(table.num_rows)
         finally:
             bar.close()
             close()
+            if result.computed:  # the checksums of every chunk written
+                _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
         tables = [
             computed[c] if c in computed else pq.read_table(chunk_path(out, c))
             for c in range(n_chunks)
