@@ -244,6 +244,26 @@ def test_this_process_computes_while_the_workers_start():
     assert {who for who, _ in got} == {"here", "worker"}
 
 
+def test_this_process_takes_back_what_no_worker_began():
+    """At the end, payloads submitted to a busy worker but not begun are
+    computed here instead (each once)."""
+    taken_back = threading.Event()
+
+    def worker(payload):
+        assert taken_back.wait(timeout=30), "payload 1 was never taken back"
+        return "worker", payload[-1]
+
+    def here(payload):
+        if payload[-1] == 1:  # the last one taken back (newest first: 2, then 1)
+            taken_back.set()
+        return "here", payload[-1]
+
+    payloads = iter([(c,) for c in range(6)])
+    with cf.ThreadPoolExecutor(1) as pool:
+        got = list(_finished(lambda pl: pool.submit(worker, pl), payloads, 3, here=here))
+    assert sorted(got) == [("here", c) for c in range(1, 6)] + [("worker", 0)]
+
+
 def test_a_chunk_failing_here_names_its_chunk():
     def here(payload):
         raise ValueError("bad point")

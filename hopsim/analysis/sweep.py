@@ -631,8 +631,9 @@ def _finished(
     """Results of ``payloads`` as they finish, at most ``in_flight`` submitted
     at once. With ``here``, this process computes too: whenever no submitted
     payload has finished it runs the next one itself (``here(payload)``), so it
-    works while the workers start instead of waiting for them."""
-    running: dict[cf.Future, int] = {}
+    works while the workers start instead of waiting for them, and at the end
+    it takes back submitted payloads no worker has begun."""
+    running: dict[cf.Future, tuple] = {}
     exhausted = False
     try:
         while True:
@@ -641,26 +642,29 @@ def _finished(
                 if payload is None:
                     exhausted = True
                 else:
-                    running[submit(payload)] = payload[-1]
+                    running[submit(payload)] = payload
             done = {fut for fut in running if fut.done()}
-            if not done and here is not None and not exhausted:
-                payload = next(payloads, None)
+            if not done and here is not None:
+                payload = None
+                if not exhausted:
+                    payload = next(payloads, None)
+                    exhausted = payload is None
                 if payload is None:
-                    exhausted = True
+                    payload = _take_back(running)
+                if payload is not None:
+                    try:
+                        res = here(payload)
+                    except Exception as exc:
+                        _note(payload[-1], exc)
+                        raise
+                    yield res
                     continue
-                try:
-                    res = here(payload)
-                except Exception as exc:
-                    _note(payload[-1], exc)
-                    raise
-                yield res
-                continue
             if not running:
                 return
             if not done:
                 done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
             for fut in done:
-                chunk = running.pop(fut)
+                chunk = running.pop(fut)[-1]
                 try:
                     res = fut.result()
                 except Exception as exc:
@@ -670,6 +674,15 @@ def _finished(
     finally:
         for fut in running:
             fut.cancel()
+
+
+def _take_back(running: dict[cf.Future, tuple]) -> tuple | None:
+    """The payload of the last submitted future that no worker has begun
+    (cancelled, so it is computed once), or None."""
+    for fut in reversed(running):
+        if fut.cancel():
+            return running.pop(fut)
+    return None
 
 
 def run_sweep(
@@ -751,7 +764,7 @@ def run_sweep(
                 # not waiting for the workers to exit: they do while the results are combined
                 close = lambda: pool.shutdown(wait=False, cancel_futures=True)  # noqa: E731
                 finished = _finished(
-                    lambda pl: pool.submit(run_chunk, pl), payloads, 2 * spawned, here=run_chunk
+                    lambda pl: pool.submit(run_chunk, pl), payloads, 4 * spawned, here=run_chunk
                 )
             else:
                 finished = (run_chunk(pl) for pl in payloads)
