@@ -10,9 +10,10 @@ ratios. The default basin sweep (3 × 100 × 100 initial apexes, 30 strides)
 runs on 1 and on 2 worker processes, first with an empty cache, then
 ``--repeat`` times each with the filled cache, alternating, so that a change
 of the machine's load hits both alike: reported are the medians, the spread
-and the ratio 1 worker / 2 workers of each pair. Results go to
-bench/results/cold_start.json with the date, the machine and its load average
-before and after.
+and the ratio 1 worker / 2 workers of each pair, and that ratio estimated from
+each process's CPU time (what a machine with a free core per process would
+give). Results go to bench/results/cold_start.json with the date, the machine
+and its load average before and after.
 
     python bench/bench_cold_start.py [--scenario slip-stable ...] [--no-runs] [--no-sweep]
 """
@@ -57,18 +58,36 @@ def run_once(scenario: str, cache: Path, out: Path) -> dict:
     }
 
 
-def sweep_once(workers: int, cache: Path, out: Path) -> float:
-    """Wall time (s) of the default ``hopsim sweep basin`` on ``workers`` processes."""
+# ``hopsim ...`` that reports, on exit, the CPU seconds of its own process and of
+# its worker processes (reaped by then): a shared machine's load stretches wall
+# times, but not how the work splits between the processes.
+CPU_REPORT = """
+import atexit, resource, sys
+def report():
+    own, kids = (resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
+    print(f"cpu {own.ru_utime + own.ru_stime} {kids.ru_utime + kids.ru_stime}", file=sys.stderr)
+atexit.register(report)
+from hopsim.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def sweep_once(workers: int, cache: Path, out: Path) -> dict:
+    """Wall time of the default ``hopsim sweep basin`` on ``workers`` processes,
+    and the CPU time of the sweep's own process and of its workers (s)."""
     env = {**os.environ, "HOPSIM_CACHE_DIR": str(cache)}
-    cmd = [sys.executable, "-m", "hopsim.cli", "sweep", "basin", "--workers", str(workers)]
+    cmd = [sys.executable, "-c", CPU_REPORT, "sweep", "basin", "--workers", str(workers)]
     t = time.perf_counter()
-    subprocess.run(
+    proc = subprocess.run(
         [*cmd, "--no-figures", "--quiet", "--out", str(out)],
         env=env,
         capture_output=True,
+        text=True,
         check=True,
     )
-    return time.perf_counter() - t
+    wall = time.perf_counter() - t
+    own, kids = map(float, proc.stderr.strip().splitlines()[-1].split()[1:])
+    return {"wall_s": wall, "cpu_own_s": own, "cpu_workers_s": kids}
 
 
 def spread(values: list[float]) -> str:
@@ -78,25 +97,36 @@ def spread(values: list[float]) -> str:
 
 def sweeps(tmp: Path, repeat: int) -> dict:
     """The basin sweep on 1 and 2 workers: an empty cache once each, then the
-    filled cache ``repeat`` times each, alternating."""
+    filled cache ``repeat`` times each, alternating. Beside the wall times, an
+    estimate for a machine with a free core per process: the 1-worker CPU
+    time over the larger of the 2-worker run's two processes' (the sweep's own
+    process computes too, so the two split the chunks)."""
     caches = {w: tmp / f"cache-sweep-{w}" for w in (1, 2)}
     empty = {w: sweep_once(w, caches[w], tmp / f"sweep-{w}-empty") for w in (1, 2)}
-    filled: dict[int, list[float]] = {1: [], 2: []}
+    filled: dict[int, list[dict]] = {1: [], 2: []}
     for r in range(repeat):
         for w in (1, 2):
             filled[w].append(sweep_once(w, caches[w], tmp / f"sweep-{w}-filled-{r}"))
-    ratios = [a / b for a, b in zip(filled[1], filled[2], strict=True)]
+    walls = {w: [run["wall_s"] for run in filled[w]] for w in (1, 2)}
+    ratios = [a / b for a, b in zip(walls[1], walls[2], strict=True)]
+    cpu_1 = [run["cpu_own_s"] for run in filled[1]]
+    cpu_2 = [max(run["cpu_own_s"], run["cpu_workers_s"]) for run in filled[2]]
+    estimates = [a / b for a, b in zip(cpu_1, cpu_2, strict=True)]
     return {
         "wall_s": {
             f"{w} worker(s)": {
-                "empty cache": empty[w],
-                "filled cache": statistics.median(filled[w]),
+                "empty cache": empty[w]["wall_s"],
+                "filled cache": statistics.median(walls[w]),
                 "filled cache runs": filled[w],
             }
             for w in (1, 2)
         },
         "speedup_2_workers_filled": {"median": statistics.median(ratios), "runs": ratios},
-        "speedup_2_workers_empty": empty[1] / empty[2],
+        "speedup_2_workers_empty": empty[1]["wall_s"] / empty[2]["wall_s"],
+        "speedup_2_workers_filled_cpu_estimate": {
+            "median": statistics.median(estimates),
+            "runs": estimates,
+        },
     }
 
 
@@ -133,14 +163,14 @@ def main() -> None:
     if sweep:
         print("\nhopsim sweep basin (3 × 100 × 100, 30 strides), wall s; filled: median (min–max)")
         for name, r in sweep["wall_s"].items():
-            print(
-                f"  {name:<12} empty {r['empty cache']:6.2f}   "
-                f"filled {spread(r['filled cache runs'])}"
-            )
+            walls = [run["wall_s"] for run in r["filled cache runs"]]
+            print(f"  {name:<12} empty {r['empty cache']:6.2f}   filled {spread(walls)}")
         print(
             f"  1 worker / 2 workers: filled {spread(sweep['speedup_2_workers_filled']['runs'])}×, "
             f"empty {sweep['speedup_2_workers_empty']:.2f}×"
         )
+        estimate = sweep["speedup_2_workers_filled_cpu_estimate"]["runs"]
+        print(f"  the same from the processes' CPU times (a free core each): {spread(estimate)}×")
     print(f"load average (1, 5, 15 min) before {load_before}, after {load_after}")
     result = {
         "benchmark": "hopsim run and hopsim sweep basin in new processes, "
