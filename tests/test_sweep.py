@@ -4,6 +4,7 @@ folders, and the same table serially, on local processes and on Dask."""
 from __future__ import annotations
 
 import argparse
+import concurrent.futures as cf
 import io
 import json
 import logging
@@ -11,6 +12,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -18,13 +20,14 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from hopsim import ParameterError
+from hopsim import ParameterError, processes
 from hopsim.analysis.basin import basin_task
 from hopsim.analysis.sweep import (
     CHUNK_DIR,
     Grid,
     Progress,
     SweepMismatch,
+    _finished,
     batched,
     load_manifest,
     load_results,
@@ -34,6 +37,7 @@ from hopsim.analysis.sweep import (
 )
 from hopsim.cli import main as hopsim_main
 from hopsim.cli_sweep import register
+from hopsim.processes import local_executor, start_early
 
 HERE = Path(__file__).resolve().parent
 # a basin grid with every outcome: converged, fell, not converged, foot below ground
@@ -217,6 +221,83 @@ def test_two_local_workers_same_table(tmp_path, reference):
     )
     assert res.backend == "2 local processes" and sorted(res.computed) == list(range(8))
     assert same_table(res.table, reference)
+
+
+def test_this_process_computes_while_the_workers_start():
+    """With ``here``, the runner computes payloads itself while no submitted one
+    has finished (here: a worker that only answers once this process has
+    computed one), and yields every payload's result once."""
+    answered = threading.Event()
+
+    def worker(payload):
+        assert answered.wait(timeout=30), "this process never computed a chunk"
+        return "worker", payload[-1]
+
+    def here(payload):
+        answered.set()
+        return "here", payload[-1]
+
+    payloads = iter([(c,) for c in range(10)])
+    with cf.ThreadPoolExecutor(1) as pool:
+        got = list(_finished(lambda pl: pool.submit(worker, pl), payloads, 2, here=here))
+    assert sorted(c for _, c in got) == list(range(10))
+    assert {who for who, _ in got} == {"here", "worker"}
+
+
+def test_this_process_takes_back_what_no_worker_began():
+    """At the end, payloads submitted to a busy worker but not begun are
+    computed here instead (each once)."""
+    taken_back = threading.Event()
+
+    def worker(payload):
+        assert taken_back.wait(timeout=30), "payload 1 was never taken back"
+        return "worker", payload[-1]
+
+    def here(payload):
+        if payload[-1] == 1:  # the last one taken back (newest first: 2, then 1)
+            taken_back.set()
+        return "here", payload[-1]
+
+    payloads = iter([(c,) for c in range(6)])
+    with cf.ThreadPoolExecutor(1) as pool:
+        got = list(_finished(lambda pl: pool.submit(worker, pl), payloads, 3, here=here))
+    assert sorted(got) == [("here", c) for c in range(1, 6)] + [("worker", 0)]
+
+
+def test_a_chunk_failing_here_names_its_chunk():
+    def here(payload):
+        raise ValueError("bad point")
+
+    busy = threading.Event()  # chunk 0 stays with the worker until the test ends
+    with cf.ThreadPoolExecutor(1) as pool:
+        with pytest.raises(ValueError) as err:
+            list(_finished(lambda pl: pool.submit(busy.wait, 30), iter([(0,), (1,)]), 1, here=here))
+        busy.set()
+    assert "(in sweep chunk 1; finished chunks are kept)" in err.value.__notes__
+
+
+def _imported(module: str) -> bool:
+    return module in sys.modules
+
+
+def test_a_pool_started_early_is_handed_over():
+    """start_early's workers import the named module before any task; the next
+    local_executor of that size is that pool, one of another size a new one."""
+    start_early(1, "colorsys")
+    pool = local_executor(1)
+    try:
+        assert pool.submit(_imported, "colorsys").result(timeout=120)
+    finally:
+        pool.shutdown()
+    start_early(1, "colorsys")
+    early = processes._early[1, "spawn"]
+    other = local_executor(2)
+    try:
+        assert other is not early and not processes._early
+        assert not other.submit(_imported, "colorsys").result(timeout=120)
+    finally:
+        other.shutdown()
+        early.shutdown()
 
 
 def test_dask_local_cluster_same_table(tmp_path, reference):

@@ -10,9 +10,11 @@ once per chunk, so compiled code can run the whole chunk in one loop.
 The points are cut into chunks of ``chunk_size`` (the last one shorter) that run
 
 * serially in this process (``workers=1``),
-* on local worker processes (``workers=N``; a ``spawn`` process pool: numba and
-  ``fork`` do not mix; every worker loads the compiled kernels from the kernel
-  cache, :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
+* on local processes (``workers=N``: this one and a ``spawn`` pool of N − 1
+  workers, :mod:`hopsim.processes`, which a command may start before its own
+  imports; this process computes chunks while the workers start, and every
+  worker loads the compiled kernels from the kernel cache,
+  :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
 * on a Dask cluster (``scheduler="tcp://host:port"``; ``hopsim`` must be
   importable on the workers),
 * or on any ``concurrent.futures.Executor`` passed as ``executor``.
@@ -26,13 +28,15 @@ Results folder (``out``)::
 A chunk file is written under a temporary name and renamed into place when it is
 complete, so a run killed at any moment (even by SIGKILL) never leaves a partial
 chunk behind under its final name; its SHA-256 then goes into the manifest
-(``chunk_sha256``). Started again with the same spec, a sweep skips every chunk
-whose file is intact (its checksum matches, or, for a chunk whose checksum was
-not recorded yet, it reads back whole) and computes the rest: a corrupted chunk
-is reported on the ``hopsim`` logger and recomputed, never trusted and never
-fatal. The combined table, replaced atomically, equals that of an uninterrupted
-run. A different spec on the same folder
-raises :class:`SweepMismatch` (choose another folder, or ``restart=True`` /
+(``chunk_sha256``, rewritten at most every :data:`MANIFEST_EVERY` seconds and at
+the end; the manifest is synced to disk, chunk files are not: the check below
+also finds a chunk torn by a crash of the machine). Started again with the same
+spec, a sweep skips every chunk whose file is intact (its checksum matches, or,
+for a chunk whose checksum was not recorded yet, it reads back whole) and
+computes the rest: a corrupted chunk is reported on the ``hopsim`` logger and
+recomputed, never trusted and never fatal. The combined table, replaced
+atomically, equals that of an uninterrupted run. A different spec on the same
+folder raises :class:`SweepMismatch` (choose another folder, or ``restart=True`` /
 ``--restart`` to discard the old results).
 """
 
@@ -46,10 +50,8 @@ import importlib
 import json
 import logging
 import math
-import multiprocessing
 import os
 import sys
-import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -62,6 +64,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..params import ParameterError
+from ..processes import local_executor
 
 FORMAT = "hopsim-sweep/1"
 MANIFEST = "manifest.json"
@@ -71,6 +74,7 @@ LOCK = ".lock"
 INDEX = "index"  # column of the point's position in the grid
 _META_HASH = b"hopsim.sweep.hash"
 _META_CHUNK = b"hopsim.sweep.chunk"
+MANIFEST_EVERY = 1.0  # s between rewrites of the manifest's chunk checksums
 
 Scalar = float | int | str | bool
 log = logging.getLogger("hopsim")
@@ -309,30 +313,6 @@ def run_chunk(payload: tuple) -> tuple[int, pa.Table, float]:
     return chunk, pa.table(arrays), time.perf_counter() - t0
 
 
-def _watch_parent(parent: int) -> None:
-    """Worker initializer: exit when the sweep process is gone (killed), so that
-    no orphaned worker keeps computing."""
-
-    def watch() -> None:
-        while True:
-            if os.getppid() != parent:
-                os._exit(1)
-            time.sleep(0.5)
-
-    threading.Thread(target=watch, daemon=True, name="hopsim-sweep-watchdog").start()
-
-
-def local_executor(workers: int, context: str = "spawn") -> cf.ProcessPoolExecutor:
-    """A process pool for sweeps (``spawn`` or ``forkserver``; not ``fork``)."""
-    if context not in ("spawn", "forkserver"):
-        raise ParameterError(f"start method must be 'spawn' or 'forkserver', got {context!r}")
-    ctx = multiprocessing.get_context(context)
-    init = _watch_parent if context == "spawn" else None
-    return cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=init, initargs=(os.getpid(),)
-    )
-
-
 # --------------------------------------------------------------------------- progress
 
 
@@ -511,17 +491,18 @@ def _chunk_complete(path: Path, digest: str, chunk: int, rows: int, sha256: str 
         return False
 
 
-def _write_atomic(table: pa.Table, path: Path) -> str:
-    """Write ``table`` to ``path`` through a temporary file; returns the SHA-256
-    of the bytes written."""
+def _write_atomic(table: pa.Table, path: Path, sync: bool = True) -> str:
+    """Write ``table`` to ``path`` through a temporary file (synced to disk
+    first if ``sync``); returns the SHA-256 of the bytes written."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     sink = pa.BufferOutputStream()
     pq.write_table(table, sink)
     data = sink.getvalue().to_pybytes()
     with open(tmp, "wb") as f:
         f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
+        if sync:
+            f.flush()
+            os.fsync(f.fileno())
     os.replace(tmp, path)
     return hashlib.sha256(data).hexdigest()
 
@@ -637,11 +618,22 @@ def _intact(out: Path, manifest: dict[str, Any], digest: str, chunk: int, rows: 
     return False
 
 
+def _note(chunk: int, exc: BaseException) -> None:
+    exc.add_note(f"(in sweep chunk {chunk}; finished chunks are kept)")
+
+
 def _finished(
-    submit: Callable[[tuple], cf.Future], payloads: Iterator[tuple], in_flight: int
+    submit: Callable[[tuple], cf.Future],
+    payloads: Iterator[tuple],
+    in_flight: int,
+    here: Callable[[tuple], tuple[int, pa.Table, float]] | None = None,
 ) -> Iterator[tuple[int, pa.Table, float]]:
-    """Results of ``payloads`` as they finish, at most ``in_flight`` submitted at once."""
-    running: dict[cf.Future, int] = {}
+    """Results of ``payloads`` as they finish, at most ``in_flight`` submitted
+    at once. With ``here``, this process computes too: whenever no submitted
+    payload has finished it runs the next one itself (``here(payload)``), so it
+    works while the workers start instead of waiting for them, and at the end
+    it takes back submitted payloads no worker has begun."""
+    running: dict[cf.Future, tuple] = {}
     exhausted = False
     try:
         while True:
@@ -650,21 +642,47 @@ def _finished(
                 if payload is None:
                     exhausted = True
                 else:
-                    running[submit(payload)] = payload[-1]
+                    running[submit(payload)] = payload
+            done = {fut for fut in running if fut.done()}
+            if not done and here is not None:
+                payload = None
+                if not exhausted:
+                    payload = next(payloads, None)
+                    exhausted = payload is None
+                if payload is None:
+                    payload = _take_back(running)
+                if payload is not None:
+                    try:
+                        res = here(payload)
+                    except Exception as exc:
+                        _note(payload[-1], exc)
+                        raise
+                    yield res
+                    continue
             if not running:
                 return
-            done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+            if not done:
+                done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
             for fut in done:
-                chunk = running.pop(fut)
+                chunk = running.pop(fut)[-1]
                 try:
                     res = fut.result()
                 except Exception as exc:
-                    exc.add_note(f"(in sweep chunk {chunk}; finished chunks are kept)")
+                    _note(chunk, exc)
                     raise
                 yield res
     finally:
         for fut in running:
             fut.cancel()
+
+
+def _take_back(running: dict[cf.Future, tuple]) -> tuple | None:
+    """The payload of the last submitted future that no worker has begun
+    (cancelled, so it is computed once), or None."""
+    for fut in reversed(running):
+        if fut.cancel():
+            return running.pop(fut)
+    return None
 
 
 def run_sweep(
@@ -685,10 +703,11 @@ def run_sweep(
     """Evaluate ``task`` at every point of ``grid`` (with ``constants`` added to
     each point), writing chunk files to ``out``; resumes a matching sweep there.
 
-    ``workers``: local processes (default ``os.cpu_count()``; 1 runs serially in
-    this process). ``scheduler``: a Dask scheduler address (needs
-    ``dask[distributed]``). ``executor``: run on this executor instead (it is not
-    shut down). ``meta``: extra JSON fields for the manifest (not hashed).
+    ``workers``: local processes computing chunks, this one included (default
+    ``os.cpu_count()``; 1 runs serially in this process). ``scheduler``: a Dask
+    scheduler address (needs ``dask[distributed]``). ``executor``: run on this
+    executor instead (it is not shut down). ``meta``: extra JSON fields for the
+    manifest (not hashed).
     """
     t_start = time.perf_counter()
     out = Path(out)
@@ -722,6 +741,8 @@ def run_sweep(
         )
         bar = Progress(n, n - sum(rows_of(c) for c in pending), label, enabled=progress)
         close: Callable[[], None] = lambda: None  # noqa: E731
+        computed: dict[int, pa.Table] = {}  # this run's chunks, as written
+        recorded = time.perf_counter()  # when the manifest was last written
         try:
             if not pending:
                 finished: Iterator = iter(())
@@ -736,27 +757,39 @@ def run_sweep(
                 n_workers = max(1, sum(client.nthreads().values()))
                 finished = _finished(lambda pl: ex.submit(run_chunk, pl), payloads, 2 * n_workers)
             elif workers > 1 and len(pending) > 1:
-                result.backend = f"{workers} local processes"
-                pool = local_executor(min(workers, len(pending)))
-                close = lambda: pool.shutdown(wait=True, cancel_futures=True)  # noqa: E731
-                finished = _finished(lambda pl: pool.submit(run_chunk, pl), payloads, 2 * workers)
+                # this process and workers - 1 others: it computes while they start
+                spawned = min(workers, len(pending)) - 1
+                result.backend = f"{spawned + 1} local processes"
+                pool = local_executor(spawned)
+                # not waiting for the workers to exit: they do while the results are combined
+                close = lambda: pool.shutdown(wait=False, cancel_futures=True)  # noqa: E731
+                finished = _finished(
+                    lambda pl: pool.submit(run_chunk, pl), payloads, 4 * spawned, here=run_chunk
+                )
             else:
                 finished = (run_chunk(pl) for pl in payloads)
             for c, table, seconds in finished:
+                computed[c] = table
                 table = table.replace_schema_metadata(
                     {_META_HASH: digest.encode(), _META_CHUNK: str(c).encode()}
                 )
-                checksums[str(c)] = _write_atomic(table, chunk_path(out, c))
-                _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
+                checksums[str(c)] = _write_atomic(table, chunk_path(out, c), sync=False)
+                if time.perf_counter() - recorded >= MANIFEST_EVERY:
+                    _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
+                    recorded = time.perf_counter()
                 result.computed.append(c)
                 result.compute_seconds += seconds
                 bar.update(table.num_rows)
         finally:
             bar.close()
             close()
+            if result.computed:  # the checksums of every chunk written
+                _write_text_atomic(json.dumps(manifest, indent=1) + "\n", out / MANIFEST)
         tables = [
-            pq.read_table(chunk_path(out, c)).replace_schema_metadata(None) for c in range(n_chunks)
+            computed[c] if c in computed else pq.read_table(chunk_path(out, c))
+            for c in range(n_chunks)
         ]
+        tables = [t.replace_schema_metadata(None) for t in tables]
         combined = pa.concat_tables(tables, promote_options="permissive")
         _write_atomic(
             combined.replace_schema_metadata({_META_HASH: digest.encode()}), out / RESULTS
