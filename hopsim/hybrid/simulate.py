@@ -107,6 +107,7 @@ def simulate(
     chatter_window: float = 1e-4,
     max_steps: int = 1_000_000,
     max_samples: int = MAX_SAMPLES,
+    check_start: bool = True,
 ) -> Trajectory:
     """Run ``model`` from ``y0`` until ``t_end``, ``max_events`` events, the
     ``stop_count``-th event of guard ``stop_at``, or a terminal outcome.
@@ -116,6 +117,9 @@ def simulate(
     ``dt_sample`` is the spacing of the uniform sample grid (0: events only);
     ``disable`` names guards to ignore (e.g. ``("bottom",)`` for return maps).
     A run whose uniform samples would exceed ``max_samples`` is refused up front.
+    ``check_start=False`` skips the model's own checks of ``y0``
+    (``validate_state``), as a return map does for the points it lifts: a
+    shooting method perturbs a lift-off point whose toe is on the ground.
     Physics outcomes are reported in ``Trajectory.outcome``; misuse (a non-finite
     or absurd state, time or tolerance; see :mod:`.validation`) raises
     :class:`~hopsim.params.ParameterError`.
@@ -139,7 +143,8 @@ def simulate(
     if y0.shape != (system.n,):
         raise ValueError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
     check_state(y0, system.state_names)
-    model.validate_state(y0, mode0)
+    if check_start:
+        model.validate_state(y0, mode0)
     check_times(t0, t_end)
     check_tolerances(rtol, atol)
     check_dt_sample(dt_sample)
