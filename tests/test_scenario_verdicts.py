@@ -31,10 +31,6 @@ EXPLAINED_ROWS = {
         "steps before the fall, numerical gait (1.530, 0.202, -0.946)",
     },
     "raibert-constant-speed": {"forward speed at the last apex [m/s]"},  # S contradicts itself
-    # P's nominal orbit is optimised by (4.77)-(4.78); ours is not (issue 11 part 6)
-    "slip-embedding-nominal": {
-        "peak leg actuator force |u1^a| on the nominal orbit [N] (Fig. 4.5)"
-    },
 }
 
 

@@ -1,0 +1,212 @@
+"""Stored nominal orbits designed by :mod:`.orbit_optimisation`.
+
+``slip-embedding``: the nominal orbit of the ASLIP of Poulakakis (2009)
+Table 4.1 under the SLIP-embedding controller (§4.3–4.4, with the enlarged
+touchdown rule (4.75)–(4.76) and the gains of §4.6.3, K_P^E = 2, K_ẋ = 0.2),
+designed by P's (4.77)–(4.78):
+
+    minimise  (1/T_s) ∫ u2² dt + max_t [u1 − k_A (l_nat − l)]²
+
+over the target parameters α_s = (θ̄, k, r0, Δr), the gait values ψ̄, ẋ̄, Ē
+and the lift-off point (ẋ_cm, y_cm, ẏ_cm, θ, θ̇) on P's section S_s→f
+(:func:`hopsim.control.slip_embedding.liftoff_section`), subject to
+periodicity (4.78), F^N ≥ 5 N along stance (a margin: with F^N ≥ 0 the
+optimum has Δr = 0, no leg force at touchdown and lift-off, and the ASLIP's
+contact guard F^N < 0 fires at round-off just before lift-off) and the speed: the orbit's
+lift-off speed is ẋ̄ (so that ψ = ψ̄ on it; ψ̄, ẋ̄ and Ē would otherwise be
+redundant, the orbit depending on ψ̄ − K_ẋ ẋ̄ only) and ẋ̄ = 2.4 m/s (our
+choice: P does not print its speed; P_NOTES B4 infers ẋ̄ > 1.4 m/s), and the
+energy Ē = 396.26 J of the scenario es-slip-gait (our choice; it sets the
+hop's apex height, about 1.2 m). Without a speed the optimum is hopping in
+place (u1ᵃ = u2 = 0); without the energy it is a shuffle (ψ̄ and the
+lift-off ẏ_cm at their lower bounds, peak u1 about 510 N, max |u1ᵃ| 0.015 N,
+cost 12.66: P's orbit, with about 900 N, is a higher hop).
+
+Run ``python -m hopsim.analysis.nominal_orbits slip-embedding [--method M]``
+to design it again (a log line per iteration); the result is written to
+``hopsim/analysis/data/slip-embedding.json`` with the decision variables, the
+cost and its parts, and the scenario ``slip-embedding-nominal`` runs from it
+(tests/test_orbit_optimisation.py checks that the scenario's numbers are the
+stored ones and that the stored orbit reproduces its cost).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..params import ParameterError
+from .orbit_optimisation import OrbitProblem, OrbitResult, Variable, at_least, equal, optimise
+
+DATA = Path(__file__).with_name("data")
+SPEED = 2.4  # m/s, the desired nominal speed (our choice)
+# N, the margin of F^N >= 0: at F^N = 0 at lift-off (Δr = 0, the optimum
+# without it) the ASLIP's contact guard F^N < 0 fires at round-off first
+F_N_MIN = 5.0
+ENERGY = 396.263948739509  # J, Ē of the scenario es-slip-gait (our choice: the hop's height)
+GAINS = {"K_E": 2.0, "K_xd": 0.2}  # P §4.6.3
+# the start: the ES-SLIP gait of the scenario es-slip-gait on Z
+START = {
+    "theta_bar": math.pi / 2, "k": 7578.0, "r0": 1.15, "dr": 0.01, "psi_bar": 0.2,
+    "xd_bar": 2.402410503915, "E_bar": 396.263948739509,
+    "xd_cm": 2.402410503915, "y_cm": 1.1270765645174345, "yd_cm": 1.2,
+    "theta": math.pi / 2, "thetad": 0.0,
+}  # fmt: skip
+
+
+def slip_embedding_model(values: dict[str, float]):
+    """The closed loop ASLIP (Table 4.1, lift-off at r = r0 only) + SLIP
+    embedding with the decision ``values`` (θ̄, k, r0, Δr, ψ̄, ẋ̄, Ē)."""
+    from ..control import close_loop
+    from ..control.slip_embedding import SLIPEmbedding
+    from ..models.aslip import ASLIP
+
+    plant = ASLIP(unloaded_liftoff=0.0, r0=values["r0"])
+    ctrl = SLIPEmbedding.for_plant(
+        plant, theta_bar=values["theta_bar"], enlarged=True, k=values["k"], dr=values["dr"],
+        E_bar=values["E_bar"], psi_bar=values["psi_bar"], xd_bar=values["xd_bar"], **GAINS,
+    )  # fmt: skip
+    return close_loop(plant, ctrl)
+
+
+def slip_embedding_problem(n_samples: int = 41) -> OrbitProblem:
+    """P (4.77)–(4.78) for the SLIP-embedding controller (module docstring)."""
+    from ..control.slip_embedding import liftoff_section
+
+    s = START
+    params = [
+        Variable("theta_bar", s["theta_bar"], 0.05, s["theta_bar"] - 0.3, s["theta_bar"] + 0.3),
+        Variable("k", s["k"], 500.0, 3000.0, 30000.0),
+        Variable("r0", s["r0"], 0.02, 1.0, 1.25),
+        Variable("dr", s["dr"], 0.01, -0.2, 0.2),
+        Variable("psi_bar", s["psi_bar"], 0.02, 0.05, 0.4),
+        Variable("xd_bar", s["xd_bar"], 0.1, 1.0, 4.0),
+        Variable("E_bar", s["E_bar"], 5.0, 300.0, 600.0),
+    ]
+    coords = [
+        Variable("xd_cm", s["xd_cm"], 0.1, 1.0, 4.0),
+        Variable("y_cm", s["y_cm"], 0.01, 0.9, 1.3),
+        Variable("yd_cm", s["yd_cm"], 0.1, 0.2, 3.0),
+        Variable("theta", s["theta"], 0.05, s["theta"] - 0.5, s["theta"] + 0.5),
+        Variable("thetad", s["thetad"], 0.1, -2.0, 2.0),
+    ]
+    return OrbitProblem(
+        build=slip_embedding_model,
+        section=lambda loop: liftoff_section(loop.plant),
+        params=params,
+        coords=coords,
+        cost=lambda stride: stride.mean_square("u2"),
+        peak="u1a",
+        constraints=(
+            equal("xd_cm", "xd_bar"),
+            equal("xd_bar", SPEED),
+            equal("E_bar", ENERGY),
+            at_least("F_N", F_N_MIN),
+        ),
+        n_samples=n_samples,
+    )
+
+
+PROBLEMS = {"slip-embedding": slip_embedding_problem}
+
+
+def polish(problem: OrbitProblem, result: OrbitResult) -> dict[str, float]:
+    """The optimised values with the lift-off point solved again as a fixed
+    point of the closed-loop return map for the optimised parameters
+    (Levenberg–Marquardt, :func:`.fixed_points.find_fixed_point`, to 5e-10):
+    the optimiser's periodicity is met only to its own tolerance (≈1e-8)."""
+    from ..control.slip_embedding import liftoff_section
+    from .fixed_points import find_fixed_point
+    from .return_map import ReturnMap
+
+    values = dict(result.values)
+    loop = slip_embedding_model(values)
+    rmap = ReturnMap(loop, liftoff_section(loop.plant))
+    fp = find_fixed_point(rmap, {c: values[c] for c in rmap.coords}, tol=5e-10)
+    if not fp.converged:
+        raise ParameterError(f"polishing the optimised orbit: {fp.message}")
+    values.update(fp.named())
+    return values
+
+
+def record(name: str, result: OrbitResult, values: dict[str, float], command: str) -> dict:
+    """The JSON record of an optimised orbit with its (polished) ``values``."""
+    from .. import __version__
+
+    s = slip_embedding_problem(result.stride.t.size).stride(values)
+    return {
+        "name": name,
+        "source": "Poulakakis (2009) §4.6.1, eq. (4.77)-(4.79)",
+        "method": result.method,
+        "values": values,
+        "cost": s.mean_square("u2") + s.peak_abs("u1a") ** 2,
+        "cost_u2": s.mean_square("u2"),
+        "peak_abs_u1a": s.peak_abs("u1a"),
+        "optimiser_cost": result.cost,
+        "peak_u1": float(s.samples["u1"].max()),
+        "min_F_N": float(s.samples["F_N"].min()),
+        "T": s.T,
+        "T_s": s.T_s,
+        "n_samples": len(s.t),
+        "violation": result.violation,
+        "iterations": result.iterations,
+        "seconds": result.seconds,
+        "message": result.message,
+        "command": command,
+        "hopsim_version": __version__,
+        "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d"),
+    }
+
+
+def apex_state(values: dict[str, float]) -> dict[str, float]:
+    """The ASLIP's state at the first apex after the lift-off point of the
+    orbit ``values`` (the leg placed by the controller's lift-off update):
+    the start of the scenario slip-embedding-nominal."""
+    from ..control.slip_embedding import liftoff_section
+    from ..hybrid.simulate import simulate
+    from .orbit_optimisation import lift_at_event
+
+    loop = slip_embedding_model(values)
+    sec = liftoff_section(loop.plant)
+    y0, z0 = lift_at_event(loop, sec, np.array([values[c] for c in sec.coords]))
+    run = simulate(loop, y0, z0=z0, phase="flight", stop_at="apex", dt_sample=0.0, rtol=1e-12,
+                   atol=1e-13, check_start=False)  # fmt: skip
+    y = run.events[-1].y_after
+    return {n: float(v) for n, v in zip(loop.plant.state_names, y, strict=False)}
+
+
+def load(name: str) -> dict[str, Any]:
+    """The stored record of the nominal orbit ``name``."""
+    path = DATA / f"{name}.json"
+    if not path.exists():
+        known = sorted(p.stem for p in DATA.glob("*.json"))
+        raise ParameterError(f"no stored nominal orbit {name!r}; known: {', '.join(known)}")
+    return json.loads(path.read_text())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m hopsim.analysis.nominal_orbits")
+    ap.add_argument("name", choices=sorted(PROBLEMS))
+    ap.add_argument("--method", default="SLSQP", choices=("SLSQP", "trust-constr"))
+    ap.add_argument("--max-iter", type=int, default=300)
+    ap.add_argument("--tol", type=float, default=1e-10, help="the solver's tolerance (about the "
+                    "periodicity the finite-difference gradients allow)")  # fmt: skip
+    args = ap.parse_args(argv)
+    problem = PROBLEMS[args.name]()
+    result = optimise(problem, args.method, max_iter=args.max_iter, tol=args.tol)
+    command = f"python -m hopsim.analysis.nominal_orbits {args.name} --method {args.method}"
+    rec = record(args.name, result, polish(problem, result), command)
+    DATA.mkdir(exist_ok=True)
+    (DATA / f"{args.name}.json").write_text(json.dumps(rec, indent=2) + "\n")
+    print(json.dumps({k: rec[k] for k in ("values", "cost", "peak_abs_u1a", "peak_u1")}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
