@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_hyon_emura.py
 	$(BIN)/python bench/bench_monopod_map.py
 	$(BIN)/python bench/bench_aslip_map.py
+	$(BIN)/python bench/bench_orbit_optimisation.py
 	$(BIN)/python bench/bench_cold_start.py
 
 lint: $(STAMP)
