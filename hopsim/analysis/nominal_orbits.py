@@ -12,20 +12,24 @@ and the lift-off point (ẋ_cm, y_cm, ẏ_cm, θ, θ̇) on P's section S_s→f
 (:func:`hopsim.control.slip_embedding.liftoff_section`), subject to
 periodicity (4.78), F^N ≥ 5 N along stance (a margin: with F^N ≥ 0 the
 optimum has Δr = 0, no leg force at touchdown and lift-off, and the ASLIP's
-contact guard F^N < 0 fires at round-off just before lift-off) and the speed: the orbit's
-lift-off speed is ẋ̄ (so that ψ = ψ̄ on it; ψ̄, ẋ̄ and Ē would otherwise be
-redundant, the orbit depending on ψ̄ − K_ẋ ẋ̄ only) and ẋ̄ = 2.4 m/s (our
+contact guard F^N < 0 fires at round-off just before lift-off) and the
+speed: the orbit's lift-off speed is ẋ̄, so that ψ = ψ̄ on it (on Z the
+orbit is the ES-SLIP's gait at Ē with ψ = ψ̄ + K_ẋ (ẋ − ẋ̄), so ψ̄ and ẋ̄
+would otherwise enter only through that combination), and ẋ̄ = 2.4 m/s (our
 choice: P does not print its speed; P_NOTES B4 infers ẋ̄ > 1.4 m/s), and the
 energy Ē = 396.26 J of the scenario es-slip-gait (our choice; it sets the
-hop's apex height, about 1.2 m). Without a speed the optimum is hopping in
-place (u1ᵃ = u2 = 0); without the energy it is a shuffle (ψ̄ and the
-lift-off ẏ_cm at their lower bounds, peak u1 about 510 N, max |u1ᵃ| 0.015 N,
-cost 12.66: P's orbit, with about 900 N, is a higher hop).
+hop's apex height, about 1.2 m). Without a speed the cost would favour
+hopping in place (a vertical leg under an upright torso has u2 = 0 and
+u1ᵃ = 0 for a suitable Δr); without the energy the optimum is a shuffle
+(measured with F^N ≥ 0: ψ̄ and the lift-off ẏ_cm at their lower bounds,
+peak u1 about 510 N, max |u1ᵃ| 0.015 N; P's orbit, with about 900 N, is a
+higher hop).
 
 Run ``python -m hopsim.analysis.nominal_orbits slip-embedding [--method M]``
 to design it again (a log line per iteration); the result is written to
 ``hopsim/analysis/data/slip-embedding.json`` with the decision variables, the
 cost and its parts, and the scenario ``slip-embedding-nominal`` runs from it
+with the numbers the command prints for its TOML tables
 (tests/test_orbit_optimisation.py checks that the scenario's numbers are the
 stored ones and that the stored orbit reproduces its cost).
 """
@@ -181,6 +185,20 @@ def apex_state(values: dict[str, float]) -> dict[str, float]:
     return {n: float(v) for n, v in zip(loop.plant.state_names, y, strict=False)}
 
 
+def scenario_tables(values: dict[str, float]) -> str:
+    """The TOML entries of the scenario slip-embedding-nominal for the orbit
+    ``values``: r0, the start at the apex and the controller's targets."""
+    apex = {**apex_state(values), "x_cm": 0.0}
+    lines = [f"[params]\nr0 = {values['r0']!r}", "[initial]"]
+    lines += [f"{k} = {v!r}" for k, v in apex.items()]
+    lines.append("[controller]")
+    lines += [f"{k} = {v!r}" for k, v in GAINS.items()]
+    lines += [
+        f"{k} = {values[k]!r}" for k in ("theta_bar", "k", "dr", "E_bar", "psi_bar", "xd_bar")
+    ]
+    return "\n".join(lines)
+
+
 def load(name: str) -> dict[str, Any]:
     """The stored record of the nominal orbit ``name``."""
     path = DATA / f"{name}.json"
@@ -205,6 +223,7 @@ def main(argv: list[str] | None = None) -> int:
     DATA.mkdir(exist_ok=True)
     (DATA / f"{args.name}.json").write_text(json.dumps(rec, indent=2) + "\n")
     print(json.dumps({k: rec[k] for k in ("values", "cost", "peak_abs_u1a", "peak_u1")}, indent=2))
+    print(scenario_tables(rec["values"]))
     return 0
 
 
