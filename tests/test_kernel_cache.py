@@ -150,19 +150,19 @@ def test_editing_a_model_file_gives_new_kernels(tmp_path, monkeypatch):
 def test_the_key_covers_every_bound_source_file(monkeypatch):
     """The slip kernel's key covers the model, the template, the stepper and
     the root finder, and changes when any of them (or a version) changes."""
-    from hopsim.models import slip
+    from hopsim.models.slip import equations as slip
 
     bindings = {"VF": slip.vector_field, "EVENT_TIME": slip.event_time}
     text = kernel_cache.render(kernel_template, bindings, cache=True)
     modules = kernel_cache._bound_modules(kernel_template, bindings)
     files = kernel_cache.source_files(modules)
-    for name in ("slip", "kernel_template", "dop853", "roots", "system"):
+    for name in ("equations", "kernel_template", "dop853", "roots", "system"):
         assert any(m.endswith(f".{name}") for m in files), name
     key = kernel_cache.key_of(text, modules)
     assert kernel_cache.key_of(text, modules) == key
 
     read = kernel_cache.read_source
-    for edited in ("hopsim.hybrid.roots", "hopsim.hybrid.dop853", "hopsim.models.slip"):
+    for edited in ("hopsim.hybrid.roots", "hopsim.hybrid.dop853", "hopsim.models.slip.equations"):
         path = files[edited]
         monkeypatch.setattr(
             kernel_cache, "read_source", lambda p, path=path: read(p) + (b"#" if p == path else b"")
@@ -175,13 +175,13 @@ def test_the_key_covers_every_bound_source_file(monkeypatch):
 
 def test_a_rendered_module_binds_by_import_and_constants():
     """Callables become imports, arrays literals that round-trip exactly."""
-    from hopsim.models import slip
+    from hopsim.models.slip import equations as slip
 
     table = np.array([0.1, np.inf, 1 / 3])
     text = kernel_cache.render(
         kernel_template, {"VF": slip.vector_field, "PH_MAX_DURATION": table}, cache=True
     )
-    assert "from hopsim.models.slip import vector_field as VF" in text
+    assert "from hopsim.models.slip.equations import vector_field as VF" in text
     assert "CACHE = True" in text
     namespace: dict = {}
     line = next(ln for ln in text.splitlines() if ln.startswith("PH_MAX_DURATION"))

@@ -30,8 +30,8 @@ from hopsim.mechanics import (
     lambdify_rhs,
     projection_impact_map,
 )
-from hopsim.models import slip
-from hopsim.models.slip import SLIP, BodySLIP, PitchingSLIP
+from hopsim.models.slip import SLIP, BodySLIP, PitchingSLIP, touchdown_loss
+from hopsim.models.slip import equations as slip
 
 # parameter symbols in the order of the flat array p = model.pack()
 PARAMS = sp.symbols("m K_r r0 g J_c preload fixed_angle alpha_TD")
@@ -391,7 +391,7 @@ def test_touchdown_momentum_and_energy(touchdown, name):
             expected = m_ * J * mu**2 / (2.0 * (J + m_ * r**2))
             floor = 1e-12 * T_minus
             assert abs((T_minus - T_plus_flight) - expected) <= floor
-            assert abs(slip.touchdown_loss(y, p) - expected) <= 1e-12 * max(expected, 1e-300)
+            assert abs(touchdown_loss(y, p) - expected) <= 1e-12 * max(expected, 1e-300)
             assert abs((obs_m["E_total"][i] - obs_p["E_total"][i]) - expected) <= floor
             if mu_zero or J == 0.0:
                 assert abs(T_minus - T_plus_flight) <= floor

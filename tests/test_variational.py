@@ -3,8 +3,8 @@ hopsim.analysis.variational) against the central differences of
 hopsim.analysis.stability, S §2.3 eq. (4), for the SLIP family of S §4.
 
 First the pieces: ∂f/∂y, ∂g/∂y, ∂R/∂y and ∂flow/∂y0 of
-hopsim.models.slip_derivatives against central differences of the njit
-functions of hopsim.models.slip and against a sympy derivation (Lagrangian of
+hopsim.models.slip.derivatives against central differences of the njit
+functions of hopsim.models.slip.equations and against a sympy derivation (Lagrangian of
 the stance, kinetic-metric projection at touchdown, hopsim.mechanics). Then the
 return maps: exact and finite-difference Jacobians agree to 1e-6 (max entry
 difference relative to max(1, max |J|)) at the gaits of S §4.1.4 and
@@ -31,8 +31,8 @@ from hopsim.analysis.variational import (
     stride_sensitivity,
 )
 from hopsim.mechanics import euler_lagrange
-from hopsim.models import slip
-from hopsim.models import slip_derivatives as sd
+from hopsim.models.slip import derivatives as sd
+from hopsim.models.slip import equations as slip
 
 MODELS = {
     "slip": SLIP(),

@@ -28,35 +28,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-
-@dataclass(frozen=True)
-class LagrangianSpec:
-    """A planar model's Lagrangian, inputs and points (module docstring)."""
-
-    name: str
-    source: str  # what the equations are from (for the generated header)
-    spec: str  # the module and function defining this spec
-    q: tuple[sp.Symbol, ...]
-    qd: tuple[sp.Symbol, ...]
-    params: tuple[sp.Symbol, ...]
-    T: sp.Expr
-    V: sp.Expr
-    inputs: tuple[sp.Symbol, ...] = ()
-    Q: tuple[sp.Expr, ...] = ()  # generalized forces, linear in the inputs
-    points: dict[str, tuple[sp.Expr, sp.Expr]] = field(default_factory=dict)
-    module: str = ""  # dotted name of the generated module
-
-    @property
-    def path(self) -> Path:
-        root = Path(__file__).resolve().parents[2]
-        return root.joinpath(*self.module.split(".")).with_suffix(".py")
+from .lagrange import LagrangianSpec
+from .specs import SPECS
 
 
 @dataclass(frozen=True)
@@ -286,14 +264,8 @@ def solve(A, b):
     return header + "\n\n" + "\n\n\n".join(funcs) + "\n"
 
 
-def _specs() -> dict[str, Callable[[], LagrangianSpec]]:
-    from .specs import SPECS
-
-    return SPECS
-
-
 def main(argv: list[str] | None = None) -> int:
-    specs = _specs()
+    specs = SPECS
     ap = argparse.ArgumentParser(prog="python -m hopsim.mechanics.generate", description=__doc__)
     ap.add_argument("name", choices=sorted(specs))
     ap.add_argument("--check", action="store_true", help="only compare with the checked-in file")

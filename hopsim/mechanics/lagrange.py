@@ -18,7 +18,8 @@ simulation code never imports it.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import sympy as sp
@@ -147,3 +148,27 @@ def lambdify_rhs(
         return np.linalg.solve(M(q, qd, p, t), F(q, qd, p, t).ravel())
 
     return rhs
+
+
+@dataclass(frozen=True)
+class LagrangianSpec:
+    """A planar model's Lagrangian, inputs and points: what
+    :mod:`hopsim.mechanics.generate` derives and emits a module from."""
+
+    name: str
+    source: str  # what the equations are from (for the generated header)
+    spec: str  # the module and function defining this spec
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    params: tuple[sp.Symbol, ...]
+    T: sp.Expr
+    V: sp.Expr
+    inputs: tuple[sp.Symbol, ...] = ()
+    Q: tuple[sp.Expr, ...] = ()  # generalized forces, linear in the inputs
+    points: dict[str, tuple[sp.Expr, sp.Expr]] = field(default_factory=dict)
+    module: str = ""  # dotted name of the generated module
+
+    @property
+    def path(self) -> Path:
+        root = Path(__file__).resolve().parents[2]
+        return root.joinpath(*self.module.split(".")).with_suffix(".py")

@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .generate import LagrangianSpec
-from .lagrange import total_derivative
+from .lagrange import LagrangianSpec, total_derivative
 
 
 def aslip() -> LagrangianSpec:

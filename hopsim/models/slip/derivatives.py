@@ -1,7 +1,7 @@
-"""Exact first derivatives of the SLIP-family functions of :mod:`hopsim.models.slip`.
+"""Exact first derivatives of the SLIP-family functions of :mod:`hopsim.models.slip.equations`.
 
 For the variational equations of a return map (:mod:`hopsim.analysis.variational`)
-the model supplies, for the flat parameter array ``p`` of ``slip.py`` (with its
+the model supplies, for the flat parameter array ``p`` of :mod:`.equations` (with its
 flags ``J_c``, ``preload`` and ``fixed_angle``):
 
 ``dfdy(mode, t, y, p)``
@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..hybrid.derivatives import Derivatives
-from .slip import (
+from ...hybrid.derivatives import Derivatives
+from .equations import (
     AL,
     APEX,
     BOTTOM,

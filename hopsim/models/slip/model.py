@@ -1,0 +1,263 @@
+"""The SLIP, pitching-SLIP and body-SLIP models of Stivala (2023) §4.1–4.3 on
+the shared equations of :mod:`.equations`, with the exact derivatives of
+:mod:`.derivatives` for exact Jacobians."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from ...hybrid.derivatives import Derivatives
+from ...hybrid.sections import Section
+from ...params import (
+    MAX_GRAVITY,
+    MAX_INERTIA,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
+from ..base import Model
+from .derivatives import DERIVATIVES
+from .equations import (
+    AL,
+    DAL,
+    DR,
+    DXC,
+    DZC,
+    FLIGHT,
+    INPUT_NAMES,
+    N_P,
+    P_ALPHA_TD,
+    P_FIXED,
+    P_G,
+    P_JC,
+    P_KR,
+    P_M,
+    P_PRELOAD,
+    P_R0,
+    PARAM_SLOTS,
+    STANCE,
+    STATE_NAMES,
+    SYSTEM,
+    XC,
+    ZC,
+    R,
+    _observe,
+    actuated_guard,
+    dynamics,
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class PitchingSLIPParams(Params):
+    """S Table 4 (also Table 3 of the SLIP)."""
+
+    m: float = param(1.007, "kg", "point mass", max=MAX_MASS)
+    K_r: float = param(2000.0, "N/m", "leg spring stiffness", max=MAX_STIFFNESS)
+    r0: float = param(0.23124, "m", "leg rest length", max=MAX_LENGTH)
+    g: float = param(9.81, "m/s^2", "gravitational acceleration", max=MAX_GRAVITY)
+
+
+@dataclasses.dataclass(frozen=True)
+class SLIPParams(PitchingSLIPParams):
+    """S Table 3 plus the touchdown angle α_TD,des of eq. (23)."""
+
+    alpha_TD: float = param(
+        0.35, "rad", "leg angle held in flight", min=-1.5707963, max=1.5707963, strict=False
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class BodySLIPParams(PitchingSLIPParams):
+    """S Table 5 (J_c = 0.001 kg m²)."""
+
+    J_c: float = param(0.001, "kg m^2", "leg inertia", strict=False, max=MAX_INERTIA)
+
+
+class _SLIPFamily(Model):
+    system = SYSTEM
+    gait_families = True  # (body-SLIP too: its touchdown loss is quadratic in μ_TD)
+    input_names = INPUT_NAMES
+    param_slots = PARAM_SLOTS
+    input_rates: ClassVar[dict[str, str]] = {"f": "rd", "tau": "alphad"}  # S eq. (38)
+    dynamics = staticmethod(dynamics)
+    actuated_guard = staticmethod(actuated_guard)
+
+    # ∂f/∂y, ∂g/∂y, ∂R/∂y for exact Jacobians (:mod:`.derivatives`)
+    derivatives: ClassVar[Derivatives] = DERIVATIVES
+
+    J_c_default = 0.0
+    preload = 0.0
+    fixed_angle = 0.0
+
+    def pack(self) -> np.ndarray:
+        pr = self.params
+        p = np.zeros(N_P)
+        p[P_M], p[P_KR], p[P_R0], p[P_G] = pr.m, pr.K_r, pr.r0, pr.g
+        p[P_JC] = getattr(pr, "J_c", self.J_c_default)
+        p[P_PRELOAD] = self.preload
+        p[P_FIXED] = self.fixed_angle
+        p[P_ALPHA_TD] = getattr(pr, "alpha_TD", 0.0)
+        return p
+
+    def default_state(self) -> dict[str, float]:
+        pr = self.params
+        return {
+            "x_c": 0.0,
+            "xd_c": 0.0,
+            "z_c": 1.2 * pr.r0,
+            "zd_c": 0.0,
+            "alpha": getattr(pr, "alpha_TD", math.pi),
+            "alphad": 0.0,
+            "r": pr.r0,
+            "rd": 0.0,
+        }
+
+    def sections(self) -> dict[str, Section]:
+        """``apex``: S eq. (28) with the reduced state (29) (SLIP) or (35);
+        ``touchdown``: just after the impact (TD⁺), reduced to the stance
+        coordinates (α, α̇, ṙ) with r = r0 and the COM from the stance
+        kinematics (α held at α_TD for the SLIP)."""
+        r0 = self.params.r0
+        leg = {"r": r0, "rd": 0.0}
+        if self.fixed_angle:
+            apex = Section(
+                "apex",
+                "apex",
+                "flight",
+                ("xd_c", "z_c"),
+                {"x_c": 0.0, "zd_c": 0.0, "alpha": self.params.alpha_TD, "alphad": 0.0, **leg},
+            )
+            td_coords: tuple[str, ...] = ("alphad", "rd")
+            td_fixed = {"x_c": 0.0, "alpha": self.params.alpha_TD, "r": r0}
+        else:
+            apex = Section(
+                "apex",
+                "apex",
+                "flight",
+                ("xd_c", "z_c", "alpha", "alphad"),
+                {"x_c": 0.0, "zd_c": 0.0, **leg},
+            )
+            td_coords = ("alpha", "alphad", "rd")
+            td_fixed = {"x_c": 0.0, "r": r0}
+
+        def stance_com(v: dict[str, float]) -> dict[str, float]:
+            s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
+            return {
+                "z_c": r0 * c,
+                "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
+                "zd_c": v["rd"] * c - r0 * v["alphad"] * s,
+            }
+
+        touchdown = Section(
+            "touchdown", "touchdown", "stance", td_coords, td_fixed, after=True, complete=stance_com
+        )
+        return {"apex": apex, "touchdown": touchdown}
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        pr = self.params
+        if mode == FLIGHT:
+            foot = y[ZC] - pr.r0 * math.cos(y[AL])
+            if foot < 0.0:
+                raise ParameterError(
+                    f"initial state has the foot {-foot:.4g} m below the ground "
+                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
+                    "raise z_c or change alpha"
+                )
+            if y[R] != pr.r0 or y[DR] != 0.0:
+                raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
+            if self.fixed_angle and y[DAL] != 0.0:
+                raise ParameterError("the SLIP holds its leg in flight: alphad must be 0")
+        else:
+            if not 0.0 < y[R] <= pr.r0:
+                raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
+            # the COM slots must be the stance kinematics of (alpha, r) with the foot on the ground
+            s, c = math.sin(y[AL]), math.cos(y[AL])
+            want = {
+                "z_c": y[R] * c,
+                "xd_c": -y[DR] * s - y[R] * y[DAL] * c,
+                "zd_c": y[DR] * c - y[R] * y[DAL] * s,
+            }
+            for name, value in want.items():
+                if abs(y[STATE_NAMES.index(name)] - value) > 1e-9 * (1.0 + abs(value)):
+                    raise ParameterError(
+                        f"stance start: {name} = {y[STATE_NAMES.index(name)]:.6g} does not put "
+                        f"the foot on the ground; with alpha, alphad, r, rd as given it must be "
+                        f"{value:.12g} (z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, "
+                        f"ż_c = ṙ cos α − r α̇ sin α)"
+                    )
+
+    def observables(
+        self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """COM and foot, energy parts (:func:`energy_parts`), ground reaction force
+        m (ẍ_c, z̈_c + g) in stance, l_f (:func:`foot_momentum`) and μ_TD (eq. (52));
+        ``u`` holds the stance inputs (f, τ) per sample when a controller acts."""
+        p = self.pack()
+        m, g = p[P_M], p[P_G]
+        mode = np.asarray(mode, dtype=np.int64)
+        u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
+        acc, parts = _observe(np.ascontiguousarray(y), mode, p, u)
+        stance = mode == STANCE
+        s, c, r, dal = np.sin(y[:, AL]), np.cos(y[:, AL]), y[:, R], y[:, DAL]
+        obs = {
+            "x_foot": y[:, XC] + r * s,
+            "z_foot": y[:, ZC] - r * c,
+            "E_kin_trans": parts[:, 0],
+            "E_kin_rot": parts[:, 1],
+            "E_grav": parts[:, 2],
+            "E_spring": parts[:, 3],
+            "E_total": parts[:, :4].sum(axis=1),
+            "F_x": np.where(stance, m * acc[:, DXC], 0.0),
+            "F_z": np.where(stance, m * (acc[:, DZC] + g), 0.0),
+            "l_f": parts[:, 4],
+            # touchdown dissipation coefficient, eq. (52): the foot's velocity across
+            # the leg; 0 in stance, and at touchdown 0 means no loss
+            "mu_TD": r * dal + c * y[:, DXC] + s * y[:, DZC],
+        }
+        return obs
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        s, c = math.sin(y[AL]), math.cos(y[AL])
+        com = np.array([y[XC], y[ZC]])
+        return {"com": com, "foot": com + y[R] * np.array([s, -c])}
+
+
+class SLIP(_SLIPFamily):
+    name = "slip"
+    title = "SLIP, fixed touchdown angle"
+    source = "Stivala (2023) §4.1, eq. (23)–(26), Table 3"
+    ParamsType = SLIPParams
+    fixed_angle = 1.0
+    conservative = True
+
+
+class PitchingSLIP(_SLIPFamily):
+    name = "pitching-slip"
+    title = "pitching-SLIP, leg keeps its rate in flight"
+    source = "Stivala (2023) §4.2, eq. (30)–(33), Table 4"
+    ParamsType = PitchingSLIPParams
+    conservative = True
+
+
+class BodySLIP(_SLIPFamily):
+    name = "body-slip"
+    title = "body-SLIP, leg inertia and touchdown loss"
+    source = "Stivala (2023) §4.3, eq. (48)–(52), Table 5"
+    ParamsType = BodySLIPParams
+    preload = 1.0
+
+
+def touchdown_loss(y_minus: np.ndarray, p: np.ndarray) -> float:
+    """Kinetic energy lost at a body-SLIP touchdown, closed form of the reset
+    (51): ΔE = m J_c μ_TD² / (2 (J_c + m r0²)), with μ_TD from eq. (52)."""
+    m, J_c, r0 = p[P_M], p[P_JC], p[P_R0]
+    s, c = math.sin(y_minus[AL]), math.cos(y_minus[AL])
+    mu = r0 * y_minus[DAL] + c * y_minus[DXC] + s * y_minus[DZC]
+    return 0.5 * m * J_c * mu * mu / (J_c + m * r0 * r0)
