@@ -29,8 +29,8 @@ from pathlib import Path
 import numpy as np
 from bench_return_map import machine
 
-from hopsim.analysis.basin import basin_batch, run_basin, summarize
 from hopsim.analysis.sweep import local_executor, same_table
+from hopsim.studies.slip_basin import basin_batch, run_basin, summarize
 
 ALPHA = 0.35
 TARGET_S = 30.0  # 2 workers, cold

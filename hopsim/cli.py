@@ -24,46 +24,10 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _num(value: float | None, spec: str) -> str:
-    """``value`` formatted by ``spec``; "—" where the run gave none (no samples)."""
-    return "—" if value is None else format(value, spec)
-
-
-def _format_row(row: dict) -> str:
-    """One thesis-vs-ours row: the claim, ours, the test applied and the verdict."""
-    ours = _num(row["ours"], ".6g")
-    if row["thesis_kind"] == "claim":
-        thesis = row["claim"]
-    else:
-        thesis = f"{row['thesis']:.6g}" + (" (derived)" if row["thesis_kind"] == "derived" else "")
-    test = row["tolerance"]
-    if row["rel_diff"] is not None and row["claim"] == "value":
-        test = f"rel. diff {row['rel_diff']:.2%}, {test}"
-    verdict = row["verdict"].upper() if row["verdict"] == "differs" else row["verdict"]
-    reason = f" ({row['reason']})" if row["reason"] else ""
-    return (
-        f"  {row['quantity']:<58} thesis {thesis:>10}  ours {ours:>10}  [{test}] {verdict}{reason}"
-    )
-
-
-def _print_gaits(summary: dict) -> None:
-    for g in summary["gaits"]:
-        state = ", ".join(f"{k} = {v:.6g}" for k, v in g["reduced_state"].items())
-        verdict = {None: "", True: " (as in the thesis)", False: " (DIFFERS from the thesis)"}
-        kind = "stable" if g["stable"] else "unstable"
-        print(f"  {g['label']}: {g['message']}")
-        print(f"    {state}; held {', '.join(g['held']) or 'nothing'}")
-        print(
-            f"    max |λ| without the trivial one = {g['max_abs_without_trivial']:.5g}: "
-            f"{kind}{verdict[g['stability_as_thesis']]}"
-        )
-        for row in g["comparison"]:
-            print("  " + _format_row(row))
-
-
 def cmd_run(args: argparse.Namespace) -> int:
     from .hybrid.simulate import BACKENDS
     from .report import run_scenario
+    from .runs import KINDS
 
     if args.backend not in BACKENDS:
         raise ParameterError(
@@ -76,40 +40,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         sc, out, backend=args.backend, figures=not args.no_figures, animation=not args.no_animation
     )
     s = rep.summary
-    if s.get("kind") == "gaits":
-        _print_gaits(s)
-    elif s.get("kind") == "family":
-        f = s["family"]
-        print(f"  {f['n_points']} gaits, {f.get('n_stable', '?')} stable")
-        for row in s["comparison"]:
-            print(_format_row(row))
-    elif s.get("kind") == "passive-gaits":
-        f = s["family"]
-        lo, hi = f.get("speed_range", [float("nan")] * 2)
-        print(f"  exact family: {f['n_gaits']} gaits, xd_c0 {lo:.3g} to {hi:.4g} m/s")
-        for row in s["comparison"]:
-            print(_format_row(row))
-    elif s.get("kind") == "comparison":
-        for v in s["variants"]:
-            print(f"  {v['label']}: {v['outcome']['reason']}, {v['steps']} steps")
-            for row in v["comparison"]:
-                print("  " + _format_row(row))
-        for row in s["comparison"]:
-            print(_format_row(row))
-    elif s.get("kind") == "basin":
-        for row in s["basin"]["per_alpha"]:
-            print("  " + ", ".join(f"{k} = {v}" for k, v in row.items() if not isinstance(v, dict)))
-    else:
-        print(f"  outcome: {s['outcome']['reason']}")
-        verdict = "as in the thesis" if s["outcome_as_thesis"] else "DIFFERS from the thesis"
-        print(f"  steps: {s['steps']}   thesis outcome: {s['expected_status']} ({verdict})")
-        if s.get("kind") == "control":
-            m = s["metrics"]
-            print(f"  open loop: {s['open_loop_outcome']['reason']}")
-            force, mu = _num(m["min_normal_force"], ".4g"), _num(m["friction_needed"], ".3g")
-            print(f"  smallest normal ground force in stance: {force} N; friction needed: μ ≥ {mu}")
-        for row in s["comparison"]:
-            print(_format_row(row))
+    for line in KINDS[sc.kind].show(s):
+        print(line)
     counts = ", ".join(f"{n} {v}" for v, n in s["verdicts"].items())
     print(f"  thesis rows: {counts}")
     print(f"report: {out.resolve()}")

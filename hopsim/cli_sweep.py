@@ -26,8 +26,8 @@ def _settings(pairs: list[str] | None) -> dict[str, float]:
 
 
 def cmd_basin(args: argparse.Namespace) -> int:
-    from .analysis.basin import run_basin, summarize
     from .analysis.sweep import parse_values
+    from .studies.slip_basin import run_basin, summarize
 
     alphas = parse_values(args.alpha, "--alpha")
     xd0 = parse_values(args.xd, "--xd")

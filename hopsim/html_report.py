@@ -187,20 +187,14 @@ def data_links(folder: Path, files: list[str]) -> list[dict[str, Any]]:
     return links
 
 
-def description(name: str) -> str:
-    """The scenario file's description, when ``name`` is a packaged scenario."""
-    from . import scenarios
-
-    return scenarios.load(name).description if name in scenarios.names() else ""
-
-
-def context(folder: Path) -> dict[str, Any]:
-    """Everything ``report.html.j2`` shows, read from the finished ``folder``."""
+def context(folder: Path, description: str = "") -> dict[str, Any]:
+    """Everything ``report.html.j2`` shows, read from the finished ``folder``,
+    with the scenario's ``description``."""
     summary = json.loads((folder / "summary.json").read_text())
     files = summary.get("files", [])
     return {
         "s": summary,
-        "description": description(summary["scenario"]),
+        "description": description,
         "outcome": outcome_lines(summary),
         "groups": row_groups(summary),
         "basin": basin_rows(summary),
@@ -213,8 +207,10 @@ def context(folder: Path) -> dict[str, Any]:
     }
 
 
-def write_report(folder: Path) -> Path:
-    """Render ``folder/report.html`` from the folder's summary and files."""
+def write_report(folder: Path, description: str = "") -> Path:
+    """Render ``folder/report.html`` from the folder's summary and files and
+    the scenario's ``description``."""
     page = folder / PAGE
-    page.write_text(environment().get_template("report.html.j2").render(context(folder)))
+    template = environment().get_template("report.html.j2")
+    page.write_text(template.render(context(folder, description)))
     return page

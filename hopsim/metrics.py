@@ -123,3 +123,75 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
             return None
         return event_value(traj, ev, "E_total", False) - event_value(traj, ev, "E_total", True)
     raise ParameterError(f"cannot read metric {expr!r}; see hopsim.metrics for the forms")
+
+
+# --------------------------------------------------------------------------- controlled runs
+
+
+def friction_needed(F_x: np.ndarray, F_z: np.ndarray) -> float:
+    """The smallest friction coefficient μ that keeps the foot from slipping,
+    max |F_x|/F_z over samples that press on the ground (F_z > 0); the friction
+    cone |F_T| ≤ μ F_N of P (3.10)–(3.11). NaN when the foot never presses."""
+    pressing = F_z > 0.0
+    return float(np.max(np.abs(F_x[pressing]) / F_z[pressing])) if pressing.any() else np.nan
+
+
+def step_metrics(traj: Trajectory) -> list[dict[str, float]]:
+    """Per step of a controlled run — a stance phase with the flight before it
+    (controllers act in both: Raibert's foot placement, Hyon–Emura's flight
+    torques): peak |input|, in the whole step and in its flight; control work
+    ∫ (f ṙ + τ (φ̇ − α̇) ...) dt over the step (S eq. (38); f q̇ for the hopper,
+    eq. (14)); the smallest normal ground force in the stance and the friction it
+    needs (:func:`friction_needed`); and μ_TD (eq. (52),
+    (57)) at the touchdown where the plant defines it."""
+    obs, names = traj.observables, traj.model.controller.input_names
+
+    def rate(name: str):  # a state coordinate or an observable (e.g. a joint rate)
+        return traj.x(name) if name in traj.state_names else obs[name]
+
+    # inputs that do work on a rate (a stiffness change ΔK_h does not enter the power)
+    rates = {u: rate(r) for u, r in traj.model.plant.input_rates.items() if u in names}
+    power = sum(obs[u] * rates[u] for u in rates)
+    mu = (
+        {e.t: event_value(traj, e, "mu_TD", after=False) for e in traj.events_of("touchdown")}
+        if "mu_TD" in obs
+        else {}
+    )
+    rows = []
+    previous_end = traj.t_start
+    for i, (a, b) in enumerate(traj.phase_intervals("stance")):
+        stance = (traj.t >= a) & (traj.t <= b) & (traj.mode == 1)
+        step = (traj.t >= previous_end) & (traj.t <= b)
+        flight = step & (traj.mode == 0)
+        previous_end = b
+        if stance.sum() < 2:
+            continue
+        row = {"step": i + 1, "t_touchdown": float(a)}
+        for u in names:
+            row[f"peak_abs_{u}"] = float(np.max(np.abs(obs[u][step])))
+            row[f"peak_abs_{u}_flight"] = (
+                float(np.max(np.abs(obs[u][flight]))) if flight.any() else 0.0
+            )
+        row["work"] = float(np.trapezoid(power[step], traj.t[step]))
+        row["min_normal_force"] = float(np.min(obs["F_z"][stance]))
+        F_x = obs.get("F_x", np.zeros_like(obs["F_z"]))  # a 1D hopper has no tangential force
+        row["friction_needed"] = friction_needed(F_x[stance], obs["F_z"][stance])
+        if a in mu:
+            row["mu_TD"] = float(mu[a])
+        rows.append(row)
+    return rows
+
+
+def apex_targets(traj: Trajectory) -> list[dict[str, float]]:
+    """Each apex height z_c beside the target z_des the controller held for that
+    jump (its state just before the apex update); empty without a ``z_des``."""
+    if not traj.has("z_des"):
+        return []
+    rows = []
+    for k, e in enumerate(traj.events_of("apex")):
+        z = event_value(traj, e, "z_c", after=False)
+        target = traj.event_value(e, "z_des", after=False)
+        rows.append(
+            {"jump": k + 1, "t": e.t, "z_c": z, "z_des": target, "rel_error": z / target - 1.0}
+        )
+    return rows

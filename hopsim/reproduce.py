@@ -30,9 +30,12 @@ from pathlib import Path
 from typing import Any
 
 from . import __version__, scenarios
+from . import report as reports
+from .analysis.sweep import Progress, local_executor
 from .claims import DIFFERS, EXPLAINED, REPRODUCES
 from .html_report import PAGE, environment
 from .params import ParameterError
+from .runs.summary import rows_of
 
 RECORD = "reproduction.json"
 INDEX = "index.html"
@@ -97,8 +100,6 @@ def _entry(name: str, status: str, seconds: float, **fields: Any) -> dict[str, A
 
 def entry_of(name: str, summary: dict[str, Any], seconds: float) -> dict[str, Any]:
     """The line of a finished scenario, from its summary."""
-    from .report import rows_of
-
     rows = rows_of(summary)
     # over rows that compare with a value (a bound's relative margin is no difference)
     valued = [r for r in rows if r["claim"] == "value" and r["rel_diff"] is not None]
@@ -125,11 +126,9 @@ def failed_entry(name: str, error: str, seconds: float) -> dict[str, Any]:
 def run_one(name: str, out: str, animation: bool) -> dict[str, Any]:
     """Run scenario ``name`` into ``out/name`` and return its entry; an error
     becomes a failed entry (so a worker process never raises)."""
-    from .report import run_scenario
-
     t0 = time.perf_counter()
     try:
-        rep = run_scenario(scenarios.load(name), Path(out) / name, animation=animation)
+        rep = reports.run_scenario(scenarios.load(name), Path(out) / name, animation=animation)
     except Exception as exc:
         return failed_entry(name, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     return entry_of(name, rep.summary, time.perf_counter() - t0)
@@ -196,8 +195,6 @@ def _results(
             for name in names:
                 yield run_one(name, str(out), animation)
         return
-    from .analysis.sweep import local_executor
-
     with local_executor(min(workers, len(names))) as pool:
         started = {pool.submit(run_one, n, str(out), animation): n for n in names}
         for fut in cf.as_completed(started):
@@ -225,8 +222,6 @@ def reproduce(
 ) -> dict[str, Any]:
     """Run ``names`` into ``out`` (keeping the finished ones) and return the
     record; ``report`` is told one line per scenario as it finishes."""
-    from .analysis.sweep import Progress
-
     if workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {workers}")
     t0 = time.perf_counter()

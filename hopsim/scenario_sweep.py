@@ -24,6 +24,7 @@ from typing import Any
 from . import scenarios
 from .analysis.sweep import Grid, SweepResult, run_sweep
 from .params import ParameterError
+from .report import run_scenario
 
 SWEEPABLE = ("simulate", "control")  # kinds whose summary is one run
 SCENARIO = "scenario"  # the constant naming the scenario in every point
@@ -35,8 +36,6 @@ def _number(v: Any) -> float:
 
 def scenario_task(point: Mapping[str, Any]) -> dict[str, Any]:
     """One run of ``point["scenario"]`` with the other entries as ``--set``."""
-    from .report import run_scenario
-
     settings = {k: repr(float(v)) for k, v in point.items() if k != SCENARIO}
     sc = scenarios.load(str(point[SCENARIO])).with_settings(settings)
     with tempfile.TemporaryDirectory() as tmp:

@@ -14,10 +14,11 @@ import pyarrow.parquet as pq
 import pytest
 
 from hopsim import PitchingSLIP, __version__
-from hopsim.analysis.continuation import continue_family, fixed_angle_slices
+from hopsim.analysis.continuation import continue_family
 from hopsim.cli_gaits import number, register
 from hopsim.params import ParameterError
 from hopsim.store import Atlas, derive_point
+from hopsim.studies.slip_surface import fixed_angle_slices
 from hopsim.viz.gaits import (
     plot_family,
     plot_multipliers,

@@ -11,7 +11,7 @@ from PIL import Image
 
 from hopsim import SLIP, ParameterError, Status, simulate
 from hopsim.analysis import ReturnMap
-from hopsim.analysis.basin import (
+from hopsim.studies.slip_basin import (
     COLUMNS,
     INVALID_START,
     basin_batch,

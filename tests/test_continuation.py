@@ -11,14 +11,10 @@ import pytest
 
 from hopsim import SLIP, BodySLIP, PitchingSLIP
 from hopsim.analysis import ReturnMap, find_fixed_point
-from hopsim.analysis.continuation import (
-    continue_family,
-    fixed_angle_slices,
-    stride_events,
-    touchdown_angles,
-)
+from hopsim.analysis.continuation import continue_family, stride_events
 from hopsim.models.slip import touchdown_loss
 from hopsim.params import ParameterError
+from hopsim.studies.slip_surface import fixed_angle_slices, touchdown_angles
 
 T12 = {"xd_c": 13.1966, "z_c": 0.2003, "alpha": math.pi, "alphad": -44.1199}
 T15 = {"xd_c": 8.6373, "z_c": 0.2303, "alpha": math.pi, "alphad": -28.9829}

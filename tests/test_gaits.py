@@ -13,7 +13,7 @@ from hopsim import SLIP, BodySLIP, PitchingSLIP, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, stability
 from hopsim.claims import EXPLAINED, REPRODUCES
 from hopsim.params import ParameterError
-from hopsim.report import gait_summary
+from hopsim.runs.gaits import gait_summary
 from hopsim.scenarios import load
 
 

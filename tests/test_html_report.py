@@ -12,7 +12,7 @@ from browser import Browser, chromium
 
 from hopsim.cli import main
 from hopsim.html_report import write_report
-from hopsim.report import rows_of
+from hopsim.runs.summary import rows_of
 
 # a short simulation (figures and animation) and a gait search (one folder per gait)
 RUNS = {

@@ -15,6 +15,7 @@ from hopsim.control import HyonEmuraController, close_loop
 from hopsim.control import flight_torque as ft
 from hopsim.models import monopod as mp
 from hopsim.models.monopod import Monopod
+from hopsim.studies.monopod_passive_gaits import passive_gait
 
 J_l, J_b = 0.002, 0.008  # S Table 6
 
@@ -306,7 +307,7 @@ DAMPING = {"C_h": 0.001, "C_r": 0.01}  # S §5.3.6, Table 10
 @pytest.fixture(scope="module")
 def damped_gait():
     """The exact undamped gait near S §5.3.6.1's (α0 = 0.171, ẋ0 = 1.263)."""
-    return Monopod(**DAMPING).passive_gait(0.171, 1.263, -0.940)
+    return passive_gait(Monopod(**DAMPING), 0.171, 1.263, -0.940)
 
 
 def test_damping_uncompensated_falls(damped_gait):

@@ -129,7 +129,7 @@ def test_adaptive_scenario_summary(scenario_report):
 def test_friction_needed_is_the_largest_force_ratio(tmp_path):
     """The control summaries report the friction coefficient a stance needs,
     max |F_x|/F_z where the foot presses (the friction cone of P (3.10)–(3.11))."""
-    from hopsim.report import friction_needed
+    from hopsim.metrics import friction_needed
 
     assert friction_needed(np.array([1.0, -3.0, 5.0]), np.array([2.0, 4.0, -1.0])) == 0.75
     assert np.isnan(friction_needed(np.array([1.0]), np.array([0.0])))
@@ -146,11 +146,12 @@ def test_loading_computes_no_start(monkeypatch, capsys):
     the start, here a passive-gait search, to the run."""
     from hopsim.cli import main
     from hopsim.models import Monopod
+    from hopsim.studies.starts import STARTS
 
     def refuse(*args, **kwargs):
         raise AssertionError("a start was computed at load")
 
-    monkeypatch.setattr(Monopod, "passive_gait", refuse)
+    monkeypatch.setitem(STARTS, ("monopod", "passive_gait"), (refuse, "stance"))
     monkeypatch.setattr(Monopod, "approximate_passive_gait", refuse)
     sc = scenarios.load("damping-compensated")
     assert sc.start["method"] == "passive_gait"

@@ -12,12 +12,12 @@ import json
 import numpy as np
 import pytest
 
-from hopsim.analysis.passive_gaits import SETS, OneStep, Options, PassiveGaits, gait_sets
 from hopsim.models import Hopper1D
 from hopsim.models.monopod import Monopod
 from hopsim.params import ParameterError
 from hopsim.report import run_scenario
 from hopsim.scenarios import load, parse
+from hopsim.studies.monopod_passive_gaits import SETS, OneStep, Options, PassiveGaits, gait_sets
 
 SPEEDS = (0.5, 1.53, 2.5)
 

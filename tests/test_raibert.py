@@ -47,7 +47,7 @@ def inputs_at(loop, y: np.ndarray, mode: int, z: np.ndarray | None = None) -> np
 
 
 def scenario_run(name: str, t_end: float | None = None, **changes: float):
-    """The closed loop of a scenario as hopsim.report.run_control_scenario builds
+    """The closed loop of a scenario as hopsim.runs.control.run builds
     it (the controller from its table by ``for_plant``), started in the
     scenario's phase, with ``changes`` to the controller's parameters."""
     sc = load(name)

@@ -287,11 +287,12 @@ def test_unwritable_out_is_refused(tmp_path, capsys):
 
 def test_failed_run_leaves_no_partial_folder(tmp_path, monkeypatch):
     import hopsim.report as report
+    import hopsim.runs.summary
 
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(report, "_write_summary", broken)
+    monkeypatch.setattr(hopsim.runs.summary, "write_report", broken)
     out = tmp_path / "rep"
     with pytest.raises(RuntimeError, match="disk full"):
         report.run_scenario(scenarios.load("slip-stable"), out, figures=False, animation=False)

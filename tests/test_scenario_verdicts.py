@@ -11,7 +11,7 @@ import pytest
 
 from hopsim import scenarios
 from hopsim.claims import DIFFERS, EXPLAINED, REPRODUCES
-from hopsim.report import rows_of
+from hopsim.runs.summary import rows_of
 
 STEPS = "steps before the fall"
 EXPLAINED_ROWS = {

@@ -19,7 +19,6 @@ import pyarrow.parquet as pq
 import pytest
 
 from hopsim import ParameterError
-from hopsim.analysis.basin import basin_task
 from hopsim.analysis.sweep import (
     CHUNK_DIR,
     Grid,
@@ -34,6 +33,7 @@ from hopsim.analysis.sweep import (
 )
 from hopsim.cli import main as hopsim_main
 from hopsim.cli_sweep import register
+from hopsim.studies.slip_basin import basin_task
 
 HERE = Path(__file__).resolve().parent
 # a basin grid with every outcome: converged, fell, not converged, foot below ground

@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..hybrid.simulate import simulate
 from ..params import ParameterError
 from .fixed_points import find_fixed_point
 from .return_map import ReturnMap
@@ -168,6 +169,8 @@ class Family:
     seconds: float = 0.0
     extra: dict[str, np.ndarray] = field(default_factory=dict)
     name: str | None = None
+    # the model class the gaits belong to (set by continue_family and by the store)
+    model_type: type[Model] | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return int(self.points.shape[0])
@@ -207,13 +210,18 @@ class Family:
         raise ParameterError(f"the family has no column {name!r}; known: {', '.join(self.names())}")
 
     def model_instance(self, parameter_value: float | None = None) -> Model:
-        """The model of the gaits (at ``parameter_value`` of :attr:`parameter`)."""
-        from ..models import get_model
-
+        """The model of the gaits (at ``parameter_value`` of :attr:`parameter`):
+        an instance of :attr:`model_type`, the class the family was continued
+        with or read back with (:func:`hopsim.store.family_from_table`)."""
+        if self.model_type is None:
+            raise ParameterError(
+                f"family {self.name or self.model!r} has no model class; build it with "
+                "continue_family or read it with hopsim.store (or set model_type)"
+            )
         params = dict(self.params)
         if self.parameter is not None and parameter_value is not None:
             params[self.parameter] = float(parameter_value)
-        return get_model(self.model)(**params)
+        return self.model_type(**params)
 
     def gait(self, k: int) -> Gait:
         """Gait ``k`` of the family."""
@@ -825,6 +833,7 @@ def _empty_family(prob: _Problem, model: Model, ends: tuple[End, ...], **kw) -> 
     n = prob.n
     return Family(
         model=model.name,
+        model_type=type(model),
         params=model.params.to_dict(),
         section=prob.section,
         coords=prob.coords,
@@ -1056,6 +1065,7 @@ def continue_family(
     fold = np.array([along in p.turning for p in seq], dtype=bool)
     fam = Family(
         model=model.name,
+        model_type=type(model),
         params=model.params.to_dict(),
         section=section,
         coords=prob.coords,
@@ -1211,77 +1221,12 @@ def families_at(
     return out
 
 
-def touchdown_angles(family: Family) -> np.ndarray:
-    """Leg angle just after touchdown (TD⁺) of every gait of ``family``
-    (the ``td_alpha`` column of the atlas, computed if missing)."""
-    if "td_alpha" in family.extra:
-        return np.asarray(family.extra["td_alpha"], dtype=float)
-    out = np.full(len(family), np.nan)
-    for k in range(len(family)):
-        p = None if family.parameter_values is None else family.parameter_values[k]
-        model = family.model_instance(p)
-        e = stride_events(model, family.section, family.points[k], family.rtol, family.atol)
-        if "touchdown" in e:
-            out[k] = e["touchdown"].y_after[model.state_names.index("alpha")]
-    return out
-
-
-def fixed_angle_slices(
-    curve: Family,
-    n: int = 9,
-    angles: Sequence[float] | None = None,
-    bounds: dict[str, tuple[float, float]] | None = None,
-    max_points: int = 400,
-    **options,
-) -> list[Family]:
-    """SLIP gait families at fixed touchdown angles α_TD through the gaits of
-    a pitching-SLIP family ``curve`` (S Fig. 31): the pitching-SLIP gait whose
-    touchdown angle is α_TD is also a SLIP gait at that α_TD (same stance, the
-    same ballistic flight), so it seeds a SLIP family along ẋ at fixed α_TD.
-    Together the slices sample the SLIP surface of gaits over (α_TD, ẋ, z)
-    (S Fig. 18) and the curve lies on it. ``angles``: the α_TD values (default
-    ``n`` evenly spread over the curve's range); ``bounds``: the box of every
-    slice (default: ẋ and z up to 10 % beyond the curve's); other ``options``
-    go to :func:`continue_family` (default here ``ds_max=0.1`` and
-    ``method="fd"``: a surface for a figure)."""
-    from ..models import SLIP
-
-    td = touchdown_angles(curve)
-    curve.extra.setdefault("td_alpha", td)
-    ok = np.isfinite(td)
-    if not np.any(ok):
-        raise ParameterError("no gait of the curve reaches a touchdown")
-    if angles is None:
-        lo, hi = float(np.min(td[ok])), float(np.max(td[ok]))
-        angles = np.linspace(lo + 0.02 * (hi - lo), hi - 0.02 * (hi - lo), n)
-    xd, z = curve.values("xd_c"), curve.values("z_c")
-    if bounds is None:
-        bounds = {"xd_c": (0.0, 1.1 * float(np.max(xd))), "z_c": (0.0, 1.1 * float(np.max(z)))}
-    base = {k: v for k, v in curve.params.items() if k in SLIP.ParamsType.names()}
-    options = {"ds_max": 0.1, "method": "fd", **options}
-    out = []
-    for a in angles:
-        hits = curve.at("td_alpha", float(a), refine=False)
-        if not hits:
-            continue
-        g = hits[0]
-        model = SLIP(**{**base, "alpha_TD": float(a)})
-        start = {"xd_c": float(g.named()["xd_c"]), "z_c": float(g.named()["z_c"])}
-        fam = continue_family(model, start, "xd_c", bounds=bounds, max_points=max_points,
-                              **options)  # fmt: skip
-        if len(fam):
-            out.append(fam)
-    return out
-
-
 def stride_events(
     model: Model, section: str, x: np.ndarray, rtol: float = 1e-12, atol: float = 1e-13
 ) -> dict[str, Event]:
     """The first event of each guard in one stride from the section point
     ``x`` until the section's guard fires again (e.g. touchdown, bottom,
     lift-off and the next apex of an apex gait): S Tables 12–16 columns."""
-    from ..hybrid.simulate import simulate
-
     sec = model.sections()[section]
     y0 = sec.lift(model.state_names, np.asarray(x, dtype=float))
     tr = simulate(model, y0, phase=sec.phase, t_end=60.0, stop_at=sec.guard, dt_sample=0.0,

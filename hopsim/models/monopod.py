@@ -554,7 +554,6 @@ class Monopod(Model):
     # starts a scenario's [start] table may name (method -> the phase it starts in)
     starts: ClassVar[dict[str, str]] = {
         "approximate_passive_gait": "stance",
-        "passive_gait": "stance",
         "stance_state": "stance",
     }
 
@@ -619,26 +618,6 @@ class Monopod(Model):
             phid=-pr.J_l / pr.J_b * dal,
             rd=dz * c - dx * s,
         )
-
-    def passive_gait(self, alpha: float, xd_c: float, zd_c: float | None = None) -> np.ndarray:
-        """The TD⁺ state of an exact passive gait of this robot without joint
-        damping: the full-state fixed point at the touchdown section with α held
-        at ``alpha`` (the gaits form a family), searched from the approximate
-        gait at (``xd_c``, ``alpha``, ``zd_c``) (S §5.3.1; CONVENTIONS.md: the
-        thesis's own "exact" gaits are near-periodic only). Raises with the
-        search's message when no gait is found there."""
-        from ..analysis import ReturnMap
-        from ..analysis.passive_gaits import gait_at_alpha
-
-        passive = Monopod(self.params.replace(C_h=0.0, C_r=0.0))
-        rmap = ReturnMap(passive, "touchdown")
-        start = passive.approximate_passive_gait(xd_c, alpha, zd_c)
-        fp = gait_at_alpha(rmap, alpha, rmap.section.reduce(self.state_names, start))
-        if not fp.converged:
-            raise ParameterError(
-                f"no passive gait found at alpha = {alpha}, from xd_c = {xd_c}: {fp.message}"
-            )
-        return rmap.lift(fp.x)
 
     def stance_state(
         self,

@@ -1,6 +1,8 @@
 """The theses' experiments, runnable by name.
 
-A scenario is a TOML file beside this module: the model and its parameters, the
+A scenario is a TOML file beside this module: its ``kind`` (one of
+:data:`hopsim.runs.KINDS`, which check the kind's own tables here and run it),
+the model and its parameters, the
 initial state, run options, the outcome the thesis reports, and ``[[compare]]``
 rows that put each claim of the thesis — a printed number, a bound or a
 qualitative statement — beside ours and judge it (:mod:`hopsim.claims` for the
@@ -23,7 +25,7 @@ the method's signature, so that reading every scenario stays cheap.
 along, max_points, box) and ``kind = "basin"`` iterates the apex map over a grid
 of starts (``[basin]``: alphas, xd, z, strides), S Fig. 17. ``kind =
 "passive-gaits"`` computes the monopod's passive gaits over speed, S Fig. 60–62
-(``[passive-gaits]``, see :class:`hopsim.analysis.passive_gaits.Options`).
+(``[passive-gaits]``, see :class:`hopsim.studies.monopod_passive_gaits.Options`).
 
 A scenario of ``kind = "gaits"`` instead lists ``[[gait]]`` searches on a
 Poincaré ``section``: a guess, the coordinates to hold, the stability the thesis
@@ -35,6 +37,7 @@ without the trivial multiplier).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import tomllib
 from collections.abc import Callable
@@ -49,6 +52,7 @@ from ..params import ParameterError
 
 if TYPE_CHECKING:
     from ..models.base import Model
+    from ..runs.kind import Kind
 
 RUN_OPTIONS = {
     "t_end": float,
@@ -120,9 +124,14 @@ class Scenario:
             model.state(**self.initial)
 
     def _start_call(self, model: Model) -> tuple[Callable[..., Any], dict[str, Any]]:
-        """The ``[start]`` method of ``model`` and its arguments, checked
-        against the method's signature."""
-        method = getattr(model, self.start["method"])
+        """The ``[start]`` method of ``model`` (its own or a study's,
+        :mod:`hopsim.studies.starts`) and its arguments, checked against the
+        method's signature."""
+        name = self.start["method"]
+        if name in model.starts:
+            method = getattr(model, name)
+        else:
+            method = functools.partial(_study_starts()[model.name, name][0], model)
         args = {k: v for k, v in self.start.items() if k != "method"}
         signature = inspect.signature(method)
         try:
@@ -195,6 +204,21 @@ def _model_class(name: str) -> type[Model]:
     from ..models import get_model
 
     return get_model(name)
+
+
+def _kinds() -> dict[str, Kind]:
+    """The scenario kinds (:data:`hopsim.runs.KINDS`), imported here: they load
+    the analysis, and reading the scenario files (``hopsim list``) needs none."""
+    from ..runs import KINDS
+
+    return KINDS
+
+
+def _study_starts() -> dict[tuple[str, str], tuple[Callable[..., np.ndarray], str]]:
+    """The starts studies compute, imported here: they load the analysis."""
+    from ..studies.starts import STARTS
+
+    return STARTS
 
 
 def _path(name: str) -> Path:
@@ -300,27 +324,20 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
     if expect not in STATUSES:
         raise ParameterError(f"{source}: [expect] status must be one of {sorted(STATUSES)}")
     rows = _compare_rows(data.get("compare", []), source)
-    kind = str(data.get("kind", "simulate"))
-    kinds = ("simulate", "gaits", "control", "family", "basin", "passive-gaits", "comparison")
-    if kind not in kinds:
-        raise ParameterError(f"{source}: kind must be one of {kinds}, got {kind!r}")
-    with_options = ("family", "basin", "passive-gaits", "comparison")
-    options = dict(data.get(kind, {})) if kind in with_options else {}
-    if kind in ("family", "basin") and not options:
-        raise ParameterError(f"{source}: a {kind} scenario needs a [{kind}] table")
-    if kind == "passive-gaits":  # S §5.3.1; bad options fail here, at load
-        from ..analysis.passive_gaits import Options
-
-        Options.parse(options, f"{source}: [passive-gaits]", model=cls)
-    variants = _variants(data, source) if kind == "comparison" else ()
-    if kind == "control":
-        if "controller" not in data:
-            raise ParameterError(f"{source}: a control scenario needs [controller]")
-        if "gait" in data:  # one nominal gait, found like a gaits scenario's
-            data = {**data, "gait": [{"label": "nominal gait", **data["gait"]}]}
+    kind_name = str(data.get("kind", "simulate"))
+    kinds = _kinds()
+    if kind_name not in kinds:
+        raise ParameterError(f"{source}: kind must be one of {tuple(kinds)}, got {kind_name!r}")
+    kind = kinds[kind_name]
+    options = dict(data.get(kind.name, {})) if kind.table else {}
+    if kind.needs_table and not options:
+        raise ParameterError(f"{source}: a {kind.name} scenario needs a [{kind.name}] table")
+    kind.check(options, f"{source}: [{kind.name}]", cls)  # bad options fail here, at load
+    variants = _variants(data, source) if kind.variants else ()
+    data = kind.prepare(data, source)
     section = str(data.get("section", "apex"))
     gaits = []
-    if kind == "gaits" or (kind == "control" and "gait" in data):
+    if kind.gaits and (kind.needs_gaits or "gait" in data):
         sections = cls(**params).sections()
         if section not in sections:
             raise ParameterError(
@@ -348,18 +365,22 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
                 )
             )
         if not gaits:
-            raise ParameterError(f"{source}: a gaits scenario needs at least one [[gait]]")
+            raise ParameterError(f"{source}: a {kind.name} scenario needs at least one [[gait]]")
     start = dict(data.get("start", {}))
     if start:
         method = start.get("method")
-        if method not in cls.starts:
+        starts = {
+            **cls.starts,
+            **{m: phase for (name, m), (_, phase) in _study_starts().items() if name == cls.name},
+        }
+        if method not in starts:
             raise ParameterError(
-                f"{source}: [start] method must be one of {sorted(cls.starts)} for {model}, "
+                f"{source}: [start] method must be one of {sorted(starts)} for {model}, "
                 f"got {method!r}"
             )
         if initial:
             raise ParameterError(f"{source}: give either [start] or [initial], not both")
-        phase = cls.starts[method]
+        phase = starts[method]
     controller = dict(data.get("controller", {}))
     disturbance = {str(k): float(v) for k, v in data.get("disturbance", {}).items()}
     unknown = sorted(set(disturbance) - set(cls.system.state_names))
@@ -377,7 +398,7 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         run=run,
         expect_status=expect,
         compare=rows,
-        kind=kind,
+        kind=kind.name,
         section=section,
         gaits=tuple(gaits),
         controller=controller,
@@ -386,6 +407,6 @@ def parse(data: dict[str, Any], source: str = "scenario") -> Scenario:
         start=start,
         variants=variants,
     )
-    if kind != "comparison":  # unknown names and bad values fail here; starts run later
+    if not kind.variants:  # unknown names and bad values fail here; starts run later
         scenario.check_initial(scenario.build_model())
     return scenario

@@ -197,6 +197,7 @@ def family_from_table(table: pa.Table, meta: dict) -> Family:
     extra = {k: np.asarray(v, dtype=float) for k, v in data.items() if k not in known}
     return Family(
         model=meta["model"],
+        model_type=MODELS.get(meta["model"]),
         params={k: float(v) for k, v in meta["params"].items()},
         section=meta["section"],
         coords=coords,

@@ -5,17 +5,16 @@ The only part of hopsim that imports matplotlib. Figures are built on
 """
 
 from .animate import animate
+from .figures import FIGURES, save_all
 from .plots import (
-    FIGURES,
     plot_energy,
     plot_ground_forces,
     plot_path,
     plot_phase_planes,
     plot_states,
     plot_step_durations,
-    save_all,
-    state_label,
 )
+from .style import state_label
 
 __all__ = [
     "FIGURES",

@@ -34,7 +34,8 @@ from matplotlib.patches import Circle
 from PIL import Image, ImageDraw, ImageFont
 
 from . import movie
-from .plots import GROUND_COLOR, _Data, _data, _figure, _leg_scale, _phase_color
+from .frame import RunData, leg_scale, new_figure, phase_color, run_data
+from .style import GROUND_COLOR
 
 if TYPE_CHECKING:
     from ..hybrid.trajectory import Trajectory
@@ -122,7 +123,7 @@ def _pixel(fig: Figure, ax, xy: tuple[float, float]) -> tuple[float, float]:
     return float(x), float(fig.bbox.height - y)
 
 
-def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int) -> _Scene:
+def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: int) -> _Scene:
     """The model at ``times`` (leg, COM, ground, trailing COM path, time and
     phase): a fixed view of the whole run, or a camera following the COM in x
     when the run is wider than the view."""
@@ -133,7 +134,7 @@ def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int
     trail_y, trail_modes = sample_at(d.t, d.y, d.mode, trail_t)
     trail_pts = [model.drawing(trail_y[i], int(trail_modes[i])) for i in range(trail_t.size)]
     com_path = np.array([p["com"] for p in trail_pts])
-    L = _leg_scale(traj, trail_pts)
+    L = leg_scale(traj, trail_pts)
     radius = 0.08 * L
 
     # view: fixed height over the whole run; the camera follows the COM in x
@@ -148,7 +149,7 @@ def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int
     x_lo, x_hi = float(xy[:, 0].min()) - 2 * radius, float(xy[:, 0].max()) + 2 * radius
     follow = x_hi - x_lo > width
     fig_w = 6.4
-    fig = _figure((fig_w, fig_w * height / width + 0.55))
+    fig = new_figure((fig_w, fig_w * height / width + 0.55))
     fig.set_dpi(dpi)
     ax = fig.subplots()
     ax.set_aspect("equal", adjustable="box")
@@ -198,7 +199,7 @@ def _scene(traj: Trajectory, d: _Data, times: np.ndarray, speed: float, dpi: int
     def update(k: int) -> tuple[list[_Text], list[tuple[float, float, float, float]]]:
         p = frames[k]
         c = p["com"]
-        color = _phase_color(d.phases, int(modes[k]))
+        color = phase_color(d.phases, int(modes[k]))
         if "foot" in p:
             leg.set_data([p["foot"][0], c[0]], [p["foot"][1], c[1]])
             foot.set_data([p["foot"][0]], [p["foot"][1]])
@@ -280,7 +281,7 @@ def animate(
     path, time and phase) to ``path`` (``.gif`` added if missing; a folder gets
     ``<model>.gif``) and an MP4 next to it when ffmpeg is on the PATH. Returns
     the written paths."""
-    d = _data(traj)
+    d = run_data(traj)
     if d.empty:
         raise ValueError("the trajectory has no samples to animate")
     gif = _gif_path(traj, path)

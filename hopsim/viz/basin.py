@@ -6,7 +6,7 @@
   colour = the converged gait's speed (and height), grey = fell;
 * :func:`plot_gait_surface` – S Fig. 18: the converged gaits (α_TD, ẋ_AP, z_AP).
 
-Every function takes the results table of :func:`hopsim.analysis.basin.run_basin`
+Every function takes the results table of :func:`hopsim.studies.slip_basin.run_basin`
 (a ``pyarrow.Table``) and returns a :class:`matplotlib.figure.Figure` on the Agg
 canvas (no pyplot). Points that did not converge are never drawn as gaits.
 """
@@ -25,7 +25,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 
-from .plots import DPI, _figure
+from .frame import new_figure
+from .style import DPI
 
 SPEED = r"$\dot{x}_c^{AP}$ [m/s]"
 HEIGHT = r"$z_c^{AP}$ [m]"
@@ -83,7 +84,7 @@ def plot_final_apex(
         else np.array([_nearest(all_alpha, a) for a in alphas])
     )
     n = max(len(chosen), 1)
-    fig = _figure((3.4 * n + 1.2, 6.2))
+    fig = new_figure((3.4 * n + 1.2, 6.2))
     axes = fig.subplots(2, n, sharex="col", squeeze=False)
     cmap = colormaps["viridis"]
     norm = Normalize(float(c["xd0"].min()), float(c["xd0"].max()) + 1e-300)
@@ -140,7 +141,7 @@ def plot_basin_map(table: pa.Table, alpha: float | None = None) -> Figure:
     conv = c["converged"].astype(bool)[sel]
     fell = c["fell"].astype(bool)[sel]
     invalid = c["status"][sel] < 0
-    fig = _figure((11.0, 4.6))
+    fig = new_figure((11.0, 4.6))
     axes = fig.subplots(1, 2, sharey=True)
     grid = _basin_grid(c, sel)
     cats = ListedColormap([OPEN_WHITE, FELL_GREY, INVALID_GREY])
@@ -215,7 +216,7 @@ def plot_gait_surface(table: pa.Table, max_points: int = 6000) -> Figure:
     if a.size > max_points:  # thin evenly, keeping every α
         keep = np.round(np.linspace(0, a.size - 1, max_points)).astype(int)
         a, xd, z = a[keep], xd[keep], z[keep]
-    fig = _figure((11.5, 5.0))
+    fig = new_figure((11.5, 5.0))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     levels = np.unique(a)

@@ -8,7 +8,8 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from ..hybrid.trajectory import Trajectory
-from .plots import DPI, _figure, state_label
+from .frame import new_figure
+from .style import DPI, state_label
 
 
 def _series(traj: Trajectory, name: str):
@@ -22,7 +23,7 @@ def _series(traj: Trajectory, name: str):
 
 def plot_overlay(runs: dict[str, Trajectory], name: str, title: str) -> Figure:
     """``name`` (a state or observable) against time, one line per run."""
-    fig = _figure((8.0, 3.6))
+    fig = new_figure((8.0, 3.6))
     ax = fig.subplots()
     first = next(iter(runs.values()))
     units = getattr(getattr(first.model, "controller", None), "state_units", {})

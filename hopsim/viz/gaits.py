@@ -29,7 +29,9 @@ from matplotlib.cm import ScalarMappable
 from matplotlib.colors import FuncNorm, LinearSegmentedColormap
 from matplotlib.lines import Line2D
 
-from .plots import DPI, _figure, state_label
+from ..studies.slip_surface import touchdown_angles
+from .frame import new_figure
+from .style import DPI, state_label
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -127,11 +129,8 @@ def _colorbar(
 
 
 def _title(family: Family) -> str:
-    from ..models import MODELS
-
-    cls = MODELS.get(family.model)
-    name = cls.title if cls is not None else family.model
-    return name
+    cls = family.model_type
+    return cls.title if cls is not None else family.model
 
 
 def plot_family(
@@ -149,7 +148,7 @@ def plot_family(
     fams = [families] if not isinstance(families, Sequence) else list(families)
     fams = [f for f in fams if len(f)]
     ys = list(ys)
-    fig = _figure((8.0, 2.0 + 2.6 * len(ys)))
+    fig = new_figure((8.0, 2.0 + 2.6 * len(ys)))
     axes = fig.subplots(len(ys), 1, sharex=True, squeeze=False)[:, 0]
     if not fams:
         for ax in axes:
@@ -214,7 +213,7 @@ def track_multipliers(multipliers: np.ndarray) -> np.ndarray:
     return lam
 
 
-def _split_trivial(family: Family) -> tuple[np.ndarray, np.ndarray | None]:
+def split_trivial(family: Family) -> tuple[np.ndarray, np.ndarray | None]:
     """The multipliers without the trivial one (rows of n − 1) and the
     trivial ones, when every gait has one; else all and ``None``."""
     lam = np.asarray(family.multipliers, dtype=complex)
@@ -227,7 +226,7 @@ def _split_trivial(family: Family) -> tuple[np.ndarray, np.ndarray | None]:
     return lam[keep].reshape(lam.shape[0], -1), lam[rows, triv]
 
 
-def _unit_circle(ax: Axes, adjustable: str = "datalim") -> None:
+def unit_circle(ax: Axes, adjustable: str = "datalim") -> None:
     t = np.linspace(0.0, 2.0 * math.pi, 361)
     ax.plot(np.cos(t), np.sin(t), color="0.3", lw=1.0, ls="--", zorder=1)
     ax.axhline(0.0, color="0.85", lw=0.8, zorder=0)
@@ -242,17 +241,17 @@ def plot_root_locus(family: Family, zoom: float = 1.6, title: str | None = None)
     multiplier (followed continuously; the trivial multiplier 1 of the family
     in grey), ○ at the first gait, red × at the last, the unit circle dashed.
     Left: all of them; right: near the unit circle (|Re|, |Im| ≤ ``zoom``)."""
-    fig = _figure((12.0, 5.6))
+    fig = new_figure((12.0, 5.6))
     axes = fig.subplots(1, 2)
     if not len(family):
         for ax in axes:
             ax.text(0.5, 0.5, "no gaits", transform=ax.transAxes, ha="center", color="0.4")
         return fig
-    lam, triv = _split_trivial(family)
+    lam, triv = split_trivial(family)
     lam = track_multipliers(lam)
     handles = []
     for ax, adjustable in zip(axes, ("datalim", "box"), strict=True):
-        _unit_circle(ax, adjustable)
+        unit_circle(ax, adjustable)
         if triv is not None:
             ax.plot(triv.real, triv.imag, "s", color=TRIVIAL_COLOR, ms=5, zorder=2)
         for i in range(lam.shape[1]):
@@ -305,9 +304,9 @@ def plot_multipliers(
         trivial = gait.trivial if trivial is None else trivial
     else:
         lam = np.asarray(gait, dtype=complex)
-    fig = _figure((5.6, 5.4))
+    fig = new_figure((5.6, 5.4))
     ax = fig.subplots()
-    _unit_circle(ax, "box")
+    unit_circle(ax, "box")
     rest = [i for i in range(len(lam)) if i != trivial]
     ax.plot(lam[rest].real, lam[rest].imag, "x", color="tab:blue", ms=10, mew=2,
             label="multipliers")  # fmt: skip
@@ -368,10 +367,10 @@ def plot_slip_surface(
 ) -> Figure:
     """SLIP gaits over (α_TD, ẋ_AP, z_AP) (S Fig. 18, 31): the families at
     fixed touchdown angle ``slices`` (see
-    :func:`hopsim.analysis.continuation.fixed_angle_slices`) as a surface
+    :func:`hopsim.studies.slip_surface.fixed_angle_slices`) as a surface
     coloured by max |λ| without the trivial multiplier, and the gaits of the
     pitching-SLIP family ``curve`` at their touchdown angles in red."""
-    fig = _figure((9.0, 7.2))
+    fig = new_figure((9.0, 7.2))
     ax = fig.add_subplot(projection="3d")
     slices = sorted([s for s in slices if len(s) >= 2], key=lambda f: f.params["alpha_TD"])
     allv = np.concatenate([s.max_abs for s in slices]) if slices else np.zeros(0)
@@ -403,8 +402,6 @@ def plot_slip_surface(
         ax.plot(np.full(len(s), s.params["alpha_TD"]), s.values("xd_c"), s.values("z_c"),
                 color="0.35", lw=0.6)  # fmt: skip
     if curve is not None and len(curve):
-        from ..analysis.continuation import touchdown_angles
-
         td = curve_angles if curve_angles is not None else touchdown_angles(curve)
         ax.plot(td, curve.values("xd_c"), curve.values("z_c"), color="red", lw=2.2,
                 label="pitching-SLIP gaits", zorder=10)  # fmt: skip

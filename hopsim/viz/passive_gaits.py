@@ -11,7 +11,7 @@
 * :func:`save_passive_gait_figures` writes these and the paths of the two
   printed gaits (S Fig. 61, :func:`hopsim.viz.plots.plot_path`).
 
-Reads :class:`~hopsim.analysis.passive_gaits.PassiveGaits`; Figure + Agg, no
+Reads :class:`~hopsim.studies.monopod_passive_gaits.PassiveGaits`; Figure + Agg, no
 pyplot, like the rest of :mod:`hopsim.viz`.
 """
 
@@ -25,13 +25,15 @@ from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.lines import Line2D
 
-from .gaits import TRIVIAL_COLOR, _split_trivial, _unit_circle
-from .plots import DPI, _figure, plot_path
+from .frame import new_figure
+from .gaits import TRIVIAL_COLOR, split_trivial, unit_circle
+from .plots import plot_path
+from .style import DPI
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from ..analysis.passive_gaits import PassiveGaits
+    from ..studies.monopod_passive_gaits import PassiveGaits
 
 SET_STYLE = {  # S Fig. 60: blue approximate, red three-parameter; ours black
     "approximate": ("tab:blue", "o", "approximate, eq. (69)–(78), ż0 from (74)"),
@@ -55,7 +57,7 @@ def _column(res: PassiveGaits, kind: str, name: str) -> tuple[np.ndarray, np.nda
 def plot_gait_sets(res: PassiveGaits) -> Figure:
     """S Fig. 60: α0 and ż0 of the three sets against ẋ0 and, below, the error
     after one step (log scale); the starts printed in S Fig. 61 are starred."""
-    fig = _figure((9.0, 9.0))
+    fig = new_figure((9.0, 9.0))
     ax_a, ax_z, ax_e = fig.subplots(3, 1, sharex=True, height_ratios=(3, 2, 3))
     for kind, (color, marker, label) in SET_STYLE.items():
         for ax, name in ((ax_a, "alpha"), (ax_z, "zd_c"), (ax_e, "error")):
@@ -91,14 +93,14 @@ def plot_root_loci(res: PassiveGaits) -> Figure:
     grey); right: their moduli against ẋ0."""
     fam, speeds = res.family, res.family_speeds
     top = max(res.options.speeds)
-    fig = _figure((12.0, 5.6))
+    fig = new_figure((12.0, 5.6))
     ax_c, ax_m = fig.subplots(1, 2, width_ratios=(1.1, 1))
-    _unit_circle(ax_c)
+    unit_circle(ax_c)
     inside = (speeds >= -1e-9) & (speeds <= top + 1e-9)
     if not np.any(inside):
         ax_c.text(0.5, 0.5, "no gaits", transform=ax_c.transAxes, ha="center", color="0.4")
         return fig
-    lam, triv = _split_trivial(fam)
+    lam, triv = split_trivial(fam)
     lam, v = lam[inside], speeds[inside]
     norm = Normalize(0.0, top)
     every = np.repeat(v, lam.shape[1])
@@ -135,7 +137,7 @@ def plot_root_loci(res: PassiveGaits) -> Figure:
 def plot_departure(res: PassiveGaits) -> Figure:
     """S Fig. 61 in numbers: ‖ξ_k − ξ_0‖ at the k-th touchdown of each passive
     flight (log scale), with its step count before it ended."""
-    fig = _figure((9.0, 4.8))
+    fig = new_figure((9.0, 4.8))
     ax = fig.subplots()
     for label, flight in res.flights.items():
         d = flight.distances

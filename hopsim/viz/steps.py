@@ -30,20 +30,19 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from .plots import (
-    EVENT_STYLE,
-    _data,
-    _event_handle,
-    _fig_legend,
-    _figure,
-    _message,
-    _shade,
-    _stance_handle,
-    _time_xlim,
-    _title,
-    _wrap,
-    state_label,
+from .frame import (
+    event_handle,
+    fig_legend,
+    new_figure,
+    put_message,
+    put_title,
+    run_data,
+    shade_phase,
+    stance_handle,
+    time_xlim,
+    wrap_angle,
 )
+from .style import EVENT_STYLE, state_label
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -75,7 +74,7 @@ def step_angles(traj: Trajectory, name: str, kind: str, after: bool) -> tuple[np
     """(step numbers 1, 2, ..., angle ``name`` at each event ``kind``); angles
     beyond ±π (a somersault, CONVENTIONS.md) are wrapped to [−π, π)."""
     v = event_values(traj, kind, name, after)
-    v = np.where(np.abs(v) > math.pi, _wrap(v), v)
+    v = np.where(np.abs(v) > math.pi, wrap_angle(v), v)
     return np.arange(1, v.size + 1), v
 
 
@@ -131,7 +130,7 @@ def plot_step_angles(traj: Trajectory) -> Figure:
     (LO⁻) against the step number, one panel per angle (S Fig. 51, 69: "Poincaré
     maps of the robot angles at the events of touchdown and lift-off")."""
     names = angle_names(traj) or ("alpha",)
-    fig = _figure((9.0, 1.4 + 2.5 * len(names)))
+    fig = new_figure((9.0, 1.4 + 2.5 * len(names)))
     axes = fig.subplots(len(names), 1, sharex=True, squeeze=False).ravel()
     found = False
     for ax, name in zip(axes, names, strict=True):
@@ -143,10 +142,10 @@ def plot_step_angles(traj: Trajectory) -> Figure:
         ax.set_ylabel(state_label(name, traj.state_names))
         _steps_axis(ax)
     if not found:
-        _message(axes[0], "no touchdown or lift-off in this run")
+        put_message(axes[0], "no touchdown or lift-off in this run")
     axes[-1].set_xlabel("step number")
-    _fig_legend(fig, [_event_handle(kind) for kind, _ in ANGLE_EVENTS])
-    _title(fig, traj, "Poincaré images of the angles at touchdown and lift-off")
+    fig_legend(fig, [event_handle(kind) for kind, _ in ANGLE_EVENTS])
+    put_title(fig, traj, "Poincaré images of the angles at touchdown and lift-off")
     return fig
 
 
@@ -154,17 +153,17 @@ def plot_step_states(traj: Trajectory) -> Figure:
     """Each of the controller's ``step_states`` just after every lift-off, the
     value for the coming step, against the step number (S Fig. 70, 77, 86)."""
     names = declared(traj, "step_states")
-    fig = _figure((9.0, 1.4 + 2.3 * max(len(names), 1)))
+    fig = new_figure((9.0, 1.4 + 2.3 * max(len(names), 1)))
     axes = fig.subplots(max(len(names), 1), 1, sharex=True, squeeze=False).ravel()
     for ax, name in zip(axes, names, strict=False):
         steps, v = step_values(traj, name)
         ax.plot(steps, v, "o-", color="k", ms=4.5, lw=0.8)
         if not v.size:
-            _message(ax, "no lift-off in this run")
+            put_message(ax, "no lift-off in this run")
         ax.set_ylabel(_label(traj, name))
         _steps_axis(ax)
     axes[-1].set_xlabel("step number")
-    _title(fig, traj, "controller values per step")
+    put_title(fig, traj, "controller values per step")
     return fig
 
 
@@ -172,27 +171,27 @@ def plot_time_states(traj: Trajectory) -> Figure:
     """Each of the controller's ``time_states`` against time, stance shaded: a
     staircase for a state the controller changes at events (S Fig. 83, 92)."""
     names = declared(traj, "time_states")
-    d = _data(traj)
-    fig = _figure((9.0, 1.4 + 2.3 * max(len(names), 1)))
+    d = run_data(traj)
+    fig = new_figure((9.0, 1.4 + 2.3 * max(len(names), 1)))
     axes = fig.subplots(max(len(names), 1), 1, sharex=True, squeeze=False).ravel()
     for ax, name in zip(axes, names, strict=False):
-        _shade(ax, d)
+        shade_phase(ax, d)
         if d.empty:
-            _message(ax, "no samples")
+            put_message(ax, "no samples")
         else:
             ax.plot(d.t, _column(traj, d, name), color="k", lw=1.2)
         ax.set_ylabel(_label(traj, name))
         ax.grid(alpha=0.3, lw=0.5)
-        _time_xlim(ax, d)
+        time_xlim(ax, d)
     axes[-1].set_xlabel("$t$ [s]")
-    _fig_legend(fig, [_stance_handle()])
-    _title(fig, traj, "controller states", d)
+    fig_legend(fig, [stance_handle()])
+    put_title(fig, traj, "controller states", d)
     return fig
 
 
 def step_figures(traj: Trajectory) -> dict[str, Callable[[Trajectory], Figure]]:
     """The per-step figures that apply to ``traj`` by name (for
-    :func:`hopsim.viz.plots.save_all`)."""
+    :func:`hopsim.viz.figures.save_all`)."""
     out: dict[str, Callable[[Trajectory], Figure]] = {}
     if angle_names(traj):
         out["step_angles"] = plot_step_angles

@@ -1,7 +1,7 @@
 """Template of the basin's point × stride loop around a section map (see
 :mod:`hopsim.hybrid.kernel_cache`).
 
-Rendered by :func:`hopsim.analysis.basin.iterate_section_map`. Bound names:
+Rendered by :func:`hopsim.studies.slip_basin.iterate_section_map`. Bound names:
 ``SECTION_MAP`` (a rendered :mod:`hopsim.hybrid.section_template` map) and
 ``CACHE``.
 """
@@ -40,7 +40,7 @@ def loop(
     T,
 ):
     """Iterate the section map from every row of ``Y0`` (see
-    :func:`hopsim.analysis.basin.iterate_section_map`)."""
+    :func:`hopsim.studies.slip_basin.iterate_section_map`)."""
     n_pts, d = Y0.shape[0], idx.shape[0]
     for i in range(n_pts):
         y = Y0[i].copy()

@@ -1,6 +1,6 @@
 """Scenarios of ``kind = "comparison"``: several control runs side by side.
 
-Each ``[[variant]]`` is a control scenario (:func:`hopsim.scenarios._variants`)
+Each ``[[variant]]`` is a control scenario (:func:`hopsim.scenarios.parse`)
 run into its own sub-folder with its own summary and figures; the comparison's
 summary lists each variant's outcome and comparison rows under its label, and
 ``[comparison] overlay`` names quantities (states or observables) drawn against
@@ -14,12 +14,16 @@ difference of two variants' as ``LABEL::EXPR - LABEL::EXPR``.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from . import metrics
-from .params import ParameterError
-from .report import Report, _slug, _write_summary, log, run_control_scenario
-from .scenarios import Scenario
+from .. import metrics
+from ..params import ParameterError
+from . import control
+from .kind import Kind
+from .summary import Report, format_row, log, rows_lines, slug, write_summary
+
+if TYPE_CHECKING:
+    from ..scenarios import Scenario
 
 
 def _variant_value(reports: dict[str, Report], expr: str) -> float | None:
@@ -37,21 +41,25 @@ def _variant_value(reports: dict[str, Report], expr: str) -> float | None:
     return known[inner] if inner in known else metrics.evaluate(rep.trajectory, inner)
 
 
-def run_comparison_scenario(
-    scenario: Scenario, out: Path, backend: str = "compiled", figures: bool = True
+def run(
+    scenario: Scenario,
+    out: Path,
+    backend: str = "compiled",
+    figures: bool = True,
+    animation: bool = False,
 ) -> Report:
     """Run every variant into ``out/<label>/`` and write the side-by-side summary."""
     out.mkdir(parents=True, exist_ok=True)
     reports: dict[str, Report] = {}
     for label, variant in scenario.variants:
         log.info("variant %s", label)
-        reports[label] = run_control_scenario(
-            variant, out / _slug(label), backend, figures=figures, animation=False
+        reports[label] = control.run(
+            variant, out / slug(label), backend, figures=figures, animation=False
         )
-    written = ["summary.json", *(f"{_slug(label)}/summary.json" for label in reports)]
+    written = ["summary.json", *(f"{slug(label)}/summary.json" for label in reports)]
     overlay = [str(q) for q in scenario.options.get("overlay", [])]
     if figures and overlay:
-        from .viz.compare import save_overlays
+        from ..viz.compare import save_overlays
 
         trajectories = {label: rep.trajectory for label, rep in reports.items()}
         written += [
@@ -61,7 +69,7 @@ def run_comparison_scenario(
     variants: list[dict[str, Any]] = [
         {
             "label": label,
-            "folder": _slug(label),
+            "folder": slug(label),
             "controller": rep.summary["controller"],
             "outcome": rep.summary["outcome"],
             "steps": rep.summary["steps"],
@@ -80,6 +88,17 @@ def run_comparison_scenario(
         "comparison": [c.judge(_variant_value(reports, c.ours)) for c in scenario.compare],
         "files": written,
     }
-    _write_summary(out, summary)
+    write_summary(out, summary, scenario.description)
     first = next(iter(reports.values()))
     return Report(scenario, first.trajectory, summary, out)
+
+
+def show(summary: dict[str, Any]) -> list[str]:
+    lines = []
+    for v in summary["variants"]:
+        lines.append(f"  {v['label']}: {v['outcome']['reason']}, {v['steps']} steps")
+        lines += ["  " + format_row(row) for row in v["comparison"]]
+    return [*lines, *rows_lines(summary)]
+
+
+KIND = Kind("comparison", run, show, table=True, variants=True)

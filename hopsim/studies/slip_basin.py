@@ -11,11 +11,11 @@ all initial conditions is the gait surface of Fig. 18.
 The iteration runs in compiled code: :func:`iterate_section_map` is one numba
 loop over points and strides that calls the jitted section map of
 :mod:`hopsim.hybrid.compiled` (one Python call per chunk of points, not per
-stride). It repeats exactly what :class:`~.return_map.ReturnMap` does per call
+stride). It repeats exactly what :class:`~hopsim.analysis.return_map.ReturnMap` does per call
 (lift the reduced point, map, reduce), so its apexes equal those of iterating
 ``ReturnMap`` in Python, bit for bit.
 
-:func:`basin_task` is the sweep task (:mod:`.sweep`) with its chunk form;
+:func:`basin_task` is the sweep task (:mod:`hopsim.analysis.sweep`) with its chunk form;
 :func:`run_basin` runs a whole (α_TD × ẋ0 × z0) grid.
 """
 
@@ -29,14 +29,14 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from ..analysis.return_map import ReturnMap
+from ..analysis.sweep import Grid, SweepResult, batched, run_sweep
 from ..hybrid import kernel_cache
 from ..models.slip import DXC as _XD
 from ..models.slip import SLIP
 from ..models.slip import ZC as _Z
 from ..params import ParameterError
-from . import basin_template
-from .return_map import ReturnMap
-from .sweep import Grid, SweepResult, batched, run_sweep
+from . import slip_basin_template as basin_template
 
 INVALID_START = -1  # status of an initial apex the model cannot start from (foot below ground)
 
@@ -76,7 +76,7 @@ class Iteration:
 
 def _loop_for(section_map):
     """The jitted point × stride loop around ``section_map``
-    (:mod:`.basin_template`, compiled once per machine)."""
+    (:mod:`.slip_basin_template`, compiled once per machine)."""
     return kernel_cache.load(basin_template, {"SECTION_MAP": section_map}).loop
 
 
@@ -270,7 +270,7 @@ def run_basin(
     **sweep_kw: Any,
 ) -> SweepResult:
     """The SLIP auto-stabilisation sweep over ``alphas × xd0 × z0`` into
-    ``out`` (see :func:`~.sweep.run_sweep` for ``workers``, ``scheduler``,
+    ``out`` (see :func:`~hopsim.analysis.sweep.run_sweep` for ``workers``, ``scheduler``,
     ``chunk_size``, ``restart``, ``progress``). ``params``: SLIP parameters
     other than α_TD (S Table 3 by default)."""
     if int(strides) < 1:

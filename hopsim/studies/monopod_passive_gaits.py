@@ -33,12 +33,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.optimize import least_squares, minimize_scalar, newton
 
+from ..analysis.continuation import Family, continue_family
+from ..analysis.fixed_points import FixedPoint, find_fixed_point
+from ..analysis.return_map import ReturnMap
+from ..analysis.stability import Stability, stability
+from ..analysis.sweep import parse_values
 from ..hybrid import simulate
 from ..params import ParameterError
-from .continuation import Family, continue_family
-from .fixed_points import FixedPoint, find_fixed_point
-from .return_map import ReturnMap
-from .stability import Stability, stability
 
 if TYPE_CHECKING:
     from ..hybrid.trajectory import Trajectory
@@ -80,8 +81,6 @@ class Options:
     ) -> Options:
         """Validate a scenario's table (and that ``model`` has the approximate
         passive gait of eq. (69)–(78)); errors name the key to fix."""
-        from .sweep import parse_values
-
         if model is not None and not hasattr(model, "approximate_passive_gait"):
             raise ParameterError(
                 f"{where}: passive gaits need the monopod's approximate passive gait "
@@ -249,6 +248,27 @@ def gait_at_alpha(rmap: ReturnMap, alpha: float, guess: np.ndarray) -> FixedPoin
     x0 = np.asarray(guess, dtype=float).copy()
     x0[rmap.section.index("alpha")] = alpha
     return find_fixed_point(rmap, x0, hold=("alpha",))
+
+
+def passive_gait(
+    model: Monopod, alpha: float, xd_c: float, zd_c: float | None = None
+) -> np.ndarray:
+    """The TD⁺ state of an exact passive gait of ``model`` without joint
+    damping: the full-state fixed point at the touchdown section with α held
+    at ``alpha`` (the gaits form a family), searched from the approximate
+    gait at (``xd_c``, ``alpha``, ``zd_c``) (S §5.3.1; CONVENTIONS.md: the
+    thesis's own "exact" gaits are near-periodic only). Raises with the
+    search's message when no gait is found there. A scenario names it as a
+    ``[start]`` method (:data:`hopsim.studies.STARTS`)."""
+    passive = type(model)(model.params.replace(C_h=0.0, C_r=0.0))
+    rmap = ReturnMap(passive, SECTION)
+    start = passive.approximate_passive_gait(xd_c, alpha, zd_c)
+    fp = gait_at_alpha(rmap, alpha, rmap.section.reduce(model.state_names, start))
+    if not fp.converged:
+        raise ParameterError(
+            f"no passive gait found at alpha = {alpha}, from xd_c = {xd_c}: {fp.message}"
+        )
+    return rmap.lift(fp.x)
 
 
 def gait_at_speed(step: OneStep, xd: float, guess: np.ndarray) -> GaitRow:
