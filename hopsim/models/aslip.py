@@ -51,12 +51,12 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
-from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
 from ..params import ParameterError, Params, param
 from .base import Model
 from .generated import aslip_eqs as eqs
+from .planar_leg import apex_time, com_ground_time, first_touchdown
 
 # state: flight coordinates q_f (3.1), then the leg slots of q_s (3.6)
 X, DX, Y, DY, TH, DTH, LEG, DLEG, PHI, DPHI = range(10)
@@ -237,29 +237,19 @@ def _toe_height(tau, y0, p):
     return h, dh
 
 
-@njit(error_model="numpy")
-def _first_touchdown(y0, p):
-    """Earliest τ > 0 at which (3.4) crosses zero downwards: H'' lies in
-    [−g − (l + L) θ̇², (l + L) θ̇² − g]."""
-    g, reach = p[P_G], y0[LEG] + p[P_L]
-    y, dy = y0[Y], y0[DY]
-    tau_max = (dy + math.sqrt(dy * dy + 2.0 * g * (abs(y) + reach))) / g
-    w2 = reach * y0[DTH] * y0[DTH]
-    return first_downcrossing(_toe_height, y0, p, g + w2, max(w2 - g, 0.0), tau_max, y0[LEG])
-
-
 @njit(error_model="numpy")  # cached within the kernels that bind it
 def event_time(k, y0, p):
-    """Exact firing times of the flight guards along the closed-form flight."""
+    """Exact firing times of the flight guards along the closed-form flight;
+    the toe height (3.4) has H'' in [−g − (l + L) θ̇², (l + L) θ̇² − g]."""
     g = p[P_G]
     if k == TOUCHDOWN:
-        return _first_touchdown(y0, p)
+        reach = y0[LEG] + p[P_L]
+        curvature = reach * y0[DTH] * y0[DTH]
+        return first_touchdown(_toe_height, y0, p, y0[Y], y0[DY], g, reach, curvature, y0[LEG])
     if k == APEX:
-        return y0[DY] / g if y0[DY] > 0.0 else np.inf
+        return apex_time(y0[DY], g)
     if k == COM_GROUND:
-        if y0[Y] <= 0.0:
-            return np.inf
-        return (y0[DY] + math.sqrt(y0[DY] ** 2 + 2.0 * g * y0[Y])) / g
+        return com_ground_time(y0[Y], y0[DY], g)
     if k == TORSO_FLIGHT:  # sin θ reaches 0 from above: θ to 0 or π (mod 2π)
         w = y0[DTH]
         a = y0[TH] % (2.0 * math.pi)

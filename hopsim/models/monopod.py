@@ -58,7 +58,6 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
-from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
 from ..params import (
@@ -73,6 +72,20 @@ from ..params import (
     param,
 )
 from .base import Model
+from .planar_leg import (
+    apex_time,
+    check_flight_leg,
+    check_stance_leg,
+    com_acceleration,
+    com_ground_time,
+    com_rates,
+    first_touchdown,
+    foot_height,
+    foot_on_ground,
+    foot_position,
+    liftoff,
+    touchdown_impact,
+)
 
 # state (S Table 7)
 XC, DXC, ZC, DZC, AL, DAL, PH, DPH, R, DR = range(10)
@@ -125,15 +138,6 @@ def stance_accelerations(y, p, tau=0.0, f=0.0, dK_h=0.0):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def com_acceleration(y, ddal, ddr, s, c):
-    """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
-    dal, r, dr = y[DAL], y[R], y[DR]
-    xdd = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
-    zdd = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
-    return xdd, zdd
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """Flight eq. (53) and stance eq. (54) with u = (τ, f, ΔK_h) and joint damping."""
     if mode == FLIGHT:
@@ -151,9 +155,8 @@ def dynamics(mode, t, y, p, u, dy):
         return
     dal, r, dr = y[DAL], y[R], y[DR]
     ddal, ddph, ddr, s, c = stance_accelerations(y, p, u[0], u[1], u[2])
-    dy[XC] = -dr * s - r * dal * c
-    dy[ZC] = dr * c - r * dal * s
-    dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
+    dy[XC], dy[ZC] = com_rates(s, c, dal, r, dr)
+    dy[DXC], dy[DZC] = com_acceleration(dal, r, dr, ddal, ddr, s, c)
     dy[AL] = dal
     dy[DAL] = ddal
     dy[PH] = y[DPH]
@@ -172,7 +175,7 @@ def vector_field(mode, t, y, p, dy):
 def ground_force(y, p, u):
     """Ground reaction force on the foot in stance, m (ẍ_c, z̈_c + g), inputs u."""
     ddal, _, ddr, s, c = stance_accelerations(y, p, u[0], u[1], u[2])
-    xdd, zdd = com_acceleration(y, ddal, ddr, s, c)
+    xdd, zdd = com_acceleration(y[DAL], y[R], y[DR], ddal, ddr, s, c)
     return p[P_M] * xdd, p[P_M] * (zdd + p[P_G])
 
 
@@ -186,7 +189,7 @@ def body_clearance(y, p):
 def actuated_guard(k, t, y, p, u):
     """Guard values with the inputs u = (τ, f, ΔK_h); see :data:`GUARDS`."""
     if k == TOUCHDOWN:  # foot height z_c − r0 cos α
-        return y[ZC] - p[P_R0] * math.cos(y[AL])
+        return foot_height(y[ZC], y[AL], p[P_R0])
     if k == APEX:
         return y[DZC]
     if k == COM_GROUND:
@@ -224,22 +227,13 @@ def reset(k, t, y, p, out):
     """Touchdown: eq. (56) with J_l (module docstring). Lift-off: eq. (55),
     ṙ⁺ = 0 with the COM from the stance kinematics. Others: identity."""
     out[:] = y
-    if k == TOUCHDOWN:
-        m, J_l, r0 = p[P_M], p[P_JL], p[P_R0]
-        s, c = math.sin(y[AL]), math.cos(y[AL])
-        mu = mu_td(y, p)
-        inertia = J_l + m * r0 * r0
-        out[DXC] = y[DXC] - J_l * c / inertia * mu
-        out[DZC] = y[DZC] - J_l * s / inertia * mu
-        out[DAL] = y[DAL] - m * r0 / inertia * mu
-        out[R] = r0
-        out[DR] = -s * out[DXC] + c * out[DZC]
+    if k == TOUCHDOWN:  # μ_TD of eq. (57) stopped by the impact
+        out[DXC], out[DZC], out[DAL], out[DR] = touchdown_impact(
+            p[P_M], p[P_JL], p[P_R0], y[AL], y[DXC], y[DZC], y[DAL]
+        )
+        out[R] = p[P_R0]
     elif k == LIFTOFF:
-        al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
-        s, c = math.sin(al), math.cos(al)
-        out[DXC] = -dr * s - r * dal * c
-        out[DZC] = dr * c - r * dal * s
-        out[ZC] = r * c
+        out[ZC], out[DXC], out[DZC] = liftoff(y[AL], y[DAL], y[R], y[DR])
         out[R] = p[P_R0]
         out[DR] = 0.0
 
@@ -340,14 +334,6 @@ def _foot_height(tau, y0, p):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _com_ground_time(y0, p):
-    g = p[P_G]
-    if y0[ZC] <= 0.0:
-        return np.inf
-    return (y0[DZC] + math.sqrt(y0[DZC] ** 2 + 2.0 * g * y0[ZC])) / g
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _body_clearance_at(tau, y0, p):
     """z_c − l_b |sin φ| at τ into a passive flight."""
     _, _, ph, _ = _flight_angles(tau, y0, p)
@@ -361,7 +347,7 @@ def _body_ground_time(y0, p):
     b + (ż − L) s − g s²/2 of the clearance (never past a root)."""
     g, l_b = p[P_G], p[P_LB]
     L = l_b * _rate_bounds(y0, p)[2]
-    tau_max = _com_ground_time(y0, p)
+    tau_max = com_ground_time(y0[ZC], y0[DZC], g)
     tau = 0.0
     tol = 1e-16 * p[P_R0]
     b = body_clearance(y0, p)
@@ -386,16 +372,14 @@ def _body_ground_time(y0, p):
 def event_time(k, y0, p):
     """Exact firing times of the flight guards from the closed-form flight."""
     g, r0 = p[P_G], p[P_R0]
-    if k == TOUCHDOWN:
+    if k == TOUCHDOWN:  # h'' in [−g − r0 (|α̈| + α̇²), r0 (|α̈| + α̇²) − g]
         dal_max, ddal_max, _ = _rate_bounds(y0, p)
-        m = r0 * (ddal_max + dal_max * dal_max)
-        z0, dz0 = y0[ZC], y0[DZC]
-        tau_max = (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + r0))) / g
-        return first_downcrossing(_foot_height, y0, p, g + m, max(m - g, 0.0), tau_max, r0)
+        curvature = r0 * (ddal_max + dal_max * dal_max)
+        return first_touchdown(_foot_height, y0, p, y0[ZC], y0[DZC], g, r0, curvature, r0)
     if k == APEX:
-        return y0[DZC] / g if y0[DZC] > 0.0 else np.inf
+        return apex_time(y0[DZC], g)
     if k == COM_GROUND:
-        return _com_ground_time(y0, p)
+        return com_ground_time(y0[ZC], y0[DZC], g)
     if k == BODY_GROUND:
         return _body_ground_time(y0, p) if body_clearance(y0, p) > 0.0 else np.inf
     return np.inf
@@ -506,13 +490,6 @@ def _observe(y, mode, p, u):
 
 
 # --------------------------------------------------------------------------- model
-
-
-def foot_on_ground(alpha: float, alphad: float, r: float, rd: float) -> dict[str, float]:
-    """The COM slots of a stance state, the foot on the ground at x_f = x_c + r sin α:
-    z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α."""
-    s, c = math.sin(alpha), math.cos(alpha)
-    return {"z_c": r * c, "xd_c": -rd * s - r * alphad * c, "zd_c": rd * c - r * alphad * s}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -684,26 +661,9 @@ class Monopod(Model):
                 f"{body_clearance(y, p):.4g} m); raise z_c or change phi"
             )
         if mode == FLIGHT:
-            foot = y[ZC] - pr.r0 * math.cos(y[AL])
-            if foot < 0.0:
-                raise ParameterError(
-                    f"initial state has the foot {-foot:.4g} m below the ground "
-                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
-                    "raise z_c or change alpha"
-                )
-            if y[R] != pr.r0 or y[DR] != 0.0:
-                raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
-            return
-        if not 0.0 < y[R] <= pr.r0:
-            raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
-        for name, value in foot_on_ground(y[AL], y[DAL], y[R], y[DR]).items():
-            got = y[STATE_NAMES.index(name)]
-            if abs(got - value) > 1e-9 * (1.0 + abs(value)):
-                raise ParameterError(
-                    f"stance start: {name} = {got:.6g} does not put the foot on the ground; "
-                    f"with alpha, alphad, r, rd as given it must be {value:.12g} "
-                    "(z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, ż_c = ṙ cos α − r α̇ sin α)"
-                )
+            check_flight_leg(y[ZC], y[AL], y[R], y[DR], pr.r0)
+        else:
+            check_stance_leg(y, STATE_NAMES, y[AL], y[DAL], y[R], y[DR], pr.r0)
 
     def observables(
         self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
@@ -721,10 +681,10 @@ class Monopod(Model):
                 f"inputs must be N × {len(INPUT_NAMES)} ({', '.join(INPUT_NAMES)}), got {u.shape}"
             )
         o = _observe(y, mode, p, u)
-        r, s, c = y[:, R], np.sin(y[:, AL]), np.cos(y[:, AL])
+        x_foot, z_foot = foot_position(y[:, XC], y[:, ZC], y[:, AL], y[:, R])
         return {
-            "x_foot": y[:, XC] + r * s,
-            "z_foot": y[:, ZC] - r * c,
+            "x_foot": x_foot,
+            "z_foot": z_foot,
             "E_kin_trans": o[:, 0],
             "E_kin_rot": o[:, 1],
             "E_grav": o[:, 2],

@@ -25,8 +25,17 @@ import numpy as np
 from numba import njit
 
 from ...hybrid.outcomes import Status
-from ...hybrid.roots import first_downcrossing
 from ...hybrid.system import Guard, HybridSystem, Phase
+from ..planar_leg import (
+    apex_time,
+    com_acceleration,
+    com_ground_time,
+    com_rates,
+    first_touchdown,
+    foot_height,
+    liftoff,
+    touchdown_impact,
+)
 
 # state (S eq. (27))
 XC, DXC, ZC, DZC, AL, DAL, R, DR = range(8)
@@ -61,15 +70,6 @@ def stance_accelerations(y, p, f=0.0, tau=0.0):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def com_acceleration(y, ddal, ddr, s, c):
-    """(ẍ_c, z̈_c) from x_c = x_f − r sin α, z_c = r cos α differentiated twice."""
-    dal, r, dr = y[DAL], y[R], y[DR]
-    xdd = -ddr * s - 2.0 * dr * dal * c - r * ddal * c + r * dal * dal * s
-    zdd = ddr * c - 2.0 * dr * dal * s - r * ddal * s - r * dal * dal * c
-    return xdd, zdd
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """Flight: S eq. (23)/(30)/(48), ballistic COM, constant leg rate (inputs
     have no effect in flight). Stance: eq. (36)/(49) with leg force f and torque
@@ -87,9 +87,8 @@ def dynamics(mode, t, y, p, u, dy):
         return
     dal, r, dr = y[DAL], y[R], y[DR]
     ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
-    dy[XC] = -dr * s - r * dal * c
-    dy[ZC] = dr * c - r * dal * s
-    dy[DXC], dy[DZC] = com_acceleration(y, ddal, ddr, s, c)
+    dy[XC], dy[ZC] = com_rates(s, c, dal, r, dr)
+    dy[DXC], dy[DZC] = com_acceleration(dal, r, dr, ddal, ddr, s, c)
     dy[AL] = dal
     dy[DAL] = ddal
     dy[R] = dr
@@ -107,7 +106,7 @@ def actuated_guard(k, t, y, p, u):
     """Guard values with stance inputs u = (f, τ) (they move the ground force); see
     :data:`GUARDS` for their meaning and direction."""
     if k == TOUCHDOWN:  # foot height z_c − r0 cos α reaches the ground
-        return y[ZC] - p[P_R0] * math.cos(y[AL])
+        return foot_height(y[ZC], y[AL], p[P_R0])
     if k == APEX:
         return y[DZC]
     if k == COM_GROUND:
@@ -122,7 +121,7 @@ def actuated_guard(k, t, y, p, u):
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
     ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
-    return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
+    return p[P_M] * (com_acceleration(y[DAL], y[R], y[DR], ddal, ddr, s, c)[1] + p[P_G])
 
 
 @njit(cache=True, error_model="numpy")
@@ -137,22 +136,13 @@ def reset(k, t, y, p, out):
     Lift-off: eq. (25) (SLIP) or (32)/(50) (ṙ⁺ = 0, see CONVENTIONS.md errata).
     Apex and bottom are observation events: identity."""
     out[:] = y
-    if k == TOUCHDOWN:
-        m, J_c, r0 = p[P_M], p[P_JC], p[P_R0]
-        s, c = math.sin(y[AL]), math.cos(y[AL])
-        mu = r0 * y[DAL] + c * y[DXC] + s * y[DZC]  # eq. (52)
-        inertia = J_c + m * r0 * r0
-        out[DXC] = y[DXC] - J_c * c / inertia * mu
-        out[DZC] = y[DZC] - J_c * s / inertia * mu
-        out[DAL] = y[DAL] - m * r0 / inertia * mu
-        out[R] = r0
-        out[DR] = -s * out[DXC] + c * out[DZC]
+    if k == TOUCHDOWN:  # μ_TD of eq. (52) stopped by the impact
+        out[DXC], out[DZC], out[DAL], out[DR] = touchdown_impact(
+            p[P_M], p[P_JC], p[P_R0], y[AL], y[DXC], y[DZC], y[DAL]
+        )
+        out[R] = p[P_R0]
     elif k == LIFTOFF:
-        al, dal, r, dr = y[AL], y[DAL], y[R], y[DR]
-        s, c = math.sin(al), math.cos(al)
-        out[DXC] = -dr * s - r * dal * c
-        out[DZC] = dr * c - r * dal * s
-        out[ZC] = r * c
+        out[ZC], out[DXC], out[DZC] = liftoff(y[AL], y[DAL], y[R], y[DR])
         out[R] = p[P_R0]
         out[DR] = 0.0
         if p[P_FIXED] != 0.0:
@@ -179,31 +169,18 @@ def _foot_height(tau, y0, p):
     return h, y0[DZC] - g * tau + r0 * y0[DAL] * math.sin(a)
 
 
-@njit(error_model="numpy")
-def _first_touchdown(y0, p):
-    """Earliest τ > 0 at which the foot height h(τ) crosses zero downwards
-    (:func:`hopsim.hybrid.roots.first_downcrossing`): h'' lies in
-    [−g − r0 α̇², r0 α̇² − g]."""
-    g, r0 = p[P_G], p[P_R0]
-    z0, dz0, da = y0[ZC], y0[DZC], y0[DAL]
-    # past this time the COM is more than r0 below ground: the foot surely is too
-    tau_max = (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + r0))) / g
-    m = r0 * da * da
-    return first_downcrossing(_foot_height, y0, p, g + m, max(m - g, 0.0), tau_max, r0)
-
-
 @njit(error_model="numpy")  # cached within the kernels that bind it
 def event_time(k, y0, p):
-    """Exact firing times of the flight guards from the closed-form flight."""
-    g = p[P_G]
+    """Exact firing times of the flight guards from the closed-form flight;
+    the foot height h(τ) has h'' in [−g − r0 α̇², r0 α̇² − g]."""
+    g, r0 = p[P_G], p[P_R0]
     if k == TOUCHDOWN:
-        return _first_touchdown(y0, p)
+        curvature = r0 * y0[DAL] * y0[DAL]
+        return first_touchdown(_foot_height, y0, p, y0[ZC], y0[DZC], g, r0, curvature, r0)
     if k == APEX:
-        return y0[DZC] / g if y0[DZC] > 0.0 else np.inf
+        return apex_time(y0[DZC], g)
     if k == COM_GROUND:
-        if y0[ZC] <= 0.0:
-            return np.inf
-        return (y0[DZC] + math.sqrt(y0[DZC] ** 2 + 2.0 * g * y0[ZC])) / g
+        return com_ground_time(y0[ZC], y0[DZC], g)
     return np.inf
 
 

@@ -23,6 +23,7 @@ from ...params import (
     param,
 )
 from ..base import Model
+from ..planar_leg import check_flight_leg, check_stance_leg, foot_on_ground, foot_position
 from .derivatives import DERIVATIVES
 from .equations import (
     AL,
@@ -148,12 +149,7 @@ class _SLIPFamily(Model):
             td_fixed = {"x_c": 0.0, "r": r0}
 
         def stance_com(v: dict[str, float]) -> dict[str, float]:
-            s, c = math.sin(v["alpha"]), math.cos(v["alpha"])
-            return {
-                "z_c": r0 * c,
-                "xd_c": -v["rd"] * s - r0 * v["alphad"] * c,
-                "zd_c": v["rd"] * c - r0 * v["alphad"] * s,
-            }
+            return foot_on_ground(v["alpha"], v["alphad"], r0, v["rd"])
 
         touchdown = Section(
             "touchdown", "touchdown", "stance", td_coords, td_fixed, after=True, complete=stance_com
@@ -163,35 +159,11 @@ class _SLIPFamily(Model):
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         pr = self.params
         if mode == FLIGHT:
-            foot = y[ZC] - pr.r0 * math.cos(y[AL])
-            if foot < 0.0:
-                raise ParameterError(
-                    f"initial state has the foot {-foot:.4g} m below the ground "
-                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
-                    "raise z_c or change alpha"
-                )
-            if y[R] != pr.r0 or y[DR] != 0.0:
-                raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")
+            check_flight_leg(y[ZC], y[AL], y[R], y[DR], pr.r0)
             if self.fixed_angle and y[DAL] != 0.0:
                 raise ParameterError("the SLIP holds its leg in flight: alphad must be 0")
         else:
-            if not 0.0 < y[R] <= pr.r0:
-                raise ParameterError(f"stance needs 0 < r <= r0 = {pr.r0} m, got r = {y[R]}")
-            # the COM slots must be the stance kinematics of (alpha, r) with the foot on the ground
-            s, c = math.sin(y[AL]), math.cos(y[AL])
-            want = {
-                "z_c": y[R] * c,
-                "xd_c": -y[DR] * s - y[R] * y[DAL] * c,
-                "zd_c": y[DR] * c - y[R] * y[DAL] * s,
-            }
-            for name, value in want.items():
-                if abs(y[STATE_NAMES.index(name)] - value) > 1e-9 * (1.0 + abs(value)):
-                    raise ParameterError(
-                        f"stance start: {name} = {y[STATE_NAMES.index(name)]:.6g} does not put "
-                        f"the foot on the ground; with alpha, alphad, r, rd as given it must be "
-                        f"{value:.12g} (z_c = r cos α, ẋ_c = −ṙ sin α − r α̇ cos α, "
-                        f"ż_c = ṙ cos α − r α̇ sin α)"
-                    )
+            check_stance_leg(y, STATE_NAMES, y[AL], y[DAL], y[R], y[DR], pr.r0)
 
     def observables(
         self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
@@ -206,9 +178,10 @@ class _SLIPFamily(Model):
         acc, parts = _observe(np.ascontiguousarray(y), mode, p, u)
         stance = mode == STANCE
         s, c, r, dal = np.sin(y[:, AL]), np.cos(y[:, AL]), y[:, R], y[:, DAL]
+        x_foot, z_foot = foot_position(y[:, XC], y[:, ZC], y[:, AL], r)
         obs = {
-            "x_foot": y[:, XC] + r * s,
-            "z_foot": y[:, ZC] - r * c,
+            "x_foot": x_foot,
+            "z_foot": z_foot,
             "E_kin_trans": parts[:, 0],
             "E_kin_rot": parts[:, 1],
             "E_grav": parts[:, 2],
