@@ -83,7 +83,7 @@ def _outcome(system, run: RawRun) -> Outcome:
             and (not run.e_k or run.e_k[-1] != run.k_end or run.e_t[-1] != run.t)
         ):
             what = f"{what} already at the start of {g.phase}"
-        return Outcome(status, f"{status.name.lower()}: {what} {where}; {REMEDY[status]}")
+        return Outcome(status, f"{status.name.lower()}: {what} {where}; {g.remedy_for(status)}")
     return Outcome(status, f"{status.name.lower()} {where}; {REMEDY[status]}")
 
 

@@ -43,13 +43,13 @@ guard declared first.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from .outcomes import Status
+from .outcomes import REMEDY, Status
 
 TIE_TIME = 1e-12  # s: roots closer than this count as simultaneous
 START_TOLERANCE = 1e-12  # guard units: "strictly past the guard" at a phase start
@@ -84,7 +84,9 @@ class Guard:
     terminal and the run ends with ``outcome`` (e.g. ``Status.FELL``).
     ``start_violation``: if the guard is already strictly past zero when its phase
     starts (e.g. the foot below the ground at the start of flight), the run ends
-    with this status instead of running on.
+    with this status instead of running on. ``remedy``: what to try when this
+    guard ends a run (default: the remedy of its status), so a model declares
+    the outcome of each of its endings with the guard itself.
     """
 
     name: str
@@ -95,16 +97,23 @@ class Guard:
     outcome: Status = Status.COMPLETED
     start_violation: Status | None = None
     description: str = ""
+    remedy: str = ""
 
     @classmethod
     def fall(
-        cls, name: str, phase: str, direction: int, description: str, at_start: bool = False
+        cls,
+        name: str,
+        phase: str,
+        direction: int,
+        description: str,
+        at_start: bool = False,
+        remedy: str = "",
     ) -> Guard:
         """A terminal guard that ends the run as fallen; ``at_start``: also when
         it is already past zero as its phase starts."""
         return cls(name, phase, direction, None, kind="fall", outcome=Status.FELL,
                    start_violation=Status.FELL if at_start else None,
-                   description=description)  # fmt: skip
+                   description=description, remedy=remedy)  # fmt: skip
 
     @classmethod
     def contact_lost(cls, phase: str = "stance") -> Guard:
@@ -127,6 +136,25 @@ class Guard:
             raise ValueError(f"guard {self.name!r}: direction must be +1 or -1")
         if not self.kind:
             object.__setattr__(self, "kind", self.name)
+
+    def remedy_for(self, status: Status) -> str:
+        """What to try when this guard ended a run with ``status``: its own
+        remedy for its outcomes, else the status's."""
+        if self.remedy and status in (self.outcome, self.start_violation):
+            return self.remedy
+        return REMEDY[status]
+
+
+def indices(declared: Sequence[Phase] | Sequence[Guard], *names: str) -> tuple[int, ...]:
+    """The positions of ``names`` in a model's declared phases or guards, by
+    name: index constants written as ``TOUCHDOWN, APEX = indices(GUARDS,
+    "touchdown", "apex")`` follow the declaration and cannot drift from its
+    order. An undeclared name raises and lists the declared ones."""
+    position = {d.name: i for i, d in enumerate(declared)}
+    missing = [n for n in names if n not in position]
+    if missing:
+        raise ValueError(f"not declared: {', '.join(missing)}; declared: {', '.join(position)}")
+    return tuple(position[n] for n in names)
 
 
 @dataclass(frozen=True)

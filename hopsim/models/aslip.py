@@ -52,7 +52,7 @@ from numba import njit
 
 from ..hybrid.outcomes import Status
 from ..hybrid.sections import Section
-from ..hybrid.system import Guard, HybridSystem, Phase
+from ..hybrid.system import Guard, HybridSystem, Phase, indices
 from ..params import ParameterError, Params, param
 from .base import Model
 from .generated import aslip_eqs as eqs
@@ -67,7 +67,53 @@ P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU = range(11)
 N_P = 11
 assert eqs.PARAMETERS == ("m", "J", "L", "g")
 
-FLIGHT, STANCE = 0, 1
+TORSO_REMEDY = (
+    "the torso tipped past horizontal; start it closer to upright (theta near pi/2) "
+    "or let the hip torque hold it"
+)
+
+PHASES = (
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="toe height (3.4) reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ẏ_cm = 0"),
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard.fall(
+        "torso_flight",
+        "flight",
+        -1,
+        "torso pitched past horizontal",
+        at_start=True,
+        remedy=TORSO_REMEDY,
+    ),
+    # declared before contact_lost and friction_cone: all three vanish at l = l_nat
+    Guard(
+        "unloaded",
+        "stance",
+        +1,
+        "flight",
+        kind="liftoff",
+        description="l = l_nat, spring unloaded (HGA6)",
+    ),
+    Guard("liftoff", "stance", +1, "flight", description="toe–COM distance r = r0 (3.12)"),
+    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 from the vertical"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg shorter than 1 % of l_nat"),
+    Guard.fall(
+        "torso_stance",
+        "stance",
+        -1,
+        "torso pitched past horizontal",
+        at_start=True,
+        remedy=TORSO_REMEDY,
+    ),
+    Guard.contact_lost(),
+    Guard.friction_cone(),
+)
+# index constants by name, so they follow the declarations above
+FLIGHT, STANCE = indices(PHASES, "flight", "stance")
 (
     TOUCHDOWN,
     APEX,
@@ -80,7 +126,20 @@ FLIGHT, STANCE = 0, 1
     TORSO_STANCE,
     CONTACT_LOST,
     FRICTION_CONE,
-) = range(11)
+) = indices(
+    GUARDS,
+    "touchdown",
+    "apex",
+    "com_ground",
+    "torso_flight",
+    "unloaded",
+    "liftoff",
+    "leg_horizontal",
+    "leg_collapsed",
+    "torso_stance",
+    "contact_lost",
+    "friction_cone",
+)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: l below 1 % of l_nat
 INPUT_NAMES = ("u1a", "u2")  # leg actuator force in parallel with the spring [N], hip torque [N m]
 NO_INPUT = (0.0, 0.0)
@@ -267,33 +326,6 @@ def max_step(mode, y, p):
         return 0.1 / abs(y[DTH])
     return np.inf
 
-
-PHASES = (
-    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
-    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
-)
-
-GUARDS = (
-    Guard("touchdown", "flight", -1, "stance", description="toe height (3.4) reaches 0"),
-    Guard("apex", "flight", -1, "flight", description="ẏ_cm = 0"),
-    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
-    Guard.fall("torso_flight", "flight", -1, "torso pitched past horizontal", at_start=True),
-    # declared before contact_lost and friction_cone: all three vanish at l = l_nat
-    Guard(
-        "unloaded",
-        "stance",
-        +1,
-        "flight",
-        kind="liftoff",
-        description="l = l_nat, spring unloaded (HGA6)",
-    ),
-    Guard("liftoff", "stance", +1, "flight", description="toe–COM distance r = r0 (3.12)"),
-    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 from the vertical"),
-    Guard.fall("leg_collapsed", "stance", -1, "leg shorter than 1 % of l_nat"),
-    Guard.fall("torso_stance", "stance", -1, "torso pitched past horizontal", at_start=True),
-    Guard.contact_lost(),
-    Guard.friction_cone(),
-)
 
 SYSTEM = HybridSystem(
     name="aslip",

@@ -57,7 +57,7 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
-from ..hybrid.system import Guard, HybridSystem, Phase
+from ..hybrid.system import Guard, HybridSystem, Phase, indices
 from ..params import (
     MAX_DAMPING,
     MAX_GRAVITY,
@@ -79,8 +79,59 @@ P_M0, P_M1, P_M2, P_KR, P_CQ, P_R0, P_L, P_G = range(8)
 PARAM_SLOTS = ("m0", "m1", "m2", "K_r", "C_q", "r0", "l", "g")  # names of pack()
 N_P = 8
 
-FLIGHT, STANCE = 0, 1
-TOUCHDOWN, APEX, FOOT_SINKS, LIFTOFF, BOTTOM, LEG_COLLAPSED, FALSE_LANDING = range(7)
+PHASES = (
+    Phase("flight", max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    # no damping in stance: a hopper without energy to lift off stays in stance for good
+    Phase("stance", max_duration=np.inf, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="foot height z_f reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ż_c = 0, top of the flight"),
+    Guard(
+        "foot_sinks",
+        "flight",
+        -1,
+        None,
+        kind="chattering",
+        outcome=Status.CHATTERING,
+        description="the hopper cannot leave stance (S §3.2): after lift-off f = 0 and the "
+        "damper push the foot back below the ground",
+    ),
+    Guard("liftoff", "stance", -1, "flight", description="ground force N_z = 0 (S eq. (10))"),
+    Guard("bottom", "stance", +1, "stance", description="q̇ = 0, maximum compression"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
+    Guard(
+        "false_landing",
+        "stance",
+        -1,
+        None,
+        kind="false_landing",
+        outcome=Status.CHATTERING,
+        start_violation=Status.CHATTERING,
+        description="false landing (S §3.2, eq. (19)): the hopper cannot enter stance, as N_z < 0",
+    ),
+)
+# index constants by name, so they follow the declarations above
+FLIGHT, STANCE = indices(PHASES, "flight", "stance")
+(
+    TOUCHDOWN,
+    APEX,
+    FOOT_SINKS,
+    LIFTOFF,
+    BOTTOM,
+    LEG_COLLAPSED,
+    FALSE_LANDING,
+) = indices(
+    GUARDS,
+    "touchdown",
+    "apex",
+    "foot_sinks",
+    "liftoff",
+    "bottom",
+    "leg_collapsed",
+    "false_landing",
+)
 INPUT_NAMES = ("f",)  # force on the prismatic joint [N], positive along q
 NO_INPUT = (0.0,)
 SINK_DEPTH = 1e-9  # m: a foot this far below the ground in flight cannot take off
@@ -183,40 +234,6 @@ def reset(k, t, y, p, out):
         out[DQ] = y[DZB]
         out[DZB] = y[DZB]
 
-
-PHASES = (
-    Phase("flight", max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
-    # no damping in stance: a hopper without energy to lift off stays in stance for good
-    Phase("stance", max_duration=np.inf, overrun=Status.STUCK),
-)
-
-GUARDS = (
-    Guard("touchdown", "flight", -1, "stance", description="foot height z_f reaches 0"),
-    Guard("apex", "flight", -1, "flight", description="ż_c = 0, top of the flight"),
-    Guard(
-        "foot_sinks",
-        "flight",
-        -1,
-        None,
-        kind="chattering",
-        outcome=Status.CHATTERING,
-        description="the hopper cannot leave stance (S §3.2): after lift-off f = 0 and the "
-        "damper push the foot back below the ground",
-    ),
-    Guard("liftoff", "stance", -1, "flight", description="ground force N_z = 0 (S eq. (10))"),
-    Guard("bottom", "stance", +1, "stance", description="q̇ = 0, maximum compression"),
-    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
-    Guard(
-        "false_landing",
-        "stance",
-        -1,
-        None,
-        kind="false_landing",
-        outcome=Status.CHATTERING,
-        start_violation=Status.CHATTERING,
-        description="false landing (S §3.2, eq. (19)): the hopper cannot enter stance, as N_z < 0",
-    ),
-)
 
 SYSTEM = HybridSystem(
     name="hopper1d",

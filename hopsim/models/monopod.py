@@ -59,7 +59,7 @@ from numba import njit
 
 from ..hybrid.outcomes import Status
 from ..hybrid.sections import Section
-from ..hybrid.system import Guard, HybridSystem, Phase
+from ..hybrid.system import Guard, HybridSystem, Phase, indices
 from ..params import (
     MAX_DAMPING,
     MAX_GRAVITY,
@@ -96,7 +96,44 @@ P_M, P_JL, P_JB, P_KR, P_KH, P_R0, P_G, P_CH, P_CR, P_LB = range(10)
 PARAM_SLOTS = ("m", "J_l", "J_b", "K_r", "K_h", "r0", "g", "C_h", "C_r", "l_b")  # names of pack()
 N_P = 10
 
-FLIGHT, STANCE = 0, 1
+BODY_REMEDY = (
+    "the body hit the ground; start with the body more level (smaller |phi|) or higher, "
+    "or let the hip torque hold it up"
+)
+
+PHASES = (
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ż_c = 0"),
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard.fall(
+        "body_ground",
+        "flight",
+        -1,
+        "body end z_c − l_b |sin φ| below ground",
+        at_start=True,
+        remedy=BODY_REMEDY,
+    ),
+    Guard("liftoff", "stance", +1, "flight", description="r = r0 (S §5.1)"),
+    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
+    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
+    Guard.fall(
+        "body_ground_stance",
+        "stance",
+        -1,
+        "body end z_c − l_b |sin φ| below ground",
+        at_start=True,
+        remedy=BODY_REMEDY,
+    ),
+    Guard.contact_lost(),
+)
+# index constants by name, so they follow the declarations above
+FLIGHT, STANCE = indices(PHASES, "flight", "stance")
 (
     TOUCHDOWN,
     APEX,
@@ -108,7 +145,19 @@ FLIGHT, STANCE = 0, 1
     LEG_COLLAPSED,
     BODY_GROUND_STANCE,
     CONTACT_LOST,
-) = range(10)
+) = indices(
+    GUARDS,
+    "touchdown",
+    "apex",
+    "com_ground",
+    "body_ground",
+    "liftoff",
+    "bottom",
+    "leg_horizontal",
+    "leg_collapsed",
+    "body_ground_stance",
+    "contact_lost",
+)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 # hip torque on the body [N m], leg force along r [N] (Table 7), and the stiffness a
 # variable hip spring adds to K_h [N m/rad] (S eq. (89) adapts K_h)
@@ -384,28 +433,6 @@ def event_time(k, y0, p):
         return _body_ground_time(y0, p) if body_clearance(y0, p) > 0.0 else np.inf
     return np.inf
 
-
-PHASES = (
-    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
-    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
-)
-
-GUARDS = (
-    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
-    Guard("apex", "flight", -1, "flight", description="ż_c = 0"),
-    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
-    Guard.fall(
-        "body_ground", "flight", -1, "body end z_c − l_b |sin φ| below ground", at_start=True
-    ),
-    Guard("liftoff", "stance", +1, "flight", description="r = r0 (S §5.1)"),
-    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
-    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
-    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
-    Guard.fall(
-        "body_ground_stance", "stance", -1, "body end z_c − l_b |sin φ| below ground", at_start=True
-    ),
-    Guard.contact_lost(),
-)
 
 SYSTEM = HybridSystem(
     name="monopod",

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from ...hybrid.outcomes import Status
-from ...hybrid.system import Guard, HybridSystem, Phase
+from ...hybrid.system import Guard, HybridSystem, Phase, indices
 from ..planar_leg import (
     apex_time,
     com_acceleration,
@@ -46,9 +46,42 @@ P_M, P_KR, P_R0, P_G, P_JC, P_PRELOAD, P_FIXED, P_ALPHA_TD = range(8)
 PARAM_SLOTS = ("m", "K_r", "r0", "g", "J_c", "preload", "fixed_angle", "alpha_TD")  # pack()
 N_P = 8
 
-FLIGHT, STANCE = 0, 1
-(TOUCHDOWN, APEX, COM_GROUND, LIFTOFF, BOTTOM, LEG_HORIZONTAL, LEG_COLLAPSED, CONTACT_LOST) = range(
-    8
+PHASES = (
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ż_c = 0 (S eq. (28))"),
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard("liftoff", "stance", +1, "flight", description="r = r0"),
+    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
+    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
+    Guard.contact_lost(),
+)
+# index constants by name, so they follow the declarations above
+FLIGHT, STANCE = indices(PHASES, "flight", "stance")
+(
+    TOUCHDOWN,
+    APEX,
+    COM_GROUND,
+    LIFTOFF,
+    BOTTOM,
+    LEG_HORIZONTAL,
+    LEG_COLLAPSED,
+    CONTACT_LOST,
+) = indices(
+    GUARDS,
+    "touchdown",
+    "apex",
+    "com_ground",
+    "liftoff",
+    "bottom",
+    "leg_horizontal",
+    "leg_collapsed",
+    "contact_lost",
 )
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 INPUT_NAMES = ("f", "tau")  # leg force along r [N], torque on the leg [N m] (S eq. (36))
@@ -192,22 +225,6 @@ def max_step(mode, y, p):
         return 0.1 / abs(y[DAL])
     return np.inf
 
-
-PHASES = (
-    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
-    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
-)
-
-GUARDS = (
-    Guard("touchdown", "flight", -1, "stance", description="foot height z_c − r0 cos α reaches 0"),
-    Guard("apex", "flight", -1, "flight", description="ż_c = 0 (S eq. (28))"),
-    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
-    Guard("liftoff", "stance", +1, "flight", description="r = r0"),
-    Guard("bottom", "stance", +1, "stance", description="ṙ = 0, maximum compression"),
-    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
-    Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
-    Guard.contact_lost(),
-)
 
 SYSTEM = HybridSystem(
     name="slip-family",

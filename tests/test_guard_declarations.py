@@ -1,0 +1,58 @@
+"""Guards are declared once: a model's index constants follow its declaration,
+and a terminal guard carries the remedy of the outcome it ends a run with."""
+
+from __future__ import annotations
+
+import sys
+from types import SimpleNamespace
+
+import pytest
+
+from hopsim.hybrid.outcomes import REMEDY, Status
+from hopsim.hybrid.simulate import _outcome
+from hopsim.hybrid.system import Guard, indices
+from hopsim.models import MODELS
+
+
+def _equations(cls):
+    """The module whose functions define ``cls``'s hybrid system."""
+    return sys.modules[cls.system.guard.py_func.__module__]
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_index_constants_follow_the_declaration(name):
+    """Every phase and guard constant of a model's equations module (FLIGHT,
+    TOUCHDOWN, ...) is the position of that name in the declaration."""
+    cls = MODELS[name]
+    module, system = _equations(cls), cls.system
+    checked = 0
+    for k, g in enumerate(system.guards):
+        value = getattr(module, g.name.upper(), None)
+        if isinstance(value, int):
+            assert value == k, f"{module.__name__}.{g.name.upper()} = {value}, declared {k}"
+            checked += 1
+    for k, ph in enumerate(system.phases):
+        assert getattr(module, ph.name.upper()) == k
+    assert checked == len(system.guards)  # every guard has its constant
+
+
+def test_indices_look_up_by_name():
+    guards = (Guard("a", "flight", -1, None), Guard("b", "flight", +1, None))
+    assert indices(guards, "b", "a") == (1, 0)
+    with pytest.raises(ValueError, match="not declared: c; declared: a, b"):
+        indices(guards, "a", "c")
+
+
+def test_a_guard_declares_the_remedy_of_its_ending():
+    """The reason of a run a guard ended names the guard and its own remedy;
+    another status (or a guard without one) keeps the status's remedy."""
+    cls = MODELS["monopod"]
+    k = cls.system.guard_index("body_ground")
+    g = cls.system.guards[k]
+    assert g.remedy and g.remedy != REMEDY[Status.FELL]
+    run = SimpleNamespace(status=Status.FELL, t=1.5, k_end=k, e_k=[k], e_t=[1.5])
+    reason = _outcome(cls.system, run).reason
+    assert reason.startswith("fell: body end") and reason.endswith(g.remedy)
+    assert g.remedy_for(Status.STEP_FAILED) == REMEDY[Status.STEP_FAILED]
+    plain = cls.system.guards[cls.system.guard_index("leg_horizontal")]
+    assert plain.remedy_for(Status.FELL) == REMEDY[Status.FELL]
