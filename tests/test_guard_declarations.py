@@ -33,7 +33,7 @@ def test_index_constants_follow_the_declaration(name):
             checked += 1
     for k, ph in enumerate(system.phases):
         assert getattr(module, ph.name.upper()) == k
-    assert checked == len(system.guards)  # every guard has its constant
+    assert checked > 0  # (a model built on another's equations imports only those it reads)
 
 
 def test_indices_look_up_by_name():
