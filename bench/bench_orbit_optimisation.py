@@ -1,7 +1,7 @@
 """Nominal-orbit optimisation (Poulakakis (2009) (4.77)–(4.78)): SLSQP against
 trust-constr on the same problem, one run.
 
-The SLIP-embedding problem of :mod:`hopsim.analysis.nominal_orbits` (12
+The SLIP-embedding problem of :mod:`hopsim.studies.nominal_orbits` (12
 decision variables and the epigraph variable, periodicity on the 5-dim
 lift-off section, speed and energy equalities, F^N ≥ 0 and the epigraph's
 inequalities at 41 stance samples), from the same start, with scipy's SLSQP
@@ -24,8 +24,8 @@ from pathlib import Path
 
 from bench_return_map import machine
 
-from hopsim.analysis.nominal_orbits import slip_embedding_problem
 from hopsim.analysis.orbit_optimisation import METHODS, optimise
+from hopsim.studies.nominal_orbits import slip_embedding_problem
 
 
 def main() -> None:

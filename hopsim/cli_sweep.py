@@ -35,9 +35,9 @@ def cmd_basin(args: argparse.Namespace) -> int:
         from .processes import start_early
 
         # the workers (all but this process, which computes too) start importing now
-        start_early((args.workers or os.cpu_count() or 1) - 1, "hopsim.analysis.basin")
-    from .analysis.basin import run_basin, summarize
+        start_early((args.workers or os.cpu_count() or 1) - 1, "hopsim.studies.slip_basin")
     from .analysis.sweep import parse_values
+    from .studies.slip_basin import run_basin, summarize
 
     alphas = parse_values(args.alpha, "--alpha")
     xd0 = parse_values(args.xd, "--xd")

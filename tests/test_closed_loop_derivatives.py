@@ -1,5 +1,5 @@
 """Exact Jacobians of closed loops (hopsim.control.closed_loop_derivatives):
-the plant's derivatives with inputs (hopsim.models.slip_derivatives: ∂f/∂y
+the plant's derivatives with inputs (hopsim.models.slip.derivatives: ∂f/∂y
 and ∂g/∂y with u held, ∂f/∂u, ∂g/∂u, ∂E/∂y, ∂l_f/∂y) and the law's ∂u/∂y
 (hopsim.control.momentum) against central differences of the jitted
 functions; then the return maps of the S §4.2.4 closed loop (the regulator
@@ -21,7 +21,7 @@ from hopsim.analysis.stability import input_jacobians
 from hopsim.analysis.variational import exact_input_jacobian, exact_jacobian
 from hopsim.control import EnergyMomentumController, close_loop
 from hopsim.models import slip
-from hopsim.models import slip_derivatives as sd
+from hopsim.models.slip import derivatives as sd
 
 MAP_TOL = 1e-6
 GAITS = {

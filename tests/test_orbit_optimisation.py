@@ -1,5 +1,5 @@
 """Nominal orbits by optimisation, Poulakakis (2009) (4.77)–(4.78)
-(hopsim.analysis.orbit_optimisation, hopsim.analysis.nominal_orbits).
+(hopsim.analysis.orbit_optimisation, hopsim.studies.nominal_orbits).
 
 The optimiser on a problem with a known optimum (a minimax on the ES-SLIP's
 gaits, solved by SLSQP in well under a second), periodicity of its result on
@@ -18,13 +18,13 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from hopsim.analysis import nominal_orbits as no
 from hopsim.analysis import orbit_optimisation as oo
 from hopsim.analysis.return_map import ReturnMap
 from hopsim.analysis.stability import jacobian
 from hopsim.control.slip_embedding import liftoff_section
 from hopsim.models.es_slip import ESSLIP
 from hopsim.params import ParameterError
+from hopsim.studies import nominal_orbits as no
 
 GAIT = {"xd_c": 2.402410503915, "z_c": 1.1270765645174345, "zd_c": 1.2}  # es-slip-gait
 KAPPA = 10.0  # m/rad, larger than |d r_min / d ψ̄| along the gaits

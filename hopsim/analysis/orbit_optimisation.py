@@ -41,7 +41,7 @@ model built for its parameters and simulated (from the lifted point
 without the model's start checks, as a return map does: a perturbed lift-off
 point may have its toe a hair below the ground). The optimised orbit is then
 checked on the model's :class:`ReturnMap` (a fixed point to 1e-9, its
-multipliers; :func:`hopsim.analysis.nominal_orbits.polish` solves the
+multipliers; :func:`hopsim.studies.nominal_orbits.polish` solves the
 periodicity again by Levenberg–Marquardt).
 
 **Strides that do not return** (a fall, a slip) during a line search get a

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from ..models.slip import energy, foot_momentum
-from ..models.slip_derivatives import denergy, dfoot_momentum
+from ..models.slip.derivatives import denergy, dfoot_momentum
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .layout import Layout

@@ -58,6 +58,7 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.sections import Section
+from ..models import es_slip as es
 from ..models.es_slip import ESSLIP, ESSLIPParams
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
@@ -266,8 +267,6 @@ class SLIPEmbedding(Controller):
         ES-SLIP state ``target_state`` in ``phase``: in flight the leg held at
         (4.67)–(4.68) for the target's ψ, in stance the leg from the hip to the
         target's toe (the map Φ_z⁻¹ of (4.63))."""
-        from ..models import es_slip as es
-
         pr, th = plant.params, self.params["theta_bar"]
         x, xd, yc, yd = (float(target_state[i]) for i in (es.XC, es.DXC, es.ZC, es.DZC))
         al, r = float(target_state[es.AL]), float(target_state[es.R])

@@ -53,12 +53,12 @@ import numpy as np
 from numba import njit
 
 from ..hybrid.outcomes import Status
-from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
-from ..hybrid.system import Guard, HybridSystem, Phase
+from ..hybrid.system import Guard, HybridSystem, Phase, indices
 from ..params import ParameterError, Params, param
 from .base import Model
 from .generated import aslip_eqs as eqs
+from .planar_leg import apex_time, com_ground_time, first_touchdown
 
 # state: flight coordinates q_f (3.1), then the leg slots of q_s (3.6)
 X, DX, Y, DY, TH, DTH, LEG, DLEG, PHI, DPHI = range(10)
@@ -83,7 +83,53 @@ PARAM_SLOTS = (  # the entries of pack(), by name (controllers read them)
 )
 assert eqs.PARAMETERS == ("m", "J", "L", "g")
 
-FLIGHT, STANCE = 0, 1
+TORSO_REMEDY = (
+    "the torso tipped past horizontal; start it closer to upright (theta near pi/2) "
+    "or let the hip torque hold it"
+)
+
+PHASES = (
+    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+GUARDS = (
+    Guard("touchdown", "flight", -1, "stance", description="toe height (3.4) reaches 0"),
+    Guard("apex", "flight", -1, "flight", description="ẏ_cm = 0"),
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard.fall(
+        "torso_flight",
+        "flight",
+        -1,
+        "torso pitched past horizontal",
+        at_start=True,
+        remedy=TORSO_REMEDY,
+    ),
+    # declared before contact_lost and friction_cone: all three vanish at l = l_nat
+    Guard(
+        "unloaded",
+        "stance",
+        +1,
+        "flight",
+        kind="liftoff",
+        description="l = l_nat, spring unloaded (HGA6)",
+    ),
+    Guard("liftoff", "stance", +1, "flight", description="toe–COM distance r = r0 (3.12)"),
+    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 from the vertical"),
+    Guard.fall("leg_collapsed", "stance", -1, "leg shorter than 1 % of l_nat"),
+    Guard.fall(
+        "torso_stance",
+        "stance",
+        -1,
+        "torso pitched past horizontal",
+        at_start=True,
+        remedy=TORSO_REMEDY,
+    ),
+    Guard.contact_lost(),
+    Guard.friction_cone(),
+)
+# index constants by name, so they follow the declarations above
+FLIGHT, STANCE = indices(PHASES, "flight", "stance")
 (
     TOUCHDOWN,
     APEX,
@@ -96,7 +142,20 @@ FLIGHT, STANCE = 0, 1
     TORSO_STANCE,
     CONTACT_LOST,
     FRICTION_CONE,
-) = range(11)
+) = indices(
+    GUARDS,
+    "touchdown",
+    "apex",
+    "com_ground",
+    "torso_flight",
+    "unloaded",
+    "liftoff",
+    "leg_horizontal",
+    "leg_collapsed",
+    "torso_stance",
+    "contact_lost",
+    "friction_cone",
+)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: l below 1 % of l_nat
 INPUT_NAMES = ("u1a", "u2")  # leg actuator force in parallel with the spring [N], hip torque [N m]
 NO_INPUT = (0.0, 0.0)
@@ -253,29 +312,19 @@ def _toe_height(tau, y0, p):
     return h, dh
 
 
-@njit(error_model="numpy")
-def _first_touchdown(y0, p):
-    """Earliest τ > 0 at which (3.4) crosses zero downwards: H'' lies in
-    [−g − (l + L) θ̇², (l + L) θ̇² − g]."""
-    g, reach = p[P_G], y0[LEG] + p[P_L]
-    y, dy = y0[Y], y0[DY]
-    tau_max = (dy + math.sqrt(dy * dy + 2.0 * g * (abs(y) + reach))) / g
-    w2 = reach * y0[DTH] * y0[DTH]
-    return first_downcrossing(_toe_height, y0, p, g + w2, max(w2 - g, 0.0), tau_max, y0[LEG])
-
-
 @njit(error_model="numpy")  # cached within the kernels that bind it
 def event_time(k, y0, p):
-    """Exact firing times of the flight guards along the closed-form flight."""
+    """Exact firing times of the flight guards along the closed-form flight;
+    the toe height (3.4) has H'' in [−g − (l + L) θ̇², (l + L) θ̇² − g]."""
     g = p[P_G]
     if k == TOUCHDOWN:
-        return _first_touchdown(y0, p)
+        reach = y0[LEG] + p[P_L]
+        curvature = reach * y0[DTH] * y0[DTH]
+        return first_touchdown(_toe_height, y0, p, y0[Y], y0[DY], g, reach, curvature, y0[LEG])
     if k == APEX:
-        return y0[DY] / g if y0[DY] > 0.0 else np.inf
+        return apex_time(y0[DY], g)
     if k == COM_GROUND:
-        if y0[Y] <= 0.0:
-            return np.inf
-        return (y0[DY] + math.sqrt(y0[DY] ** 2 + 2.0 * g * y0[Y])) / g
+        return com_ground_time(y0[Y], y0[DY], g)
     if k == TORSO_FLIGHT:  # sin θ reaches 0 from above: θ to 0 or π (mod 2π)
         w = y0[DTH]
         a = y0[TH] % (2.0 * math.pi)
@@ -293,33 +342,6 @@ def max_step(mode, y, p):
         return 0.1 / abs(y[DTH])
     return np.inf
 
-
-PHASES = (
-    Phase("flight", closed_form=True, max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
-    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
-)
-
-GUARDS = (
-    Guard("touchdown", "flight", -1, "stance", description="toe height (3.4) reaches 0"),
-    Guard("apex", "flight", -1, "flight", description="ẏ_cm = 0"),
-    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
-    Guard.fall("torso_flight", "flight", -1, "torso pitched past horizontal", at_start=True),
-    # declared before contact_lost and friction_cone: all three vanish at l = l_nat
-    Guard(
-        "unloaded",
-        "stance",
-        +1,
-        "flight",
-        kind="liftoff",
-        description="l = l_nat, spring unloaded (HGA6)",
-    ),
-    Guard("liftoff", "stance", +1, "flight", description="toe–COM distance r = r0 (3.12)"),
-    Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 from the vertical"),
-    Guard.fall("leg_collapsed", "stance", -1, "leg shorter than 1 % of l_nat"),
-    Guard.fall("torso_stance", "stance", -1, "torso pitched past horizontal", at_start=True),
-    Guard.contact_lost(),
-    Guard.friction_cone(),
-)
 
 SYSTEM = HybridSystem(
     name="aslip",

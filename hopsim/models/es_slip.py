@@ -44,9 +44,10 @@ from numba import njit
 from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
 from ..params import MAX_GRAVITY, MAX_LENGTH, MAX_MASS, MAX_STIFFNESS, ParameterError, Params, param
-from . import slip
 from .base import Model
-from .slip import AL, DAL, DR, DXC, DZC, FLIGHT, LIFTOFF, STANCE, STATE_NAMES, XC, ZC, R
+from .slip import SLIP
+from .slip import equations as slip
+from .slip.equations import AL, DAL, DR, DXC, DZC, FLIGHT, LIFTOFF, STANCE, STATE_NAMES, XC, ZC, R
 
 # the SLIP family's slots (J_c = 0, no preload, the leg held in flight), then ours
 P_M, P_K, P_R0, P_G = slip.P_M, slip.P_KR, slip.P_R0, slip.P_G
@@ -237,7 +238,7 @@ class ESSLIP(Model):
         return {"liftoff": liftoff, "apex": apex}
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
-        """The SLIP's checks (:meth:`.slip.SLIP.validate_state`), except that a
+        """The SLIP's checks (:meth:`.SLIP.validate_state`), except that a
         flight start may have its foot on the ground to round-off: the state
         just after a lift-off (the ``liftoff`` section) has it there."""
         pr = self.params
@@ -281,7 +282,7 @@ class ESSLIP(Model):
         return {"com": com, "foot": com + y[R] * np.array([s, -c])}
 
 
-def _slip_checker(model: ESSLIP) -> slip.SLIP:
+def _slip_checker(model: ESSLIP) -> SLIP:
     """The SLIP with the ES-SLIP's leg (r0, ψ̄): its stance checks are ours."""
     pr = model.params
-    return slip.SLIP(m=pr.m, K_r=pr.k, r0=pr.r0, g=pr.g, alpha_TD=pr.psi_bar)
+    return SLIP(m=pr.m, K_r=pr.k, r0=pr.r0, g=pr.g, alpha_TD=pr.psi_bar)

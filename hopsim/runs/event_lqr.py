@@ -29,22 +29,25 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .analysis.event_lqr import EventLQR, design_event_lqr
-from .analysis.fixed_points import find_fixed_point
-from .analysis.return_map import ReturnMap
-from .analysis.stability import jacobian
-from .control import EnergyMomentumController, close_loop
-from .control.event_lqr import EventLQRController
-from .hybrid.simulate import simulate
-from .hybrid.trajectory import Trajectory
-from .models.slip import energy
-from .params import ParameterError
-from .report import Report, _finite_or_none, _write_run, log
-from .scenarios import Scenario
+from ..analysis.event_lqr import EventLQR, design_event_lqr
+from ..analysis.fixed_points import find_fixed_point
+from ..analysis.return_map import ReturnMap
+from ..analysis.stability import jacobian
+from ..control import EnergyMomentumController, close_loop
+from ..control.event_lqr import EventLQRController
+from ..hybrid.simulate import simulate
+from ..hybrid.trajectory import Trajectory
+from ..models.slip import energy
+from ..params import ParameterError
+from .kind import Kind
+from .summary import Report, finite_or_none, log, outcome_lines, rows_lines, write_run
+
+if TYPE_CHECKING:
+    from ..scenarios import Scenario
 
 OPTIONS = ("guess", "hold", "inputs", "set", "Q", "R", "disturbance", "strides", "tol",
            "continuous")  # fmt: skip
@@ -92,26 +95,24 @@ def _work(traj: Trajectory) -> float:
     return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(traj.t)))
 
 
-def _options(scenario: Scenario) -> dict[str, Any]:
-    opt = dict(scenario.options)
-    unknown = sorted(set(opt) - set(OPTIONS))
-    missing = [k for k in ("guess", "inputs") if k not in opt]
+def check(options: dict[str, Any], where: str, model: type) -> None:
+    """The ``[event-lqr]`` table names known options and the gait and inputs."""
+    unknown = sorted(set(options) - set(OPTIONS))
+    missing = [k for k in ("guess", "inputs") if k not in options]
     if unknown or missing:
         raise ParameterError(
-            f"{scenario.name}: [event-lqr] unknown {unknown}, missing {missing}; "
-            f"known: {', '.join(OPTIONS)}"
+            f"{where}: unknown {unknown}, missing {missing}; known: {', '.join(OPTIONS)}"
         )
-    return opt
 
 
-def run_event_lqr_scenario(
+def run(
     scenario: Scenario, out: Path, backend: str = "compiled", figures: bool = True,
     animation: bool = True,
 ) -> Report:  # fmt: skip
     """Gait → energy-level section → LQR → closed loop from the disturbed gait,
     beside the open loop and the regulator of S §4.2.4 from the same start."""
     out.mkdir(parents=True, exist_ok=True)
-    opt = _options(scenario)
+    opt = dict(scenario.options)
     model = scenario.build_model()
     disable = tuple(scenario.run.get("disable", ()))
     log.info("searching the gait")
@@ -225,7 +226,18 @@ def run_event_lqr_scenario(
         "open_loop_distance_per_apex": open_distance,
         "inputs_per_apex": beta.tolist(),
         "continuous": regulator,
-        "metrics": {k: _finite_or_none(v) for k, v in extra.items()},
-        "comparison": [c.judge(_finite_or_none(extra[c.ours])) for c in scenario.compare],
+        "metrics": {k: finite_or_none(v) for k, v in extra.items()},
+        "comparison": [c.judge(finite_or_none(extra[c.ours])) for c in scenario.compare],
     }
-    return _write_run(scenario, traj, summary, out, figures, animation)
+    return write_run(scenario, traj, summary, out, figures, animation)
+
+
+def show(summary: dict[str, Any]) -> list[str]:
+    return [
+        *outcome_lines(summary),
+        f"  open loop: {summary['open_loop_outcome']['reason']}",
+        *rows_lines(summary),
+    ]
+
+
+KIND = Kind("event-lqr", run, show, table=True, needs_table=True, check=check)

@@ -1,4 +1,4 @@
-"""Stored nominal orbits designed by :mod:`.orbit_optimisation`.
+"""Stored nominal orbits designed by :mod:`hopsim.analysis.orbit_optimisation`.
 
 ``slip-embedding``: the nominal orbit of the ASLIP of Poulakakis (2009)
 Table 4.1 under the SLIP-embedding controller (§4.3–4.4, with the enlarged
@@ -25,9 +25,9 @@ u1ᵃ = 0 for a suitable Δr); without the energy the optimum is a shuffle
 peak u1 about 510 N, max |u1ᵃ| 0.015 N; P's orbit, with about 900 N, is a
 higher hop).
 
-Run ``python -m hopsim.analysis.nominal_orbits slip-embedding [--method M]``
+Run ``python -m hopsim.studies.nominal_orbits slip-embedding [--method M]``
 to design it again (a log line per iteration); the result is written to
-``hopsim/analysis/data/slip-embedding.json`` with the decision variables, the
+``hopsim/studies/data/slip-embedding.json`` with the decision variables, the
 cost and its parts, and the scenario ``slip-embedding-nominal`` runs from it
 with the numbers the command prints for its TOML tables
 (tests/test_orbit_optimisation.py checks that the scenario's numbers are the
@@ -45,8 +45,23 @@ from typing import Any
 
 import numpy as np
 
+from .. import __version__
+from ..analysis.fixed_points import find_fixed_point
+from ..analysis.orbit_optimisation import (
+    OrbitProblem,
+    OrbitResult,
+    Variable,
+    at_least,
+    equal,
+    lift_at_event,
+    optimise,
+)
+from ..analysis.return_map import ReturnMap
+from ..control import close_loop
+from ..control.slip_embedding import SLIPEmbedding, liftoff_section
+from ..hybrid.simulate import simulate
+from ..models.aslip import ASLIP
 from ..params import ParameterError
-from .orbit_optimisation import OrbitProblem, OrbitResult, Variable, at_least, equal, optimise
 
 DATA = Path(__file__).with_name("data")
 SPEED = 2.4  # m/s, the desired nominal speed (our choice)
@@ -67,9 +82,6 @@ START = {
 def slip_embedding_model(values: dict[str, float]):
     """The closed loop ASLIP (Table 4.1, lift-off at r = r0 only) + SLIP
     embedding with the decision ``values`` (θ̄, k, r0, Δr, ψ̄, ẋ̄, Ē)."""
-    from ..control import close_loop
-    from ..control.slip_embedding import SLIPEmbedding
-    from ..models.aslip import ASLIP
 
     plant = ASLIP(unloaded_liftoff=0.0, r0=values["r0"])
     ctrl = SLIPEmbedding.for_plant(
@@ -81,7 +93,6 @@ def slip_embedding_model(values: dict[str, float]):
 
 def slip_embedding_problem(n_samples: int = 41) -> OrbitProblem:
     """P (4.77)–(4.78) for the SLIP-embedding controller (module docstring)."""
-    from ..control.slip_embedding import liftoff_section
 
     s = START
     params = [
@@ -125,9 +136,6 @@ def polish(problem: OrbitProblem, result: OrbitResult) -> dict[str, float]:
     point of the closed-loop return map for the optimised parameters
     (Levenberg–Marquardt, :func:`.fixed_points.find_fixed_point`, to 5e-10):
     the optimiser's periodicity is met only to its own tolerance (≈1e-8)."""
-    from ..control.slip_embedding import liftoff_section
-    from .fixed_points import find_fixed_point
-    from .return_map import ReturnMap
 
     values = dict(result.values)
     loop = slip_embedding_model(values)
@@ -141,7 +149,6 @@ def polish(problem: OrbitProblem, result: OrbitResult) -> dict[str, float]:
 
 def record(name: str, result: OrbitResult, values: dict[str, float], command: str) -> dict:
     """The JSON record of an optimised orbit with its (polished) ``values``."""
-    from .. import __version__
 
     s = slip_embedding_problem(result.stride.t.size).stride(values)
     return {
@@ -172,9 +179,6 @@ def apex_state(values: dict[str, float]) -> dict[str, float]:
     """The ASLIP's state at the first apex after the lift-off point of the
     orbit ``values`` (the leg placed by the controller's lift-off update):
     the start of the scenario slip-embedding-nominal."""
-    from ..control.slip_embedding import liftoff_section
-    from ..hybrid.simulate import simulate
-    from .orbit_optimisation import lift_at_event
 
     loop = slip_embedding_model(values)
     sec = liftoff_section(loop.plant)
@@ -209,7 +213,7 @@ def load(name: str) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m hopsim.analysis.nominal_orbits")
+    ap = argparse.ArgumentParser(prog="python -m hopsim.studies.nominal_orbits")
     ap.add_argument("name", choices=sorted(PROBLEMS))
     ap.add_argument("--method", default="SLSQP", choices=("SLSQP", "trust-constr"))
     ap.add_argument("--max-iter", type=int, default=300)
@@ -218,7 +222,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     problem = PROBLEMS[args.name]()
     result = optimise(problem, args.method, max_iter=args.max_iter, tol=args.tol)
-    command = f"python -m hopsim.analysis.nominal_orbits {args.name} --method {args.method}"
+    command = f"python -m hopsim.studies.nominal_orbits {args.name} --method {args.method}"
     rec = record(args.name, result, polish(problem, result), command)
     DATA.mkdir(exist_ok=True)
     (DATA / f"{args.name}.json").write_text(json.dumps(rec, indent=2) + "\n")
