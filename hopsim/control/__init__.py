@@ -7,6 +7,7 @@ from .event_lqr import EventLQRController
 from .hyon_emura import HyonEmuraController
 from .momentum import EnergyMomentumController
 from .raibert import RaibertController
+from .rtm import RigidTargetModel
 from .slip_embedding import SLIPEmbedding
 
 CONTROLLERS: dict[str, type[Controller]] = {
@@ -17,6 +18,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
         EventLQRController,
         HyonEmuraController,
         RaibertController,
+        RigidTargetModel,
         SLIPEmbedding,
     )
 }

@@ -31,7 +31,10 @@ One state for both phases, [x_cm, ẋ_cm, y_cm, ẏ_cm, θ, θ̇, l, l̇, φ, φ
   passive model leaves stance earlier, when the spring is unloaded (l = l_nat,
   where u1 = 0 and the ground force vanishes: HGA6's open-loop rule;
   ``unloaded_liftoff = 0`` switches that rule off for closed loops, whose
-  lift-off is the control decision r = r0, e.g. SLIP embedding).
+  lift-off is the control decision r = r0, e.g. SLIP embedding). With
+  ``extended_liftoff = 1`` the decision is instead l = l0 with l̇ > 0, the
+  rigid target model's surface S'_s→f of P (4.72) (guard ``extended``; the
+  r = r0 guard is then off).
 * Stance-to-flight map (3.15), then the leg is set to (l^td, φ^td).
 * Ground reaction (3.9) with its sign fixed (P_NOTES E1): F^T = −u1 sin ψ −
   (u2/l) cos ψ, F^N = u1 cos ψ − (u2/l) sin ψ; the checks (3.10) F^N > 0 and
@@ -65,8 +68,10 @@ X, DX, Y, DY, TH, DTH, LEG, DLEG, PHI, DPHI = range(10)
 STATE_NAMES = ("x_cm", "xd_cm", "y_cm", "yd_cm", "theta", "thetad", "l", "ld", "phi", "phid")
 
 # flat parameter array; the first four are the generated module's
-P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU, P_UNLOADED = range(12)
-N_P = 12
+P_M, P_J, P_L, P_G, P_L0, P_LNAT, P_KA, P_R0, P_LTD, P_PHITD, P_MU, P_UNLOADED, P_EXTENDED = range(
+    13
+)
+N_P = 13
 PARAM_SLOTS = (  # the entries of pack(), by name (controllers read them)
     "m",
     "J",
@@ -80,6 +85,7 @@ PARAM_SLOTS = (  # the entries of pack(), by name (controllers read them)
     "phi_td",
     "mu_s",
     "unloaded_liftoff",
+    "extended_liftoff",
 )
 assert eqs.PARAMETERS == ("m", "J", "L", "g")
 
@@ -96,7 +102,8 @@ FLIGHT, STANCE = 0, 1
     TORSO_STANCE,
     CONTACT_LOST,
     FRICTION_CONE,
-) = range(11)
+    EXTENDED,
+) = range(12)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: l below 1 % of l_nat
 INPUT_NAMES = ("u1a", "u2")  # leg actuator force in parallel with the spring [N], hip torque [N m]
 NO_INPUT = (0.0, 0.0)
@@ -180,8 +187,10 @@ def actuated_guard(k, t, y, p, u):
         return math.sin(y[TH])
     if k == UNLOADED:  # HGA6's open-loop rule; off in closed loop (lift-off at r = r0 only)
         return y[LEG] - p[P_LNAT] if p[P_UNLOADED] != 0.0 else -1.0
-    if k == LIFTOFF:  # (3.12), as r − r0 rising
-        return toe_to_com(y, p) - p[P_R0]
+    if k == LIFTOFF:  # (3.12), as r − r0 rising; off under the rule (4.72)
+        return toe_to_com(y, p) - p[P_R0] if p[P_EXTENDED] == 0.0 else -1.0
+    if k == EXTENDED:  # (4.72): l − l0 rising, the rigid target model's lift-off
+        return y[LEG] - p[P_L0] if p[P_EXTENDED] != 0.0 else -1.0
     if k == LEG_HORIZONTAL:
         return -math.cos(y[TH] + y[PHI])
     if k == LEG_COLLAPSED:
@@ -222,7 +231,7 @@ def reset(k, t, y, p, out):
         q = (out[LEG], out[PHI], y[TH])
         qd = eqs.solve(full_jacobian(q, p), np.array([y[DX], y[DY], y[DTH]]))
         out[DLEG], out[DPHI], out[DTH] = qd[0], qd[1], qd[2]
-    elif k in (UNLOADED, LIFTOFF):
+    elif k in (UNLOADED, LIFTOFF, EXTENDED):
         q, qd = stance_q(y)
         com = eqs.com_position(q, p)
         v = eqs.com_jacobian(q, p) @ np.array([qd[0], qd[1], qd[2]])
@@ -319,6 +328,7 @@ GUARDS = (
     Guard.fall("torso_stance", "stance", -1, "torso pitched past horizontal", at_start=True),
     Guard.contact_lost(),
     Guard.friction_cone(),
+    Guard("extended", "stance", +1, "flight", description="leg length l = l0 rising (4.72)"),
 )
 
 SYSTEM = HybridSystem(
@@ -399,6 +409,10 @@ class ASLIPParams(Params):
         1.0, "-", "1: stance also ends when the spring is unloaded (HGA6, open loop); "
         "0: only at r = r0 (3.12), the closed loop's control decision", strict=False, max=1.0,
     )  # fmt: skip
+    extended_liftoff: float = param(
+        0.0, "-", "1: stance ends at l = l0 with l̇ > 0 (P (4.72), the rigid target model's "
+        "lift-off) instead of r = r0; 0: at r = r0 (3.12)", strict=False, max=1.0,
+    )  # fmt: skip
 
 
 class ASLIP(Model):
@@ -421,6 +435,7 @@ class ASLIP(Model):
         p[P_L0], p[P_LNAT], p[P_KA], p[P_R0] = pr.l0, pr.l_nat, pr.k_A, pr.r0
         p[P_LTD], p[P_PHITD], p[P_MU] = pr.l_td, pr.phi_td, pr.mu_s
         p[P_UNLOADED] = pr.unloaded_liftoff
+        p[P_EXTENDED] = pr.extended_liftoff
         return p
 
     def default_state(self) -> dict[str, float]:
