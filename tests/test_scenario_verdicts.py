@@ -35,6 +35,7 @@ EXPLAINED_ROWS = {
     "slip-embedding-nominal": {
         "peak leg actuator force |u1^a| on the nominal orbit [N] (Fig. 4.5)"
     },
+    "rtm-nominal": {"peak leg actuator force |u1^a| on the nominal orbit [N] (Fig. 4.5)"},
 }
 
 

@@ -328,7 +328,14 @@ GUARDS = (
     Guard.fall("torso_stance", "stance", -1, "torso pitched past horizontal", at_start=True),
     Guard.contact_lost(),
     Guard.friction_cone(),
-    Guard("extended", "stance", +1, "flight", description="leg length l = l0 rising (4.72)"),
+    Guard(
+        "extended",
+        "stance",
+        +1,
+        "flight",
+        kind="liftoff",
+        description="leg length l = l0 rising (4.72), the rigid target model's lift-off",
+    ),
 )
 
 SYSTEM = HybridSystem(
