@@ -55,17 +55,21 @@ def outputs(ctrl, y, z):
 
 def test_registered_and_misuse_raises():
     assert CONTROLLERS["rtm"] is RigidTargetModel
+    qu = {"qu_min": QU_MIN, "qu_max": QU_MAX}
     with pytest.raises(ParameterError, match="extended_liftoff=1"):
-        RigidTargetModel.for_plant(ASLIP(unloaded_liftoff=0.0, l_td=0.9), alpha=ALPHA)
+        RigidTargetModel.for_plant(ASLIP(unloaded_liftoff=0.0, l_td=0.9), alpha=ALPHA, **qu)
     plant = ASLIP(unloaded_liftoff=0.0, extended_liftoff=1.0)
     with pytest.raises(ParameterError, match="l_td"):
-        RigidTargetModel.for_plant(plant, alpha=ALPHA)
+        RigidTargetModel.for_plant(plant, alpha=ALPHA, **qu)
     plant = ASLIP(unloaded_liftoff=0.0, extended_liftoff=1.0, l_td=0.9)
     with pytest.raises(ParameterError, match="7 values"):
-        RigidTargetModel.for_plant(plant, alpha=ALPHA[:6])
+        RigidTargetModel.for_plant(plant, alpha=ALPHA[:6], **qu)
     with pytest.raises(ParameterError, match="unknown"):
-        RigidTargetModel.for_plant(plant, alpha=ALPHA, K_zz=1.0)
-    by_name = RigidTargetModel.for_plant(plant, **{f"alpha{j}": v for j, v in enumerate(ALPHA)})
+        RigidTargetModel.for_plant(plant, alpha=ALPHA, K_zz=1.0, **qu)
+    with pytest.raises(ParameterError, match="qu_min < qu_max"):
+        RigidTargetModel.for_plant(plant, alpha=ALPHA, qu_min=QU_MAX, qu_max=QU_MIN)
+    by_name = RigidTargetModel.for_plant(plant, **{f"alpha{j}": v for j, v in enumerate(ALPHA)},
+                                         **qu)  # fmt: skip
     assert np.array_equal(by_name.alpha(), ALPHA)
 
 
@@ -244,3 +248,17 @@ def test_lqr_brings_a_speed_error_back(lqr):
             xi = r.x
         errors[label] = abs(xi[0] - X_BAR[0])
     assert errors["lqr"] < 1e-3 < errors["open"]
+
+
+def test_scenario_holds_this_gain(lqr):
+    """The gain and the point in hopsim/scenarios/rtm-nominal.toml are the
+    ones this design gives (no drift between the two)."""
+    from hopsim.control.rtm import GAINS
+    from hopsim.control.rtm import X_BAR as X_NAMES
+    from hopsim.scenarios import load
+
+    *_, on_section = lqr
+    table = load("rtm-nominal").controller
+    np.testing.assert_allclose([table[n] for n in GAINS], on_section.K[0], atol=1e-6)
+    np.testing.assert_allclose([table[n] for n in X_NAMES], X_BAR, atol=1e-12)
+    assert table["phi_td_bar"] == PHI_TD

@@ -69,6 +69,9 @@ LAYOUT = Layout(
     guards=("touchdown", "extended"),
     params=(
         *ALPHA_FIXED,
+        "alpha0_bar",
+        "alpha1_bar",
+        "qu_min_bar",
         "theta_bar",
         "qu_max",
         "K_P",
@@ -101,11 +104,12 @@ def leg_constraint(y, p, at):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def outputs(y, p, at):
-    """(y1, y2, ẏ1, ẏ2) of (4.69): l − l_d(s), θ − α7 and their rates."""
-    b, b1, _, delta = leg_constraint(y, p, at)
+    """(y1, y2, ẏ1, ẏ2, l_d', l_d'', Δ, ṡ): the outputs (4.69) l − l_d(s),
+    θ − α7, their rates, and the constraint's terms the law needs."""
+    b, b1, b2, delta = leg_constraint(y, p, at)
     sd = -(y[at[S.phid]] + y[at[S.thetad]]) / delta
     return (y[at[S.l]] - b, y[at[S.theta]] - p[at[Q.theta_bar]], y[at[S.ld]] - b1 * sd,
-            y[at[S.thetad]])  # fmt: skip
+            y[at[S.thetad]], b1, b2, delta, sd)  # fmt: skip
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -120,9 +124,7 @@ def stance_forces(y, p, at):
     f0 = accelerations(q, qd, pm, (0.0, 0.0))
     f1 = accelerations(q, qd, pm, (1.0, 0.0))
     f2 = accelerations(q, qd, pm, (0.0, 1.0))
-    _, b1, b2, delta = leg_constraint(y, p, at)
-    sd = -(qd[1] + qd[2]) / delta
-    y1, y2, y1d, y2d = outputs(y, p, at)
+    y1, y2, y1d, y2d, b1, b2, delta, sd = outputs(y, p, at)
     eps = p[at[Q.eps]]
     kp, kv = p[at[Q.K_P]] / (eps * eps), p[at[Q.K_V]] / eps
     w = b1 / delta
@@ -179,10 +181,10 @@ class RigidTargetModel(Controller):
     def for_plant(
         cls,
         plant,
+        qu_min: float,
+        qu_max: float,
         alpha: tuple[float, ...] | None = None,
         theta_bar: float = math.pi / 2,
-        qu_min: float = 1.1,
-        qu_max: float = 2.0,
         phi_td_bar: float | None = None,
         K_P: float = 100.0,
         K_V: float = 20.0,
@@ -191,11 +193,13 @@ class RigidTargetModel(Controller):
     ) -> RigidTargetModel:
         """The controller on the ASLIP ``plant`` (built with
         ``extended_liftoff=1``, ``unloaded_liftoff=0`` and ``l_td = l0``):
-        Bézier coefficients ``alpha`` (α0 … α6, or ``alpha0`` … ``alpha6`` by
-        name), θ_d = ``theta_bar`` (α7), the nominal ``qu_min``, ``qu_max``,
-        φ̄^td (default the plant's ``phi_td``), P §4.6's gains K_P = 100,
-        K_V = 20, ε = 1, and the LQR gain and point (``K_xd`` … ``K_thd``,
-        ``xd_bar`` … ``thd_bar``; default 0: φ^td = φ̄^td)."""
+        the nominal stance's leg angles ``qu_min``, ``qu_max``, Bézier
+        coefficients ``alpha`` (α0 … α6, or ``alpha0`` … ``alpha6`` by name;
+        α0, α1 are the nominal values of the discrete states (A.4) updates),
+        θ_d = ``theta_bar`` (α7), φ̄^td (default the plant's ``phi_td``),
+        P §4.6.3's gains K_P = 100, K_V = 20, ε = 1, and the LQR gain and
+        point (``K_xd`` … ``K_thd``, ``xd_bar`` … ``thd_bar``; default 0:
+        φ^td = φ̄^td)."""
         pr = plant.params
         if pr.extended_liftoff != 1.0 or pr.unloaded_liftoff != 0.0:
             raise ParameterError(
@@ -215,35 +219,38 @@ class RigidTargetModel(Controller):
         unknown = sorted(set(named) - set(GAINS) - set(X_BAR))
         if unknown:
             raise ParameterError(
-                f"rtm: unknown parameter(s) {', '.join(unknown)}; known: alpha, alpha0 … "
-                f"alpha6, theta_bar, qu_min, qu_max, phi_td_bar, K_P, K_V, eps, "
+                f"rtm: unknown parameter(s) {', '.join(unknown)}; known: qu_min, qu_max, "
+                f"alpha, alpha0 … alpha6, theta_bar, phi_td_bar, K_P, K_V, eps, "
                 f"{', '.join((*GAINS, *X_BAR))}"
             )
         values = {n: float(named.get(n, 0.0)) for n in (*GAINS, *X_BAR)}
-        ctrl = cls(
+        return cls(
             **dict(zip(ALPHA_FIXED, map(float, alpha[2:]), strict=True)),
-            theta_bar=theta_bar, qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps,
+            alpha0_bar=alpha[0], alpha1_bar=alpha[1], qu_min_bar=qu_min, theta_bar=theta_bar,
+            qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps,
             phi_td_bar=pr.phi_td if phi_td_bar is None else phi_td_bar, **values,
         )  # fmt: skip
-        ctrl.nominal = {"alpha0": float(alpha[0]), "alpha1": float(alpha[1]),
-                        "qu_min": float(qu_min)}  # fmt: skip
-        if not qu_min < qu_max:
-            raise ParameterError(f"rtm: need qu_min < qu_max, got {qu_min}, {qu_max}")
-        return ctrl
 
     def validate(self) -> None:
         pr = self.params
         for n in ("K_P", "K_V", "eps"):
             if not pr[n] > 0.0:
                 raise ParameterError(f"rtm: {n} must be > 0 (P §4.6.3), got {pr[n]}")
+        if not pr["qu_min_bar"] < pr["qu_max"]:
+            raise ParameterError(
+                f"rtm: need qu_min < qu_max (P (A.1)), got {pr['qu_min_bar']}, {pr['qu_max']}"
+            )
 
     def alpha(self) -> np.ndarray:
         """The nominal α0 … α6."""
-        nom = self.nominal
-        return np.array([nom["alpha0"], nom["alpha1"], *(self.params[n] for n in ALPHA_FIXED)])
+        pr = self.params
+        return np.array([pr["alpha0_bar"], pr["alpha1_bar"], *(pr[n] for n in ALPHA_FIXED)])
 
     def initial_memory(self, plant_state: np.ndarray, plant: Any = None) -> dict[str, float]:
-        return {**self.nominal, "phi_td": self.params["phi_td_bar"]}
+        """The nominal α0, α1, q_u^min and φ̄^td until the first update."""
+        pr = self.params
+        return {"alpha0": pr["alpha0_bar"], "alpha1": pr["alpha1_bar"],
+                "qu_min": pr["qu_min_bar"], "phi_td": pr["phi_td_bar"]}  # fmt: skip
 
     def with_lqr(self, design: Any) -> RigidTargetModel:
         """This controller with the gain of ``design``
@@ -257,9 +264,7 @@ class RigidTargetModel(Controller):
         values = {**self.params, "phi_td_bar": float(design.beta_bar[0])}
         values.update(zip(GAINS, map(float, design.K[0]), strict=True))
         values.update(zip(X_BAR, map(float, design.x_bar), strict=True))
-        out = type(self)(**values)
-        out.nominal = dict(self.nominal)
-        return out
+        return type(self)(**values)
 
 
 def liftoff_section(plant) -> Section:
