@@ -22,8 +22,12 @@ u1ᵃ = u1 − k_A (l_nat − l) (4.79) and u2.
 
 Touchdown, Γ_s (A.4), after the plant's (3.14): q_u^min ← q_u⁺ (so s⁺ = 0:
 (A.4) puts the state on Z_α only then, P_NOTES D2 — P does not say it),
-α0 ← l⁺, α1 ← α0 + l̇⁺/(M ṡ⁺); α2 … α6 keep their nominal values, so the
-lift-off surface on Z is unchanged. These three are discrete states.
+α0 ← l⁺, α1 ← α0 + l̇⁺/(M ṡ⁺); α2 … α6 keep their nominal values. These
+three are discrete states. With α6 = l0 the lift-off configuration on Z
+(l = l0 at s = 1, q_u = q_u^max, θ = α7) is unchanged; the re-set Δ scales
+dl_d/dq_u there, so off the nominal orbit the lift-off rates on Z change
+slightly (P §4.1.2 (i) then holds to first order only; the LQR below is
+designed on the full-order map, which does not need it).
 
 Lift-off on S'_s→f = {l = l0, l̇ > 0} (4.72) (the plant's rule
 ``extended_liftoff = 1``), Γ_f (4.74): the leg is held in flight at
@@ -33,9 +37,10 @@ l^td = l0 (the plant's ``l_td``) and
 
 x the state just after lift-off reduced to (ẋ_cm, y_cm, ẏ_cm, θ, θ̇)
 (:func:`liftoff_section`; the COM and pitch are continuous at lift-off, so
-this is x_s⁻ in other coordinates, :func:`to_thesis_coordinates`). The gain
+this is x_s⁻ in other coordinates, :func:`thesis_coordinates`). The gain
 comes from :func:`hopsim.analysis.event_lqr.design_event_lqr` on this
-controller's return map with ``K = 0`` and the event input ``phi_td_bar``.
+controller's return map with ``K = 0`` and the event input ``phi_td_bar``,
+carried to P's coordinates for the cost Q = I there by :func:`thesis_lqr`.
 (It is applied here, not by :class:`~.event_lqr.EventLQRController`, because
 that controller has no continuous law and controllers do not compose.)
 The discrete state ``phi_td`` holds the last φ^td (for reports).
