@@ -118,13 +118,22 @@ def test_touchdown_update_puts_the_state_on_z_alpha():
 
 
 def test_without_the_qu_min_reset_a4_misses_z_alpha():
-    """P_NOTES D2: (A.4) with s⁺ ≠ 0 (q_u^min left at its nominal value)
-    does not zero the leg output: the Bézier value at s⁺ is not α0."""
-    _, ctrl, _ = rtm()
-    alpha = ctrl.alpha()
-    s_plus = 0.03
-    b, _, _ = bezier(alpha, s_plus)
-    assert abs(b - alpha[0]) > 1e-3
+    """P_NOTES D2: (A.4) as printed, q_u^min left at its nominal value, at a
+    touchdown off the nominal orbit (q_u⁺ ≠ q_u^min, s⁺ ≠ 0) leaves the leg
+    output non-zero; with the re-set (the controller's update) it is 0."""
+    _, ctrl, loop = rtm()
+    tr = simulate(loop, apex(loop, xd=2.2, th=math.pi / 2 + 0.05, thd=0.3), phase="flight",
+                  stop_at="touchdown", stop_count=1, t_end=2.0, dt_sample=0.0)  # fmt: skip
+    e = tr.events_of("touchdown")[-1]
+    y = e.y_after
+    qu = math.pi / 2 - y[a.PHI] - y[a.TH]
+    assert abs(qu - QU_MIN) > 1e-2
+    sd = -(y[a.DPHI] + y[a.DTH]) / (QU_MAX - QU_MIN)
+    printed = np.array([y[a.LEG], y[a.LEG] + y[a.DLEG] / (6 * sd), QU_MIN, PHI_TD])
+    y1, _, y1d, *_ = outputs(ctrl, y, printed)
+    assert abs(y1) > 1e-4 and abs(y1d) > 1e-3
+    y1, _, y1d, *_ = outputs(ctrl, y, e.z_after)
+    assert abs(y1) < 1e-12 and abs(y1d) < 1e-10
 
 
 def test_compiled_and_reference_agree():
