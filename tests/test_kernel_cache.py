@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hopsim import simulate
 from hopsim.hybrid import compiled, kernel_cache, kernel_template
+from hopsim.models import MODELS
 
 # A model module of its own (so that a test can edit it): a ball falling from
 # 1 m onto the ground, with gravity G.
@@ -336,3 +338,18 @@ def test_prune_removes_the_kernels_no_longer_produced(tmp_path, monkeypatch, tin
     finally:
         for name in ("user_a", "user_b"):
             sys.modules.pop(name, None)
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_model_kernel_can_be_saved(name):
+    """numba writes no kernel to disk that holds a run-time pointer (a
+    "dynamic global", e.g. a dispatcher passed as a value into a function
+    that is not inlined): it would compile again in every process, with only
+    a NumbaWarning to say so. Every registered model's event loop must be
+    free of them."""
+    model = MODELS[name]()
+    simulate(model, model.state(), t_end=0.05)
+    kernel = compiled.build_kernel(model.system)
+    assert kernel.overloads
+    for sig, cres in kernel.overloads.items():
+        assert not cres.library.has_dynamic_globals, f"{name}: kernel {sig} cannot be cached"

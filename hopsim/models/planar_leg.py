@@ -68,7 +68,10 @@ def fall_time_bound(z0, dz0, g, reach):
     return (dz0 + math.sqrt(dz0 * dz0 + 2.0 * g * (abs(z0) + reach))) / g
 
 
-@njit(error_model="numpy")  # takes a dispatcher: compiled into the kernels that bind it
+# takes a dispatcher: inlined, so that ``height`` is bound when it compiles (a
+# dispatcher passed at run time is a pointer numba cannot cache: the kernels
+# that bind this would compile again in every process)
+@njit(inline="always", error_model="numpy")
 def first_touchdown(height, y0, p, z0, dz0, g, reach, curvature, scale):
     """Earliest τ > 0 at which ``height(τ, y0, p)`` (a foot's height and rate)
     crosses zero downwards (:func:`hopsim.hybrid.roots.first_downcrossing`),
