@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 SCENARIO ?= slip-stable
 
-.PHONY: run test bench lint clean
+.PHONY: run test bench fuzz lint clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -28,6 +28,10 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_monopod_map.py
 	$(BIN)/python bench/bench_aslip_map.py
 	$(BIN)/python bench/bench_cold_start.py
+
+# the long fuzz profile (issue 13): >= 10 000 draws per model, counts in bench/results/fuzz.json
+fuzz: $(STAMP)
+	$(BIN)/python bench/fuzz.py
 
 lint: $(STAMP)
 	$(BIN)/ruff format --check hopsim tests bench

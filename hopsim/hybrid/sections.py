@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..params import ParameterError
+from .validation import check_state
 
 
 @dataclass(frozen=True)
@@ -46,6 +47,7 @@ class Section:
         x = np.asarray(x, dtype=float)
         if x.shape != (len(self.coords),):
             raise self.shape_error(x.shape)
+        check_state(x, self.coords, f"reduced point on section {self.name!r}")
         values = {**self.fixed, **dict(zip(self.coords, x.tolist(), strict=True))}
         if self.complete is not None:
             values.update(self.complete(values))
