@@ -78,7 +78,10 @@ def test_exports_match_the_trajectory(reports):
     assert {"t", "phase", "x_c", "E_total", "F_z"} <= set(table.column_names)
     lines = (rep.folder / "events.csv").read_text().splitlines()
     assert len(lines) == len(rep.trajectory.events) + 1
-    assert lines[-1].split(",")[1] == "com_ground"  # the fall is the last event
+    # the last event is the lift-off after which the leg can never be placed
+    # (issue 13: the run ends there, not when the COM reaches the ground)
+    assert lines[-1].split(",")[1] == "liftoff"
+    assert "no foothold" in rep.trajectory.outcome.reason
 
 
 @pytest.mark.parametrize(

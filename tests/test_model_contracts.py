@@ -16,7 +16,9 @@ from hopsim.models import MODELS
 
 T_END = 1.0  # a few strides of every model
 # where a model's default start (a resting pose) only falls: a thesis gait's apex
+# (the SLIP's default hop in place ends at its lift-off: no foothold, issue 13)
 STARTS = {
+    "slip": {"xd_c": 3.0, "z_c": 0.26},  # S §4.1.2
     "pitching-slip": {"xd_c": 13.1966, "z_c": 0.2003, "alpha": np.pi, "alphad": -44.1199},
     "body-slip": {"xd_c": 8.6373, "z_c": 0.2303, "alpha": np.pi, "alphad": -28.9829},
 }

@@ -27,7 +27,7 @@ from numba import njit
 from ..hybrid.outcomes import Status
 from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
-from ..hybrid.system import Guard, HybridSystem, Phase
+from ..hybrid.system import START_TOLERANCE, Guard, HybridSystem, Phase
 from ..params import (
     MAX_GRAVITY,
     MAX_INERTIA,
@@ -50,9 +50,17 @@ PARAM_SLOTS = ("m", "K_r", "r0", "g", "J_c", "preload", "fixed_angle", "alpha_TD
 N_P = 8
 
 FLIGHT, STANCE = 0, 1
-(TOUCHDOWN, APEX, COM_GROUND, LIFTOFF, BOTTOM, LEG_HORIZONTAL, LEG_COLLAPSED, CONTACT_LOST) = range(
-    8
-)
+(
+    TOUCHDOWN,
+    APEX,
+    COM_GROUND,
+    LIFTOFF,
+    BOTTOM,
+    LEG_HORIZONTAL,
+    LEG_COLLAPSED,
+    CONTACT_LOST,
+    NO_FOOTHOLD,
+) = range(9)
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 INPUT_NAMES = ("f", "tau")  # leg force along r [N], torque on the leg [N m] (S eq. (36))
 NO_INPUT = (0.0, 0.0)
@@ -115,6 +123,18 @@ def vector_field(mode, t, y, p, dy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def no_foothold(y, p):
+    """The flight rule of the family, > 0 when the leg can never be placed: the
+    top of the flight's parabola H = z_c + ż_c²/(2g) at or below the touchdown
+    height r0 cos α_TD (SLIP, whose leg is held at α_TD in flight, eq. (23)) or
+    the ground (leg swinging). Constant in a ballistic flight, so it is checked
+    where a flight starts: a run start and every lift-off (the SLIP's leg jumps
+    to α_TD there, eq. (25), which may put its foot below the ground for a while)."""
+    height = p[P_FIXED] * p[P_R0] * math.cos(y[AL])
+    return height - (y[ZC] + y[DZC] * y[DZC] / (2.0 * p[P_G])) + 2.0 * START_TOLERANCE
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def actuated_guard(k, t, y, p, u):
     """Guard values with stance inputs u = (f, τ) (they move the ground force); see
     :data:`GUARDS` for their meaning and direction."""
@@ -132,6 +152,8 @@ def actuated_guard(k, t, y, p, u):
         return -math.cos(y[AL])
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
+    if k == NO_FOOTHOLD:
+        return no_foothold(y, p)
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
     ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
     return p[P_M] * (com_acceleration(y, ddal, ddr, s, c)[1] + p[P_G])
@@ -242,6 +264,14 @@ GUARDS = (
     Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
     Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
     Guard.contact_lost(),
+    Guard.fall(
+        "no_foothold",
+        "flight",
+        +1,
+        "no foothold: the apex z_c + ż_c²/2g of this flight lies below the touchdown "
+        "height r0 cos α_TD (the ground for a swinging leg)",
+        at_start=True,
+    ),
 )
 
 SYSTEM = HybridSystem(
@@ -425,11 +455,14 @@ class _SLIPFamily(Model):
         pr = self.params
         if mode == FLIGHT:
             foot = y[ZC] - pr.r0 * math.cos(y[AL])
-            if foot < 0.0:
+            # one rule with the flight after a lift-off (:func:`no_foothold`): the
+            # SLIP's foot may start below the ground if it rises above it in this flight
+            rises = self.fixed_angle and y[DZC] > 0.0 and no_foothold(y, self.pack()) < 0.0
+            if foot < 0.0 and not rises:
                 raise ParameterError(
                     f"initial state has the foot {-foot:.4g} m below the ground "
-                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m); "
-                    "raise z_c or change alpha"
+                    f"(z_c = {y[ZC]:.4g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.4g} m) "
+                    "and it does not rise above it in this flight; raise z_c or change alpha"
                 )
             if y[R] != pr.r0 or y[DR] != 0.0:
                 raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")

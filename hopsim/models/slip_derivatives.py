@@ -43,6 +43,7 @@ from .slip import (
     LEG_COLLAPSED,
     LEG_HORIZONTAL,
     LIFTOFF,
+    NO_FOOTHOLD,
     P_FIXED,
     P_G,
     P_JC,
@@ -166,6 +167,10 @@ def dgdy(k, t, y, p):
         G[AL] = math.sin(y[AL])
     elif k == CONTACT_LOST:  # g = m (z̈_c + g): m times the z̈_c row of the stance field
         G[:] = p[P_M] * _stance_matrix(y, p)[DZC]
+    elif k == NO_FOOTHOLD:  # g = fixed r0 cos α − z_c − ż_c²/(2g) + const
+        G[AL] = -p[P_FIXED] * p[P_R0] * math.sin(y[AL])
+        G[ZC] = -1.0
+        G[DZC] = -y[DZC] / p[P_G]
     return G
 
 
