@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import dataclasses
 import math
+import os
+from collections.abc import Iterator
 from typing import Any, Self
 
 # Generous upper bounds of physical parameters (SI units): far beyond any legged
@@ -15,6 +19,27 @@ MAX_LENGTH = 100.0  # m
 MAX_STIFFNESS = 1e8  # N/m (linear) or N m/rad (rotational)
 MAX_DAMPING = 1e6  # N s/m (linear) or N m s/rad (rotational)
 MAX_GRAVITY = 1000.0  # m/s^2
+
+# An exotic study (a robot on a neutron star, a spring of steel girders) lifts
+# the upper bounds, inside ``with unbounded():`` or for a whole process with
+# HOPSIM_UNBOUNDED=1 (the CLI too). Finiteness and the lower bounds still hold.
+UNBOUNDED_ENV = "HOPSIM_UNBOUNDED"
+_unbounded: contextvars.ContextVar[bool] = contextvars.ContextVar("unbounded", default=False)
+
+
+@contextlib.contextmanager
+def unbounded() -> Iterator[None]:
+    """Parameter sets made inside accept values above their ``max`` (their
+    other checks stay); numbers that large may overflow energies or forces."""
+    token = _unbounded.set(True)
+    try:
+        yield
+    finally:
+        _unbounded.reset(token)
+
+
+def _upper_bounds_apply() -> bool:
+    return not (_unbounded.get() or os.environ.get(UNBOUNDED_ENV, "") not in ("", "0"))
 
 
 class ParameterError(ValueError):
@@ -50,9 +75,11 @@ class Params:
                         f"{rel} {lo} {unit}".rstrip()
                     )
             hi = f.metadata.get("max")
-            if hi is not None and value > hi:
+            if hi is not None and value > hi and _upper_bounds_apply():
                 raise ParameterError(
-                    f"{f.name} = {value!r} {unit} is out of range: {f.name} must be <= {hi} {unit}"
+                    f"{f.name} = {value!r} {unit} is out of range: {f.name} must be <= {hi} "
+                    f"{unit} (for an exotic study: hopsim.params.unbounded() or "
+                    f"{UNBOUNDED_ENV}=1)"
                 )
 
     @classmethod

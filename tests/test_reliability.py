@@ -335,3 +335,134 @@ def test_corrupted_sweep_chunk_is_recomputed(tmp_path, capsys):
     assert summary["chunks_damaged"] == 1 and summary["chunks_computed"] == 1
     assert "chunk 2" in captured.err and "recomputing" in captured.err
     assert same_table(pq.read_table(hit / RESULTS), pq.read_table(clean / RESULTS))
+
+
+# --------------------------------------------------------------- degenerate strides
+
+
+NO_FOOTHOLD_START = {"xd_c": 5.454432991976573, "z_c": 0.3738174546547127}
+
+
+@pytest.mark.parametrize("backend", ["compiled", "reference"])
+def test_apex_below_touchdown_height_ends_the_stride_at_lift_off(backend):
+    """The issue's run: after the lift-off the apex z_c + ż_c²/2g lies below
+    r0 cos α_TD, so the leg can never be placed. Before, the run fell only when
+    the COM reached the ground (t = 0.3378 s); now it ends at the lift-off."""
+    m = SLIP(alpha_TD=0.2311809548196954)
+    tr = simulate(m, m.state(**NO_FOOTHOLD_START), t_end=3, backend=backend)
+    assert tr.outcome.status == Status.FELL and "no foothold" in tr.outcome.reason
+    lo = tr.events[-1]
+    assert lo.guard == "liftoff" and tr.t_final == lo.t
+    y = lo.y_after
+    apex = y[2] + y[3] ** 2 / (2 * m.params.g)
+    assert apex < m.params.r0 * np.cos(m.params.alpha_TD)
+
+
+def test_foot_below_ground_start_follows_the_lift_off_rule():
+    """One rule for a start and a lift-off: the SLIP's foot may begin a flight
+    below the ground if it rises above it in this flight; if it cannot, the start
+    is refused and names the rule."""
+    m = SLIP()
+    td_height = m.params.r0 * np.cos(m.params.alpha_TD)
+    rising = m.state(xd_c=3.0, z_c=td_height - 0.01, zd_c=1.0)  # apex 0.04 m above
+    tr = simulate(m, rising, t_end=1.0)
+    assert [e.guard for e in tr.events[:2]] == ["apex", "touchdown"]
+    assert tr.events[1].y_before[3] < 0  # a touchdown on the way down
+    with pytest.raises(ParameterError, match="does not rise above it"):
+        simulate(m, m.state(xd_c=3.0, z_c=td_height - 0.01, zd_c=0.1), t_end=1.0)
+
+
+@pytest.mark.parametrize(
+    ("model", "x"),
+    [
+        (SLIP(), [3.0, 0.0]),  # the issue's point: before, 60 s of free fall to NO_RETURN
+        (SLIP(), [3.0, 0.1]),  # COM above ground, foot below
+        (PitchingSLIP(), [3.0, 0.0, np.pi, 0.0]),  # the COM on the ground, leg up
+    ],
+)
+def test_return_map_from_an_apex_without_foothold_falls_at_once(model, x):
+    r = ReturnMap(model, "apex")(np.array(x))
+    assert r.outcome.status == Status.FELL and r.T == 0.0
+
+
+def test_section_lift_refuses_a_non_finite_point():
+    """Found by the fuzz suite: the ASLIP touchdown lift raised a math domain error."""
+    from hopsim.models import ASLIP
+
+    m = ASLIP()
+    sec = m.sections()["touchdown"]
+    x = np.zeros(len(sec.coords))
+    x[sec.index("theta")] = np.inf
+    with pytest.raises(ParameterError, match="theta = inf"):
+        sec.lift(m.state_names, x)
+
+
+# --------------------------------------------------------------- more boundaries
+
+
+def test_cli_run_refuses_a_tiny_dt_sample(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["run", "slip-stable", "--set", "dt_sample=1e-12", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "dt_sample = 1e-12 s" in err and "max_samples" in err and not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("option", "message"),
+    [(["--rtol", "-1"], "rtol = -1.0"), (["--atol", "nan"], "atol = nan")],
+)
+def test_cli_sweep_refuses_bad_tolerances(option, message, tmp_path, capsys):
+    """Before: --rtol -1 ran the whole sweep; --atol nan blamed the grid."""
+    out = tmp_path / "s"
+    argv = ["sweep", "basin", "--xd", "2:3:2", "--z", "0.25:0.3:2", "--quiet", "--no-figures"]
+    assert main([*argv, *option, "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err and not out.exists()
+
+
+def test_return_map_refuses_bad_tolerances_and_time_limit():
+    with pytest.raises(ParameterError, match=r"rtol = -1\.0"):
+        ReturnMap(SLIP(), "apex", rtol=-1.0)
+    with pytest.raises(ParameterError, match="t_max = inf"):
+        ReturnMap(SLIP(), "apex", t_max=np.inf)
+
+
+def test_continuation_refuses_bad_input():
+    from hopsim.analysis.continuation import continue_family
+
+    with pytest.raises(ParameterError, match="z_c = nan"):
+        continue_family(SLIP(), np.array([3.0, np.nan]), "xd_c")
+    with pytest.raises(ParameterError, match=r"rtol = 0\.0"):
+        continue_family(SLIP(), {"xd_c": 3.0, "z_c": 0.26}, "xd_c", rtol=0.0)
+    with pytest.raises(ParameterError, match="tol = -1"):
+        continue_family(SLIP(), {"xd_c": 3.0, "z_c": 0.26}, "xd_c", tol=-1)
+    with pytest.raises(ParameterError, match="ds_min <= ds <= ds_max"):
+        continue_family(SLIP(), {"xd_c": 3.0, "z_c": 0.26}, "xd_c", ds_max=np.inf)
+
+
+def test_closed_loop_states_are_checked():
+    from hopsim.control import HyonEmuraController, close_loop
+
+    loop = close_loop(Monopod(), HyonEmuraController())
+    with pytest.raises(ParameterError, match="xd_err_int = inf"):
+        loop.state(xd_err_int=np.inf)
+    y = loop.state()
+    with pytest.raises(ParameterError, match="jump = nan"):
+        loop.discrete_state(y, jump=np.nan)
+    z0 = loop.discrete_state(y)
+    z0[0] = np.nan
+    with pytest.raises(ParameterError, match="discrete state z0 has jump = nan"):
+        simulate(loop, y, z0=z0, t_end=0.1)
+
+
+def test_exotic_studies_lift_the_upper_bounds(monkeypatch):
+    from hopsim.params import UNBOUNDED_ENV, unbounded
+
+    with pytest.raises(ParameterError, match=r"g = 2000.0 .* hopsim.params.unbounded\(\)"):
+        SLIP(g=2000.0)
+    with unbounded():
+        m = SLIP(g=2000.0)  # a neutron-star-free but heavy planet
+    assert m.params.g == 2000.0
+    with pytest.raises(ParameterError, match="must be finite"), unbounded():
+        SLIP(g=np.inf)  # finiteness and lower bounds stay
+    monkeypatch.setenv(UNBOUNDED_ENV, "1")
+    assert SLIP(m=1e5).params.m == 1e5

@@ -30,6 +30,7 @@ import numpy as np
 import pyarrow as pa
 
 from ..hybrid import kernel_cache
+from ..hybrid.validation import check_tolerances
 from ..models.slip import DXC as _XD
 from ..models.slip import SLIP
 from ..models.slip import ZC as _Z
@@ -277,6 +278,7 @@ def run_basin(
         raise ParameterError(f"strides must be >= 1, got {strides}")
     if not tol > 0:
         raise ParameterError(f"tol must be > 0, got {tol}")
+    check_tolerances(float(rtol), float(atol))
     params = dict(params or {})
     bad = sorted(set(params) - set(MODEL_PARAMS))
     if bad:

@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..hybrid.validation import check_positive, check_state, check_tolerances
 from ..params import ParameterError
 from .fixed_points import find_fixed_point
 from .return_map import ReturnMap
@@ -814,10 +815,11 @@ def _start_vector(model: Model, section: str, start) -> np.ndarray:
             raise ParameterError(
                 f"start misses {', '.join(missing)}; give all of {', '.join(coords)}"
             )
-        return np.array([float(start[c]) for c in coords])
+        start = [start[c] for c in coords]
     x = np.asarray(start, dtype=float)
     if x.shape != (len(coords),):
         raise ParameterError(f"start must have {len(coords)} entries ({', '.join(coords)})")
+    check_state(x, coords, "start")
     return x
 
 
@@ -918,8 +920,10 @@ def continue_family(
         raise ParameterError(f"direction must be 'both', 'up' or 'down', got {direction!r}")
     if max_points < 1:
         raise ParameterError("max_points must be at least 1")
-    if not 0.0 < ds_min <= ds <= ds_max:
+    if not 0.0 < ds_min <= ds <= ds_max < math.inf:
         raise ParameterError(f"need 0 < ds_min <= ds <= ds_max, got {ds_min}, {ds}, {ds_max}")
+    check_positive("tol", tol)
+    check_tolerances(float(rtol), float(atol))
     x0 = _start_vector(model, section, start)
     hold = tuple(hold)
     prob = _Problem(model, section, x0, along, hold, scales, rtol, atol, method)

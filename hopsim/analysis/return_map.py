@@ -22,7 +22,7 @@ from ..hybrid import kernel_cache
 from ..hybrid.compiled import build_section_map
 from ..hybrid.outcomes import REMEDY, Outcome, Status
 from ..hybrid.sections import Section
-from ..hybrid.validation import STATE_BOUND, check_state
+from ..hybrid.validation import STATE_BOUND, check_positive, check_state, check_tolerances
 from . import return_map_template
 
 if TYPE_CHECKING:
@@ -110,6 +110,8 @@ class ReturnMap:
         self._map = build_section_map(system, sec.guard, disable)
         self.p = model.pack()
         self.rtol, self.atol, self.t_max = float(rtol), float(atol), float(t_max)
+        check_tolerances(self.rtol, self.atol)
+        check_positive("t_max", self.t_max)
         names = model.state_names
         self._compiled = kernel_cache.load(
             return_map_template,

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..hybrid import kernel_cache
 from ..hybrid.system import HybridSystem
+from ..hybrid.validation import check_state
 from ..models.base import Model
 from ..params import ParameterError
 from . import closed_loop_template
@@ -116,14 +117,18 @@ class ClosedLoop(Model):
         own = {k: v for k, v in named.items() if k not in plant_names}
         self._refuse(own, self.controller.state_names, "state coordinate", "discrete_state")
         memory = {**self._memory(y_plant), **own}
-        return np.concatenate([y_plant, [memory[s] for s in self.controller.state_names]])
+        y = np.concatenate([y_plant, [memory[s] for s in self.controller.state_names]])
+        check_state(y, self.state_names)
+        return y
 
     def discrete_state(self, y: np.ndarray, **named: float) -> np.ndarray:
         """The controller's discrete states for a run from ``y`` (the
         controller's starting values, with ``named`` ones)."""
         self._refuse(named, self.discrete_names, "discrete state", "state")
         values = {**self._memory(y), **named}
-        return np.array([float(values[s]) for s in self.discrete_names])
+        z = np.array([float(values[s]) for s in self.discrete_names])
+        check_state(z, self.discrete_names, "discrete state")
+        return z
 
     def _refuse(self, named: dict, known: tuple[str, ...], what: str, other: str) -> None:
         """Raise for names in ``named`` that are not in ``known``."""

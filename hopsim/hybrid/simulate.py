@@ -156,6 +156,7 @@ def simulate(
             f"z0 must have shape ({system.n_discrete},) for {model.name} "
             f"({', '.join(system.discrete_names) or 'no discrete states'}), got {z0.shape}"
         )
+    check_state(z0, system.discrete_names, "discrete state z0")
     p = np.concatenate([model.pack(), z0])  # the discrete state ends p (see .system)
     options = RunOptions(
         t0=t0, t_end=t_end, max_events=max_events, stop_guard=stop_guard,
