@@ -182,10 +182,15 @@ def check_fixed_point(fp) -> str | None:
 
 
 def record(
-    model: str, entry: str, call: Callable[[], Any], check: Callable[[Any], str | None]
+    model: str,
+    entry: str,
+    call: Callable[[], Any],
+    check: Callable[[Any], str | None],
+    inputs: Any = None,
 ) -> Any:
     """Run ``call`` once under the rule: count its ending, raise AssertionError
-    on a hang, an untyped exception or a result that ``check`` rejects."""
+    on a hang, an untyped exception or a result that ``check`` rejects
+    (``inputs`` are shown with the failure)."""
     t = time.perf_counter()
     failure = None
     # a call stuck in compiled code cannot be interrupted: past the hard limit
@@ -217,9 +222,27 @@ def record(
         failure = f"call took {elapsed:.1f} s, beyond the deadline of {DEADLINE:g} s"
     if failure is not None:
         if len(FAILURES) < 50:
-            FAILURES.append({"model": model, "entry": entry, "failure": failure[-2000:]})
+            FAILURES.append(
+                {
+                    "model": model,
+                    "entry": entry,
+                    "failure": failure[-2000:],
+                    "inputs": _show(inputs),
+                }
+            )
         raise AssertionError(f"{model} {entry}: {failure}")
     return result
+
+
+def _show(inputs: Any) -> str:
+    """A readable form of a draw: models by their parameters, arrays as lists."""
+    if isinstance(inputs, (tuple, list)):
+        return "(" + ", ".join(_show(v) for v in inputs) + ")"
+    if isinstance(inputs, np.ndarray):
+        return repr(inputs.tolist())
+    if hasattr(inputs, "params") and hasattr(inputs, "name"):
+        return f"{type(inputs).__name__}({inputs.params!r})"
+    return repr(inputs)[:2000]
 
 
 def ending(result) -> str:

@@ -90,7 +90,7 @@ def test_fuzz_simulate_compiled(name):
     @profile_settings("compiled", name)
     @given(run_inputs(name))
     def draw(inputs):
-        record(name, "compiled", _simulate(*inputs, "compiled"), check_trajectory)
+        record(name, "compiled", _simulate(*inputs, "compiled"), check_trajectory, inputs)
 
     draw()
 
@@ -147,7 +147,7 @@ def test_fuzz_return_map(name):
             rmap = ReturnMap(model, section)
             return rmap.batch(np.array([x, x]))[1] if as_batch else rmap(x)
 
-        record(name, "map", call, check_map_result)
+        record(name, "map", call, check_map_result, (inputs, as_batch))
 
     draw()
 
@@ -169,7 +169,7 @@ def test_fuzz_find_fixed_point(name):
             rmap = ReturnMap(model, section)
             return find_fixed_point(rmap, x, hold=rmap.coords[:n_hold], tol=tol, max_nfev=40)
 
-        record(name, "fixed_point", call, check_fixed_point)
+        record(name, "fixed_point", call, check_fixed_point, (inputs, n_hold, tol))
 
     draw()
 
@@ -208,7 +208,7 @@ def test_fuzz_cli_gaits_find(name):
     @profile_settings("cli", name)
     @given(cli_inputs(name))
     def draw(argv):
-        record(name, "cli", lambda: run_cli(argv), check_exit_code)
+        record(name, "cli", lambda: run_cli(argv), check_exit_code, argv)
 
     draw()
 
