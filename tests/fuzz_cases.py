@@ -47,7 +47,10 @@ DRAWS = {
     "long": {"compiled": 6000, "reference": 800, "map": 2200, "fixed_point": 500, "cli": 500},
 }[PROFILE]
 
-DEADLINE = 60.0  # s per call, generous on a shared machine; a hang is far beyond it
+# s per call: a hang is far beyond it, a long bounded run within it (the
+# default budget of 10^6 integrator steps in one phase takes the ASLIP about
+# 15 s on a shared 2-core machine, e.g. with a torso inertia J = 1e-12 kg m²)
+DEADLINE = 120.0
 HARD_LIMIT = 600.0  # s: a call still running is stuck; the process exits
 TYPED_ERRORS = (ParameterError,)
 
