@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from ..params import ParameterError
 from .compiled import build_kernel
 from .outcomes import REMEDY, Outcome, Status
 from .raw import RawRun, RunOptions
@@ -133,11 +134,11 @@ def simulate(
         int(max_samples),
     )
     if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+        raise ParameterError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     mode0 = system.phase_index(phase or model.initial_phase)
     y0 = model.state() if y0 is None else np.array(y0, dtype=float)
     if y0.shape != (system.n,):
-        raise ValueError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
+        raise ParameterError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
     check_state(y0, system.state_names)
     model.validate_state(y0, mode0)
     check_times(t0, t_end)
@@ -145,14 +146,14 @@ def simulate(
     check_dt_sample(dt_sample)
     check_sample_budget(t0, t_end, dt_sample, max_samples)
     if max_events < 1 or stop_count < 1:
-        raise ValueError("max_events and stop_count must be at least 1")
+        raise ParameterError("max_events and stop_count must be at least 1")
     stop_guard = -1 if stop_at is None else _guard_by_name_or_kind(system, stop_at)
     enabled = np.ones(len(system.guards), dtype=np.bool_)
     for name in disable:
         enabled[system.guard_index(name)] = False
     z0 = model.discrete_state(y0) if z0 is None else np.array(z0, dtype=float)
     if z0.shape != (system.n_discrete,):
-        raise ValueError(
+        raise ParameterError(
             f"z0 must have shape ({system.n_discrete},) for {model.name} "
             f"({', '.join(system.discrete_names) or 'no discrete states'}), got {z0.shape}"
         )

@@ -49,6 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ..params import ParameterError
 from .outcomes import Status
 
 TIE_TIME = 1e-12  # s: roots closer than this count as simultaneous
@@ -171,14 +172,14 @@ class HybridSystem:
             if ph.name == name:
                 return i
         known = ", ".join(ph.name for ph in self.phases)
-        raise ValueError(f"unknown phase {name!r}; known phases: {known}")
+        raise ParameterError(f"unknown phase {name!r}; known phases: {known}")
 
     def guard_index(self, name: str) -> int:
         for i, g in enumerate(self.guards):
             if g.name == name:
                 return i
         known = ", ".join(g.name for g in self.guards)
-        raise ValueError(f"unknown guard {name!r}; known guards: {known}")
+        raise ParameterError(f"unknown guard {name!r}; known guards: {known}")
 
     def guards_of(self, mode: int) -> list[int]:
         name = self.phases[mode].name
