@@ -19,6 +19,7 @@ MAX_LENGTH = 100.0  # m
 MAX_STIFFNESS = 1e8  # N/m (linear) or N m/rad (rotational)
 MAX_DAMPING = 1e6  # N s/m (linear) or N m s/rad (rotational)
 MAX_GRAVITY = 1000.0  # m/s^2
+MAX_FRICTION = 10.0  # friction coefficient (rubber on dry rough ground is about 1)
 
 # An exotic study (a robot on a neutron star, a spring of steel girders) lifts
 # the upper bounds, inside ``with unbounded():`` or for a whole process with

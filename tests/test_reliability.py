@@ -3,6 +3,7 @@ never a hang, a traceback or a half-written report."""
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import json
 import os
@@ -20,7 +21,7 @@ from hopsim.hybrid.outcomes import Status
 from hopsim.hybrid.raw import RunOptions
 from hopsim.hybrid.reference import run_reference
 from hopsim.hybrid.simulate import _run_compiled, simulate
-from hopsim.models import SLIP, Hopper1D, Monopod, PitchingSLIP
+from hopsim.models import MODELS, SLIP, Hopper1D, Monopod, PitchingSLIP
 from hopsim.params import ParameterError
 
 NAN_START = np.array([0, np.nan, 0.26, 0, 0.35, 0, 0.23124, 0])
@@ -466,3 +467,13 @@ def test_exotic_studies_lift_the_upper_bounds(monkeypatch):
         SLIP(g=np.inf)  # finiteness and lower bounds stay
     monkeypatch.setenv(UNBOUNDED_ENV, "1")
     assert SLIP(m=1e5).params.m == 1e5
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_parameter_states_an_upper_bound(name):
+    """Found by the fuzz suite: the ASLIP took l0 = l_nat = 1e300 m and returned
+    an infinite spring energy. A model added to the registry is checked too."""
+    missing = [
+        f.name for f in dataclasses.fields(MODELS[name].ParamsType) if f.metadata.get("max") is None
+    ]
+    assert missing == [], f"{name}: no upper bound on {', '.join(missing)}"

@@ -54,7 +54,17 @@ from ..hybrid.outcomes import Status
 from ..hybrid.roots import first_downcrossing
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase
-from ..params import ParameterError, Params, param
+from ..params import (
+    MAX_FRICTION,
+    MAX_GRAVITY,
+    MAX_INERTIA,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
 from .base import Model
 from .generated import aslip_eqs as eqs
 
@@ -361,24 +371,29 @@ class ASLIPParams(Params):
     lift-off distance r0 of (3.12), the touchdown leg α_f = (l^td, φ^td) of
     (3.4) and the friction coefficient μ_s of (3.11)."""
 
-    m: float = param(27.0, "kg", "torso mass")
-    J: float = param(1.0, "kg m^2", "torso inertia about its COM")
-    L: float = param(0.25, "m", "hip-to-COM spacing")
-    g: float = param(9.81, "m/s^2", "gravitational acceleration")
-    l0: float = param(0.9, "m", "nominal leg length (Table 4.1)")
-    l_nat: float = param(0.91, "m", "uncompressed spring length")
-    k_A: float = param(7578.0, "N/m", "leg spring constant")
+    m: float = param(27.0, "kg", "torso mass", max=MAX_MASS)
+    J: float = param(1.0, "kg m^2", "torso inertia about its COM", max=MAX_INERTIA)
+    L: float = param(0.25, "m", "hip-to-COM spacing", max=MAX_LENGTH)
+    g: float = param(9.81, "m/s^2", "gravitational acceleration", max=MAX_GRAVITY)
+    l0: float = param(0.9, "m", "nominal leg length (Table 4.1)", max=MAX_LENGTH)
+    l_nat: float = param(0.91, "m", "uncompressed spring length", max=MAX_LENGTH)
+    k_A: float = param(7578.0, "N/m", "leg spring constant", max=MAX_STIFFNESS)
     r0: float = param(
         1.2,
         "m",
         "toe-COM distance at lift-off (3.12); above L + l_nat the spring unloads first",
+        max=MAX_LENGTH,
     )
-    l_td: float = param(0.91, "m", "leg length held in flight (3.4); l_nat conserves energy")
+    l_td: float = param(
+        0.91, "m", "leg length held in flight (3.4); l_nat conserves energy", max=MAX_LENGTH
+    )
     phi_td: float = param(
         0.3 - math.pi / 2, "rad", "leg angle to the torso held in flight (3.4)", min=-math.pi,
         strict=False, max=math.pi,
     )  # fmt: skip
-    mu_s: float = param(0.7, "-", "static friction coefficient of (3.11) (P's Thumper value)")
+    mu_s: float = param(
+        0.7, "-", "static friction coefficient of (3.11) (P's Thumper value)", max=MAX_FRICTION
+    )
 
 
 class ASLIP(Model):
