@@ -9,7 +9,12 @@ breaches (hangs, crashes, untyped exceptions, non-finite numbers returned). A
 child killed by a signal is a crash; one stopped by the per-call watchdog
 (``HARD_LIMIT`` in tests/fuzz_cases.py) is a hang.
 
-    python bench/fuzz.py [--profile long] [--out bench/results]
+    python bench/fuzz.py [--profile long] [--out bench/results] [--rounds 10] [--minutes M]
+
+The draws run in ``--rounds`` pytest runs (10), each a fraction of every
+entry of every model with its own random seed, so a run stopped by
+``--minutes`` (as Ctrl-C would; the counts so far, written every 500 draws,
+stay, marked ``stopped_by_time_limit``) has drawn every entry alike.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -71,33 +77,64 @@ def summarise(rows: list[dict]) -> dict:
     return json.loads(json.dumps(models))
 
 
+def _round(env: dict, counts_path: Path, deadline: float | None) -> tuple[int, bool, dict]:
+    """One pytest run of tests/test_fuzz.py: (exit code, stopped by the time
+    limit, its counts)."""
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+    cmd += ["-W", "ignore::UserWarning", str(ROOT / "tests" / "test_fuzz.py")]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env={**env, "HOPSIM_FUZZ_COUNTS": str(counts_path)})
+    timed_out = False
+    try:
+        proc.wait(timeout=None if deadline is None else max(deadline - time.time(), 1.0))
+    except subprocess.TimeoutExpired:  # stop as Ctrl-C would; the counts so far stay
+        timed_out = True
+        proc.send_signal(signal.SIGINT)
+        proc.wait()
+    counts = json.loads(counts_path.read_text()) if counts_path.exists() else {}
+    return proc.returncode, timed_out, counts
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="long", choices=["short", "long"])
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
+    ap.add_argument("--rounds", type=int, default=10, help="the draws split into rounds (10)")
+    ap.add_argument(
+        "--minutes", type=float, default=None, help="stop after this long, keeping the counts"
+    )
     args = ap.parse_args()
+    deadline = None if args.minutes is None else time.time() + 60.0 * args.minutes
+    env = {**os.environ, "HOPSIM_FUZZ": args.profile, "HOPSIM_FUZZ_ROUNDS": str(args.rounds)}
+    rows: list[dict] = []
+    failures: list[dict] = []
+    codes: list[int] = []
+    timed_out = incomplete = False
+    t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        counts_path = Path(tmp) / "counts.json"
-        env = {**os.environ, "HOPSIM_FUZZ": args.profile, "HOPSIM_FUZZ_COUNTS": str(counts_path)}
-        cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
-        cmd += ["-W", "ignore::UserWarning", str(ROOT / "tests" / "test_fuzz.py")]
-        t0 = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=ROOT, env=env, check=False)
-        elapsed = time.perf_counter() - t0
-        counts = json.loads(counts_path.read_text()) if counts_path.exists() else {}
-    models = summarise(counts.get("counts", []))
-    # the watchdog exits with 1 after dumping the stack; pytest's failures also
-    # exit with 1, so a missing final count file tells the two apart
-    stopped = proc.returncode < 0 or not counts.get("complete", False)
+        for k in range(args.rounds):  # every round draws each entry of each model
+            code, timed_out, counts = _round(env, Path(tmp) / f"counts-{k}.json", deadline)
+            codes.append(code)
+            rows += counts.get("counts", [])
+            failures += counts.get("failures", [])
+            incomplete = incomplete or not counts.get("complete", False)
+            if timed_out or (deadline is not None and time.time() > deadline):
+                timed_out = True
+                break
+    elapsed = time.perf_counter() - t0
+    models = summarise(rows)
+    # a round killed by a signal (not by the time limit) crashed; the watchdog
+    # exits with 1 like a failing pytest but leaves its counts incomplete
+    crashed = sum(1 for c in codes if c < 0) - (1 if timed_out and codes[-1] < 0 else 0)
     result = {
         "benchmark": "fuzz suite, tests/test_fuzz.py",
         "profile": args.profile,
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
         "seconds": round(elapsed, 1),
-        "pytest_exit_code": proc.returncode,
-        "crashes": 1 if proc.returncode < 0 else 0,
-        "stopped_early": stopped,
+        "rounds": {"planned": args.rounds, "run": len(codes), "pytest_exit_codes": codes},
+        "crashes": crashed,
+        "stopped_early": timed_out or incomplete,
+        "stopped_by_time_limit": timed_out,
         "total": {
             "draws": sum(m["draws"] for m in models.values()),
             "hangs": sum(m["hangs"] for m in models.values()),
@@ -106,14 +143,14 @@ def main() -> None:
             "bad_results": sum(m["bad_results"] for m in models.values()),
         },
         "models": models,
-        "failures": counts.get("failures", []),
+        "failures": failures,
     }
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "fuzz.json").write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({k: result[k] for k in ("seconds", "crashes", "stopped_early", "total")}))
     for name, m in sorted(models.items()):
         print(f"{name:14s} {m['draws']:6d} draws  outcomes {dict(m['outcomes'])}")
-    sys.exit(0 if proc.returncode == 0 else 1)
+    sys.exit(0 if not failures and crashed == 0 else 1)
 
 
 if __name__ == "__main__":

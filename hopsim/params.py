@@ -20,9 +20,13 @@ MAX_STIFFNESS = 1e8  # N/m (linear) or N m/rad (rotational)
 MAX_DAMPING = 1e6  # N s/m (linear) or N m s/rad (rotational)
 MAX_GRAVITY = 1000.0  # m/s^2
 MAX_FRICTION = 10.0  # friction coefficient (rubber on dry rough ground is about 1)
+# A parameter that must be > 0 must also be at least this (SI units): below it
+# no robot's mass, length, stiffness, inertia or gravity lies, and a spring
+# preload m g / K_r or a stance frequency sqrt(K_r / m) overflows.
+MIN_POSITIVE = 1e-6
 
 # An exotic study (a robot on a neutron star, a spring of steel girders) lifts
-# the upper bounds, inside ``with unbounded():`` or for a whole process with
+# the upper bounds and MIN_POSITIVE, inside ``with unbounded():`` or for a whole process with
 # HOPSIM_UNBOUNDED=1 (the CLI too). Finiteness and the lower bounds still hold.
 UNBOUNDED_ENV = "HOPSIM_UNBOUNDED"
 _unbounded: contextvars.ContextVar[bool] = contextvars.ContextVar("unbounded", default=False)
@@ -30,8 +34,9 @@ _unbounded: contextvars.ContextVar[bool] = contextvars.ContextVar("unbounded", d
 
 @contextlib.contextmanager
 def unbounded() -> Iterator[None]:
-    """Parameter sets made inside accept values above their ``max`` (their
-    other checks stay); numbers that large may overflow energies or forces."""
+    """Parameter sets made inside accept values above their ``max`` and
+    positive ones below :data:`MIN_POSITIVE` (their other checks stay);
+    numbers that far out may overflow energies or forces."""
     token = _unbounded.set(True)
     try:
         yield
@@ -39,7 +44,7 @@ def unbounded() -> Iterator[None]:
         _unbounded.reset(token)
 
 
-def _upper_bounds_apply() -> bool:
+def _bounds_apply() -> bool:
     return not (_unbounded.get() or os.environ.get(UNBOUNDED_ENV, "") not in ("", "0"))
 
 
@@ -75,8 +80,14 @@ class Params:
                         f"{f.name} = {value!r} {unit} is out of range: {f.name} must be "
                         f"{rel} {lo} {unit}".rstrip()
                     )
+                if lo == 0.0 and strict and value < MIN_POSITIVE and _bounds_apply():
+                    raise ParameterError(
+                        f"{f.name} = {value!r} {unit} is too small: {f.name} must be >= "
+                        f"{MIN_POSITIVE:g} {unit} (for an exotic study: "
+                        f"hopsim.params.unbounded() or {UNBOUNDED_ENV}=1)"
+                    )
             hi = f.metadata.get("max")
-            if hi is not None and value > hi and _upper_bounds_apply():
+            if hi is not None and value > hi and _bounds_apply():
                 raise ParameterError(
                     f"{f.name} = {value!r} {unit} is out of range: {f.name} must be <= {hi} "
                     f"{unit} (for an exotic study: hopsim.params.unbounded() or "

@@ -46,6 +46,9 @@ DRAWS = {
     "short": {"compiled": 120, "reference": 12, "map": 100, "fixed_point": 30, "cli": 30},
     "long": {"compiled": 6000, "reference": 800, "map": 2200, "fixed_point": 500, "cli": 500},
 }[PROFILE]
+# bench/fuzz.py splits the long profile into rounds, each with a fraction of the draws
+ROUNDS = int(os.environ.get("HOPSIM_FUZZ_ROUNDS", "1"))
+DRAWS = {entry: max(n // ROUNDS, 1) for entry, n in DRAWS.items()}
 
 # s per call: a hang is far beyond it, a long bounded run within it (the
 # default budget of 10^6 integrator steps in one phase takes the ASLIP about

@@ -21,7 +21,7 @@ from hopsim.hybrid.outcomes import Status
 from hopsim.hybrid.raw import RunOptions
 from hopsim.hybrid.reference import run_reference
 from hopsim.hybrid.simulate import _run_compiled, simulate
-from hopsim.models import MODELS, SLIP, Hopper1D, Monopod, PitchingSLIP
+from hopsim.models import MODELS, SLIP, BodySLIP, Hopper1D, Monopod, PitchingSLIP
 from hopsim.params import ParameterError
 
 NAN_START = np.array([0, np.nan, 0.26, 0, 0.35, 0, 0.23124, 0])
@@ -92,6 +92,17 @@ def test_simulate_refuses_absurd_times_and_tolerances(options, message):
 def test_absurd_parameters_are_refused(model, name, value):
     with pytest.raises(ParameterError, match=rf"{name} = .* must be <="):
         model(**{name: value})
+
+
+@pytest.mark.parametrize(
+    ("model", "name"),
+    [(BodySLIP, "K_r"), (SLIP, "m"), (Monopod, "J_b"), (Hopper1D, "g")],
+)
+def test_tiny_positive_parameters_are_refused(model, name):
+    """Found by the fuzz suite: the body-SLIP with K_r = 1e-300 has an infinite
+    spring preload m g / K_r and returned an infinite E_spring."""
+    with pytest.raises(ParameterError, match=rf"{name} = 1e-300 .* must be >= 1e-06"):
+        model(**{name: 1e-300})
 
 
 def test_return_map_refuses_non_finite_points():
