@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import faulthandler
+import functools
 import io
 import json
 import math
@@ -137,6 +138,20 @@ def option(draw, default: float, plausible, extremes: tuple[float, ...]) -> floa
     if kind < 9:
         return draw(plausible)
     return draw(st.sampled_from(extremes + NON_FINITE))
+
+
+@functools.cache
+def warm(name: str) -> None:
+    """Compile (or load) the kernels of model ``name`` before any call is timed:
+    a cold compile on a loaded machine takes minutes and is no hang."""
+    from hopsim.analysis.return_map import ReturnMap
+    from hopsim.hybrid.simulate import simulate
+
+    m = MODELS[name]()
+    for backend in ("compiled", "reference"):
+        simulate(m, t_end=1e-3, backend=backend)
+    for section in m.sections():
+        ReturnMap(m, section)
 
 
 def model_or_error(model_type, changes: dict[str, float]):

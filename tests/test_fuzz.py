@@ -24,6 +24,7 @@ from fuzz_cases import (
     profile_settings,
     record,
     run_cli,
+    warm,
     write_counts,
 )
 from hypothesis import given
@@ -92,6 +93,7 @@ def test_fuzz_simulate_compiled(name):
     def draw(inputs):
         record(name, "compiled", _simulate(*inputs, "compiled"), check_trajectory, inputs)
 
+    warm(name)
     draw()
 
 
@@ -108,6 +110,7 @@ def test_fuzz_simulate_reference(name):
             name, "reference", _simulate(model, y0, phase, options, "reference"), check_trajectory
         )
 
+    warm(name)
     draw()
 
 
@@ -149,6 +152,7 @@ def test_fuzz_return_map(name):
 
         record(name, "map", call, check_map_result, (inputs, as_batch))
 
+    warm(name)
     draw()
 
 
@@ -171,6 +175,7 @@ def test_fuzz_find_fixed_point(name):
 
         record(name, "fixed_point", call, check_fixed_point, (inputs, n_hold, tol))
 
+    warm(name)
     draw()
 
 
@@ -210,6 +215,7 @@ def test_fuzz_cli_gaits_find(name):
     def draw(argv):
         record(name, "cli", lambda: run_cli(argv), check_exit_code, argv)
 
+    warm(name)
     draw()
 
 
