@@ -98,6 +98,7 @@ def test_fuzz_simulate_compiled(name):
 
 
 @pytest.mark.parametrize("name", MODEL_NAMES)
+@pytest.mark.filterwarnings("ignore:At least one element of `rtol` is too small")
 def test_fuzz_simulate_reference(name):
     """The scipy reference engine, on short runs (it is slow)."""
 
