@@ -488,3 +488,13 @@ def test_every_parameter_states_an_upper_bound(name):
         f.name for f in dataclasses.fields(MODELS[name].ParamsType) if f.metadata.get("max") is None
     ]
     assert missing == [], f"{name}: no upper bound on {', '.join(missing)}"
+
+
+def test_a_run_that_blows_up_returns_only_finite_samples():
+    """Found by the fuzz suite: a monopod stance at rtol = atol = 0.5 blows up;
+    the outcome said non_finite but the samples held NaN. They now end before it."""
+    m = Monopod()
+    y0 = np.array([0.0, -0.003613125, m.params.r0, 0.0, 0.0, 0.015625, 0.0, 0.0, m.params.r0, 0.0])
+    tr = simulate(m, y0, phase="stance", t_end=1.0, rtol=0.5, atol=0.5)
+    assert tr.outcome.status == Status.NON_FINITE
+    assert np.all(np.isfinite(tr.y)) and np.all(np.isfinite(tr.t)) and len(tr.t) == len(tr.y)

@@ -212,10 +212,13 @@ def _guard_by_name_or_kind(system, name: str) -> int:
 
 def _check_finite(traj: Trajectory) -> None:
     """No NaN reaches a report silently: a non-finite sample is a bug or a
-    singularity, and the run says so."""
+    singularity, and the run says so; the samples end before it (e.g. a stance
+    integrated at rtol = atol = 0.5 that blows up, found by the fuzz suite)."""
     if traj.y.size and not np.all(np.isfinite(traj.y)):
         first = int(np.argmax(~np.all(np.isfinite(traj.y), axis=1)))
         traj.outcome = Outcome(
             Status.NON_FINITE,
             f"non-finite state at t = {traj.t[first]:.6g} s; {REMEDY[Status.NON_FINITE]}",
         )
+        traj.t, traj.y, traj.mode = traj.t[:first], traj.y[:first], traj.mode[:first]
+        traj.z = traj.z[:first]
