@@ -38,7 +38,7 @@ from ..hybrid.compiled import build_section_map
 from ..hybrid.outcomes import REMEDY, Outcome, Status
 from ..hybrid.sections import Section
 from ..hybrid.system import no_update
-from ..hybrid.validation import STATE_BOUND, check_state
+from ..hybrid.validation import STATE_BOUND, check_positive, check_state, check_tolerances
 from ..params import ParameterError
 from . import return_map_template
 
@@ -150,6 +150,8 @@ class ReturnMap:
         self.disable = (*observing, *(g for g in disable if g not in observing))
         self._map = build_section_map(system, sec.guard, self.disable)
         self.rtol, self.atol, self.t_max = float(rtol), float(atol), float(t_max)
+        check_tolerances(self.rtol, self.atol)
+        check_positive("t_max", self.t_max)
         names = model.state_names
         self.inputs = tuple(inputs)
         set_p, set_y = self._resolve_inputs()

@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from ..params import ParameterError
 from .compiled import build_kernel
 from .outcomes import REMEDY, Outcome, Status
 from .raw import RawRun, RunOptions
@@ -136,11 +137,11 @@ def simulate(
         int(max_samples),
     )
     if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+        raise ParameterError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     mode0 = system.phase_index(phase or model.initial_phase)
     y0 = model.state() if y0 is None else np.array(y0, dtype=float)
     if y0.shape != (system.n,):
-        raise ValueError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
+        raise ParameterError(f"y0 must have shape ({system.n},) for {model.name}, got {y0.shape}")
     check_state(y0, system.state_names)
     if check_start:
         model.validate_state(y0, mode0)
@@ -149,17 +150,18 @@ def simulate(
     check_dt_sample(dt_sample)
     check_sample_budget(t0, t_end, dt_sample, max_samples)
     if max_events < 1 or stop_count < 1:
-        raise ValueError("max_events and stop_count must be at least 1")
+        raise ParameterError("max_events and stop_count must be at least 1")
     stop_guard = -1 if stop_at is None else _guard_by_name_or_kind(system, stop_at)
     enabled = np.ones(len(system.guards), dtype=np.bool_)
     for name in disable:
         enabled[system.guard_index(name)] = False
     z0 = model.discrete_state(y0) if z0 is None else np.array(z0, dtype=float)
     if z0.shape != (system.n_discrete,):
-        raise ValueError(
+        raise ParameterError(
             f"z0 must have shape ({system.n_discrete},) for {model.name} "
             f"({', '.join(system.discrete_names) or 'no discrete states'}), got {z0.shape}"
         )
+    check_state(z0, system.discrete_names, "discrete state z0")
     p = np.concatenate([model.pack(), z0])  # the discrete state ends p (see .system)
     options = RunOptions(
         t0=t0, t_end=t_end, max_events=max_events, stop_guard=stop_guard,
@@ -219,10 +221,13 @@ def _guard_by_name_or_kind(system, name: str) -> int:
 
 def _check_finite(traj: Trajectory) -> None:
     """No NaN reaches a report silently: a non-finite sample is a bug or a
-    singularity, and the run says so."""
+    singularity, and the run says so; the samples end before it (e.g. a stance
+    integrated at rtol = atol = 0.5 that blows up, found by the fuzz suite)."""
     if traj.y.size and not np.all(np.isfinite(traj.y)):
         first = int(np.argmax(~np.all(np.isfinite(traj.y), axis=1)))
         traj.outcome = Outcome(
             Status.NON_FINITE,
             f"non-finite state at t = {traj.t[first]:.6g} s; {REMEDY[Status.NON_FINITE]}",
         )
+        traj.t, traj.y, traj.mode = traj.t[:first], traj.y[:first], traj.mode[:first]
+        traj.z = traj.z[:first]

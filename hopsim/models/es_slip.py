@@ -43,7 +43,18 @@ from numba import njit
 
 from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
-from ..params import MAX_GRAVITY, MAX_LENGTH, MAX_MASS, MAX_STIFFNESS, ParameterError, Params, param
+from ..params import (
+    MAX_ENERGY,
+    MAX_GAIN,
+    MAX_GRAVITY,
+    MAX_LENGTH,
+    MAX_MASS,
+    MAX_SPEED,
+    MAX_STIFFNESS,
+    ParameterError,
+    Params,
+    param,
+)
 from .base import Model
 from .slip import SLIP
 from .slip import equations as slip
@@ -168,13 +179,18 @@ class ESSLIPParams(Params):
     k: float = param(7578.0, "N/m", "leg spring constant (4.19); ours: k_A", max=MAX_STIFFNESS)
     r0: float = param(1.15, "m", "leg length at touchdown and lift-off (4.21); ours: l0 + L",
                       max=MAX_LENGTH)  # fmt: skip
-    dr: float = param(0.01, "m", "spring pretension Δr (4.19); ours: l_nat − l0", min=None)
-    E_bar: float = param(396.263948739509, "J", "energy set point Ē of (4.14); ours", min=None)
-    K_E: float = param(2.0, "s/m^2", "energy gain K_P^E of (4.14) (P §4.6.3)", strict=False)
+    dr: float = param(0.01, "m", "spring pretension Δr (4.19); ours: l_nat − l0",
+                      min=-MAX_LENGTH, max=MAX_LENGTH)  # fmt: skip
+    E_bar: float = param(396.263948739509, "J", "energy set point Ē of (4.14); ours",
+                         min=-MAX_ENERGY, max=MAX_ENERGY)  # fmt: skip
+    K_E: float = param(2.0, "s/m^2", "energy gain K_P^E of (4.14) (P §4.6.3)", strict=False,
+                      max=MAX_GAIN)  # fmt: skip
     psi_bar: float = param(0.2, "rad", "nominal touchdown angle ψ̄ of (4.15); ours",
                            min=-1.5707963, max=1.5707963)  # fmt: skip
-    xd_bar: float = param(2.402410503915, "m/s", "nominal lift-off speed of (4.15); ours", min=None)
-    K_xd: float = param(0.2, "rad s/m", "speed gain K_ẋ of (4.15) (P §4.6.3)", strict=False)
+    xd_bar: float = param(2.402410503915, "m/s", "nominal lift-off speed of (4.15); ours",
+                          min=-MAX_SPEED, max=MAX_SPEED)  # fmt: skip
+    K_xd: float = param(0.2, "rad s/m", "speed gain K_ẋ of (4.15) (P §4.6.3)", strict=False,
+                       max=MAX_GAIN)  # fmt: skip
 
 
 class ESSLIP(Model):

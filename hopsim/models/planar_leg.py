@@ -140,14 +140,17 @@ def foot_on_ground(alpha: float, alphad: float, r: float, rd: float) -> dict[str
     return {"z_c": r * c, "xd_c": -rd * s - r * alphad * c, "zd_c": rd * c - r * alphad * s}
 
 
-def check_flight_leg(z_c: float, alpha: float, r: float, rd: float, r0: float) -> None:
-    """A flight start: the foot above the ground and the leg at rest at r0."""
+def check_flight_leg(
+    z_c: float, alpha: float, r: float, rd: float, r0: float, rises: bool = False
+) -> None:
+    """A flight start: the foot above the ground (or below it but ``rises``
+    above it in this flight) and the leg at rest at r0."""
     foot = z_c - r0 * math.cos(alpha)
-    if foot < 0.0:
+    if foot < 0.0 and not rises:
         raise ParameterError(
             f"initial state has the foot {-foot:.4g} m below the ground "
-            f"(z_c = {z_c:.4g} m, r0 cos alpha = {r0 * math.cos(alpha):.4g} m); "
-            "raise z_c or change alpha"
+            f"(z_c = {z_c:.4g} m, r0 cos alpha = {r0 * math.cos(alpha):.4g} m) "
+            "and it does not rise above it in this flight; raise z_c or change alpha"
         )
     if r != r0 or rd != 0.0:
         raise ParameterError("in flight the leg is at rest: r must be r0 and rd 0")

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from ...hybrid.outcomes import Status
-from ...hybrid.system import Guard, HybridSystem, Phase, indices
+from ...hybrid.system import START_TOLERANCE, Guard, HybridSystem, Phase, indices
 from ..planar_leg import (
     apex_time,
     com_acceleration,
@@ -60,6 +60,14 @@ GUARDS = (
     Guard.fall("leg_horizontal", "stance", +1, "leg beyond ±π/2 in stance"),
     Guard.fall("leg_collapsed", "stance", -1, "leg compressed below 1 % of r0"),
     Guard.contact_lost(),
+    Guard.fall(
+        "no_foothold",
+        "flight",
+        +1,
+        "no foothold: the apex z_c + ż_c²/2g of this flight lies below the touchdown "
+        "height r0 cos α_TD (the ground for a swinging leg)",
+        at_start=True,
+    ),
 )
 # index constants by name, so they follow the declarations above
 FLIGHT, STANCE = indices(PHASES, "flight", "stance")
@@ -72,6 +80,7 @@ FLIGHT, STANCE = indices(PHASES, "flight", "stance")
     LEG_HORIZONTAL,
     LEG_COLLAPSED,
     CONTACT_LOST,
+    NO_FOOTHOLD,
 ) = indices(
     GUARDS,
     "touchdown",
@@ -82,6 +91,7 @@ FLIGHT, STANCE = indices(PHASES, "flight", "stance")
     "leg_horizontal",
     "leg_collapsed",
     "contact_lost",
+    "no_foothold",
 )
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 INPUT_NAMES = ("f", "tau")  # leg force along r [N], torque on the leg [N m] (S eq. (36))
@@ -135,6 +145,18 @@ def vector_field(mode, t, y, p, dy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def no_foothold(y, p):
+    """The flight rule of the family, > 0 when the leg can never be placed: the
+    top of the flight's parabola H = z_c + ż_c²/(2g) at or below the touchdown
+    height r0 cos α_TD (SLIP, whose leg is held at α_TD in flight, eq. (23)) or
+    the ground (leg swinging). Constant in a ballistic flight, so it is checked
+    where a flight starts: a run start and every lift-off (the SLIP's leg jumps
+    to α_TD there, eq. (25), which may put its foot below the ground for a while)."""
+    height = p[P_FIXED] * p[P_R0] * math.cos(y[AL])
+    return height - (y[ZC] + y[DZC] * y[DZC] / (2.0 * p[P_G])) + 2.0 * START_TOLERANCE
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def actuated_guard(k, t, y, p, u):
     """Guard values with stance inputs u = (f, τ) (they move the ground force); see
     :data:`GUARDS` for their meaning and direction."""
@@ -152,6 +174,8 @@ def actuated_guard(k, t, y, p, u):
         return -math.cos(y[AL])
     if k == LEG_COLLAPSED:
         return y[R] - MIN_LEG_FRACTION * p[P_R0]
+    if k == NO_FOOTHOLD:
+        return no_foothold(y, p)
     # CONTACT_LOST: normal ground force F_N = m (z̈_c + g)
     ddal, ddr, s, c = stance_accelerations(y, p, u[0], u[1])
     return p[P_M] * (com_acceleration(y[DAL], y[R], y[DR], ddal, ddr, s, c)[1] + p[P_G])

@@ -52,6 +52,7 @@ from .equations import (
     _observe,
     actuated_guard,
     dynamics,
+    no_foothold,
 )
 
 
@@ -192,7 +193,10 @@ class _SLIPFamily(Model):
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         pr = self.params
         if mode == FLIGHT:
-            check_flight_leg(y[ZC], y[AL], y[R], y[DR], pr.r0)
+            # one rule with the flight after a lift-off (:func:`.equations.no_foothold`):
+            # the SLIP's foot may start below the ground if it rises above it in this flight
+            rises = bool(self.fixed_angle and y[DZC] > 0.0 and no_foothold(y, self.pack()) < 0.0)
+            check_flight_leg(y[ZC], y[AL], y[R], y[DR], pr.r0, rises)
             if self.fixed_angle and y[DAL] != 0.0:
                 raise ParameterError("the SLIP holds its leg in flight: alphad must be 0")
         else:
