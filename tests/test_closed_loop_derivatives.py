@@ -20,8 +20,8 @@ from hopsim.analysis.event_lqr import design_event_lqr
 from hopsim.analysis.stability import input_jacobians
 from hopsim.analysis.variational import exact_input_jacobian, exact_jacobian
 from hopsim.control import EnergyMomentumController, close_loop
-from hopsim.models import slip
 from hopsim.models.slip import derivatives as sd
+from hopsim.models.slip import equations as slip
 
 MAP_TOL = 1e-6
 GAITS = {
