@@ -52,6 +52,8 @@ class LagrangianSpec:
     Q: tuple[sp.Expr, ...] = ()  # generalized forces, linear in the inputs
     points: dict[str, tuple[sp.Expr, sp.Expr]] = field(default_factory=dict)
     module: str = ""  # dotted name of the generated module
+    # named parts of the energy (e.g. by body), each emitted as energy_<name>(q, qd, p)
+    energies: dict[str, sp.Expr] = field(default_factory=dict)
 
     @property
     def path(self) -> Path:
@@ -209,7 +211,7 @@ COORDINATES = {tuple(str(s) for s in spec.q)!r}
 PARAMETERS = {tuple(str(s) for s in spec.params)!r}
 INPUTS = {tuple(str(s) for s in spec.inputs)!r}
 POINTS = {tuple(spec.points)!r}
-'''
+''' + (f"ENERGIES = {tuple(spec.energies)!r}\n" if spec.energies else "")
     Q, QD, P = ("q", spec.q), ("qd", spec.qd), ("p", spec.params)
     qdd = tuple(sp.Symbol(f"{v}d", real=True) for v in spec.qd)
     U, QDD = ("u", spec.inputs), ("qdd", qdd)
@@ -242,6 +244,8 @@ POINTS = {tuple(spec.points)!r}
                 (Q, QD, QDD, P),
             ),
         ]
+    for name, e in spec.energies.items():
+        funcs.append(_function(spec, f"energy_{name}", f"Energy part {name}.", [e], (), (Q, QD, P)))
     lower = [d.M[i, j] for i in range(n) for j in range(i + 1)]
     rhs = list(d.B * sp.Matrix(list(spec.inputs)) - d.h) if k else list(-d.h)
     funcs.append(

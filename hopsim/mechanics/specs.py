@@ -52,4 +52,93 @@ def aslip() -> LagrangianSpec:
     )
 
 
-SPECS = {"aslip": aslip}
+def thumper() -> LagrangianSpec:
+    """Thumper's unconstrained model, Poulakakis (2009) §5.3.1, (5.6)–(5.15),
+    in q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm, y_cm) with the conventions of
+    THUMPER.md §1: angles clockwise-positive from the vertical, u(a) =
+    (sin a, cos a); ψ = q_Tor + q_LA the leg angle, the thigh at ψ + q_LS and
+    the shin at ψ − q_LS (absolute, as (5.7) needs: P_NOTES E9).
+
+    Bodies relative to the hip: torso COM L_T u(q_Tor); thigh COM −c_Th
+    u(ψ + q_LS); knee −d u(ψ + q_LS); shin COM knee − c_Sh u(ψ − q_LS); toe
+    knee − d u(ψ − q_LS). The hip is placed so that the mass-weighted bodies
+    have their centre at (x_cm, y_cm), so D_e = blkdiag(A(q_s), m I₂) (5.9).
+    K_e = K^link + K^tr (5.7), K^tr = ½ q̇_trᵀ diag(J_LA, J_LS, J_mLS) q̇_tr on
+    q_tr = (q_LA, q_LS, q_mLS), the pulley rates relative to the torso as in
+    (B.3). V_e = m g y_cm + ½ k_T θ_B² with θ_B = μ1 q_LS − μ2 q_mLS
+    (5.4), (5.10)–(5.11); the spring is unilateral (θ_B ≤ 0), which the model's
+    phases enforce (stopper impact at θ_B = 0), not the Lagrangian. Inputs
+    (5.14): u_LA through the rigid leg-angle path, n_LA u_LA on q_LA; u_LS on the
+    motor shaft q_mLS."""
+    qla, qls, qmls, qtor, xcm, ycm = q = sp.symbols("q_LA q_LS q_mLS q_Tor x_cm y_cm", real=True)
+    qd = sp.symbols("q_LAd q_LSd q_mLSd q_Tord x_cmd y_cmd", real=True)
+    qlad, qlsd, qmlsd, qtord, _xcmd, _ycmd = qd
+    params = sp.symbols(
+        "m_Tor J_Tor L_T m_Th J_Th c_Th m_Sh J_Sh c_Sh d J_LA J_LS J_mLS k_T mu1 mu2 n_LA g",
+        positive=True,
+    )
+    m_t, j_t, l_t, m_th, j_th, c_th, m_sh, j_sh, c_sh, d, j_la, j_ls, j_mls, k_t, mu1, mu2 = params[
+        :16
+    ]
+    n_la, g = params[16:]
+    u_la, u_ls = inputs = sp.symbols("u_LA u_LS", real=True)
+
+    def unit(a):
+        return sp.Matrix([sp.sin(a), sp.cos(a)])
+
+    psi = qtor + qla
+    r_tor = l_t * unit(qtor)
+    r_th = -c_th * unit(psi + qls)
+    r_knee = -d * unit(psi + qls)
+    r_sh = r_knee - c_sh * unit(psi - qls)
+    r_toe = r_knee - d * unit(psi - qls)
+    m = m_t + m_th + m_sh
+    hip = sp.Matrix([xcm, ycm]) - (m_t * r_tor + m_th * r_th + m_sh * r_sh) / m
+
+    def vel(pos):
+        return sp.Matrix([total_derivative(c, q, qd, (0,) * 6) for c in pos])
+
+    def trans(mass, pos):
+        v = vel(pos)
+        return mass * (v[0] ** 2 + v[1] ** 2) / 2
+
+    k_torso = trans(m_t, hip + r_tor) + j_t * qtord**2 / 2
+    k_links = (
+        trans(m_th, hip + r_th)
+        + j_th * (qtord + qlad + qlsd) ** 2 / 2
+        + trans(m_sh, hip + r_sh)
+        + j_sh * (qtord + qlad - qlsd) ** 2 / 2
+    )
+    k_tr = (j_la * qlad**2 + j_ls * qlsd**2 + j_mls * qmlsd**2) / 2  # (B.3)
+    theta_b = mu1 * qls - mu2 * qmls  # (5.4)
+    v_spring = k_t * theta_b**2 / 2  # (5.5)
+    v_grav = m * g * ycm
+    return LagrangianSpec(
+        name="thumper",
+        source="Poulakakis (2009) §5.3.1, eq. (5.6)-(5.15) with (5.1)-(5.5), App. B",
+        spec="hopsim.mechanics.specs.thumper",
+        q=q,
+        qd=qd,
+        params=params,
+        T=k_torso + k_links + k_tr,
+        V=v_grav + v_spring,
+        inputs=inputs,
+        Q=(n_la * u_la, sp.S.Zero, u_ls, sp.S.Zero, sp.S.Zero, sp.S.Zero),
+        points={
+            "toe": tuple(hip + r_toe),
+            "hip": tuple(hip),
+            "knee": tuple(hip + r_knee),
+            "torso": tuple(hip + r_tor),
+        },
+        module="hopsim.models.generated.thumper_eqs",
+        energies={
+            "torso": k_torso,
+            "links": k_links,
+            "transmission": k_tr,
+            "spring": v_spring,
+            "gravity": v_grav,
+        },
+    )
+
+
+SPECS = {"aslip": aslip, "thumper": thumper}
