@@ -9,9 +9,10 @@ from .es_slip import ESSLIP
 from .hopper1d import Hopper1D
 from .monopod import Monopod
 from .slip import SLIP, BodySLIP, PitchingSLIP
+from .thumper import Thumper
 
 MODELS: dict[str, type[Model]] = {
-    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP, ESSLIP)
+    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP, ESSLIP, Thumper)
 }
 
 

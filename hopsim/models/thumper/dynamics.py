@@ -1,0 +1,275 @@
+"""Thumper's hybrid dynamics, compiled: flight and stance as constrained
+versions of the unconstrained 6-DOF model (5.6)–(5.15), the touchdown and the
+hard-stop impacts, and the guards.
+
+Every phase integrates the full q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm, y_cm)
+and its rates. A phase's holonomic constraints c(q) = 0 (Jacobian E, so that
+E q̇ = 0 and E q̈ + Ė q̇ = 0) enter by Lagrange multipliers: with the generated
+M(q), h(q, q̇), B (:mod:`..generated.thumper_eqs`)
+
+    [ M  −Eᵀ ] [ q̈ ]   [ B u − h ]
+    [ E   0  ] [ λ  ] = [ −Ė q̇   ],
+
+solved numerically (pivoted elimination; no symbolic inverse). This is the
+reduced model of P written in the full coordinates:
+
+* flight (5.16)–(5.33): the spring locked at θ_B = 0, q_mLS = μ q_LS with
+  μ = μ1/μ2, E_f = [0 −μ 1 0 0 0] (5.18), (5.78); 5 DOF;
+* stance (5.34)–(5.60): the toe pinned, E_s = ∂p_toe/∂q_e; 4 DOF. λ is then
+  the ground reaction on the toe, F_toe = (F^T, F^N) — the corrected (5.57)
+  (P_NOTES E11), equal to m (ẍ_cm, ÿ_cm + g) because D_e = blkdiag(A, m I₂).
+
+Impacts (rigid, inelastic; the same block system with b = (M q̇⁻, 0)):
+
+* touchdown (5.62)–(5.76): the toe comes to rest, the spring free; the impulse
+  on the toe is F↑ = m (v_cm⁺ − v_cm⁻) (5.73);
+* hard stop (5.77)–(5.87) at θ_B = 0 in stance: E_f q̇⁺ = 0, v_cm unchanged
+  (5.87), impulse F_stopper↑ = −E_f q̇⁻/ν (5.85)–(5.86).
+
+Their validity checks (Remarks 5.5, 5.6; and THUMPER.md's θ̇_B⁺ ≤ 0) are kept
+in four record slots of the state, read by start-violation guards of the phase
+that follows (so an invalid impact ends the run as an outcome with a reason).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..generated import thumper_eqs as eqs
+
+N_Q = 6
+Q_LA, Q_LS, Q_MLS, Q_TOR, X_CM, Y_CM = range(N_Q)
+# record slots: touchdown impulse (F↑T, F↑N), spring check, toe-rate check
+CHK_T, CHK_N, CHK_B, CHK_TOE = range(2 * N_Q, 2 * N_Q + 4)
+N_STATE = 2 * N_Q + 4
+COORDS = eqs.COORDINATES
+STATE_NAMES = (
+    *COORDS,
+    *(c + "d" for c in COORDS),
+    "chk_FT",
+    "chk_FN",
+    "chk_spring",
+    "chk_toe_rate",
+)
+N_EQ = len(eqs.PARAMETERS)  # the generated module's parameters come first
+P_MU1, P_MU2, P_G = 14, 15, 17
+P_MU_S, P_ULA_MAX, P_ULS_MAX = N_EQ, N_EQ + 1, N_EQ + 2
+N_P = N_EQ + 3
+assert eqs.PARAMETERS[P_MU1] == "mu1" and eqs.PARAMETERS[P_MU2] == "mu2"
+assert eqs.PARAMETERS[P_G] == "g"
+
+FLIGHT, STANCE = 0, 1
+NO_INPUT = (0.0, 0.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def spring_deflection(q, p):
+    """θ_B = μ1 q_LS − μ2 q_mLS (5.4); admissible θ_B ≤ 0."""
+    return p[P_MU1] * q[Q_LS] - p[P_MU2] * q[Q_MLS]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def flight_constraint(p):
+    """E_f = [0 −μ 1 0 0 0] (5.18), (5.78): q̇_mLS = μ q̇_LS, μ = μ1/μ2."""
+    e = np.zeros((1, N_Q))
+    e[0, Q_LS] = -p[P_MU1] / p[P_MU2]
+    e[0, Q_MLS] = 1.0
+    return e
+
+
+@njit(cache=True, error_model="numpy")
+def constrained(mode, q, qd, p, u):
+    """(q̈, λ) of the phase ``mode``: the multiplier system of the module
+    docstring. Flight: λ (1) the locked spring's torque on the motor shaft;
+    stance: λ (2) the ground reaction (F^T, F^N) on the toe."""
+    M = eqs.mass_matrix(q, p)
+    rhs = eqs.input_matrix(q, p) @ np.array([u[0], u[1]]) - eqs.bias(q, qd, p)
+    if mode == FLIGHT:
+        E = flight_constraint(p)
+        bias = np.zeros(1)
+    else:
+        E = eqs.toe_jacobian(q, p)
+        bias = eqs.toe_bias(q, qd, p)
+    k = E.shape[0]
+    A = np.zeros((N_Q + k, N_Q + k))
+    b = np.zeros(N_Q + k)
+    A[:N_Q, :N_Q] = M
+    A[:N_Q, N_Q:] = -E.T
+    A[N_Q:, :N_Q] = E
+    b[:N_Q] = rhs
+    b[N_Q:] = -bias
+    x = eqs.solve(A, b)
+    return x[:N_Q], x[N_Q:]
+
+
+@njit(cache=True, error_model="numpy")
+def impact(q, qd_minus, p, E):
+    """(q̇⁺, Λ): [M −Eᵀ; E 0] (q̇⁺, Λ) = (M q̇⁻, 0), the rigid impact with the
+    velocity constraints E q̇⁺ = 0 (so M (q̇⁺ − q̇⁻) = Eᵀ Λ)."""
+    M = eqs.mass_matrix(q, p)
+    k = E.shape[0]
+    A = np.zeros((N_Q + k, N_Q + k))
+    b = np.zeros(N_Q + k)
+    A[:N_Q, :N_Q] = M
+    A[:N_Q, N_Q:] = -E.T
+    A[N_Q:, :N_Q] = E
+    b[:N_Q] = M @ qd_minus
+    x = eqs.solve(A, b)
+    return x[:N_Q], x[N_Q:]
+
+
+@njit(cache=True, error_model="numpy")
+def touchdown_impact(q, qd_minus, p):
+    """Δ_f→s (5.62)–(5.76): q̇⁺ with the toe at rest (spring free) and the
+    impulse (F↑T, F↑N) = m (v_cm⁺ − v_cm⁻) (5.73) on the toe."""
+    return impact(q, qd_minus, p, eqs.toe_jacobian(q, p))
+
+
+@njit(cache=True, error_model="numpy")
+def stopper_impact(q, qd_minus, p):
+    """The hard stop at θ_B = 0 (5.77)–(5.87): q̇⁺ with E_f q̇⁺ = 0 and the
+    stopper impulse F_stopper↑ = −E_f q̇⁻/ν (> 0 when the stop pushes)."""
+    qd_plus, lam = impact(q, qd_minus, p, flight_constraint(p))
+    return qd_plus, lam[0]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def split(y):
+    return y[:N_Q], y[N_Q : 2 * N_Q]
+
+
+@njit(cache=True, error_model="numpy")
+def dynamics(mode, t, y, p, u, dy):
+    """ẏ of flight or stance with inputs u = (u_LA, u_LS); record slots held."""
+    q, qd = split(y)
+    qdd, _ = constrained(mode, q, qd, p, u)
+    dy[:] = 0.0
+    dy[:N_Q] = qd
+    dy[N_Q : 2 * N_Q] = qdd
+
+
+@njit(cache=True, error_model="numpy")
+def vector_field(mode, t, y, p, dy):
+    """The passive Thumper: :func:`dynamics` with u = 0."""
+    dynamics(mode, t, y, p, NO_INPUT, dy)
+
+
+@njit(cache=True, error_model="numpy")
+def ground_reaction(y, p, u):
+    """(F^T, F^N) on the toe in stance: the multiplier λ, the corrected (5.57)."""
+    q, qd = split(y)
+    _, lam = constrained(STANCE, q, qd, p, u)
+    return lam[0], lam[1]
+
+
+(
+    TOUCHDOWN,
+    COM_GROUND,
+    TORSO_FLIGHT,
+    KNEE_FLIGHT,
+    STOPPER_PULLS,
+    TOE_SINKS,
+    STOPPER,
+    HIP_GROUND,
+    TORSO_STANCE,
+    KNEE_STANCE,
+    IMPULSE_PULLS,
+    IMPULSE_SLIPS,
+    IMPACT_EXTENDS,
+    CONTACT_LOST,
+    FRICTION_CONE,
+) = range(15)
+
+
+@njit(cache=True, error_model="numpy")
+def actuated_guard(k, t, y, p, u):
+    """Guard values with inputs u = (u_LA, u_LS); see the model's GUARDS."""
+    q, _qd = split(y)
+    if k == TOUCHDOWN:
+        return eqs.toe_position(q, p)[1]
+    if k == COM_GROUND:
+        return q[Y_CM]
+    if k in (TORSO_FLIGHT, TORSO_STANCE):
+        return math.cos(q[Q_TOR])
+    if k in (KNEE_FLIGHT, KNEE_STANCE):  # the knee straight, q_LS = 0 (5.3)
+        return q[Q_LS]
+    if k == STOPPER_PULLS:  # Remark 5.6: F_stopper↑ > 0
+        return y[CHK_B]
+    if k == TOE_SINKS:  # Remark 5.6: ṗ_toe^v⁺ > 0
+        return y[CHK_TOE]
+    if k == STOPPER:  # θ_B reaches 0 from below
+        return spring_deflection(q, p)
+    if k == HIP_GROUND:
+        return eqs.hip_position(q, p)[1]
+    if k == IMPULSE_PULLS:  # Remark 5.5: F↑N > 0
+        return y[CHK_N]
+    if k == IMPULSE_SLIPS:  # Remark 5.5: |F↑T| ≤ μ_s F↑N
+        return p[P_MU_S] * y[CHK_N] - abs(y[CHK_T])
+    if k == IMPACT_EXTENDS:  # THUMPER.md: the touchdown must not extend the spring
+        return y[CHK_B]
+    f_t, f_n = ground_reaction(y, p, u)
+    if k == CONTACT_LOST:  # (5.58)
+        return f_n
+    return p[P_MU_S] * f_n - abs(f_t)  # FRICTION_CONE, (5.59)
+
+
+@njit(cache=True, error_model="numpy")
+def guard(k, t, y, p):
+    """Guard values of the passive Thumper."""
+    return actuated_guard(k, t, y, p, NO_INPUT)
+
+
+@njit(cache=True, error_model="numpy")
+def reset(k, t, y, p, out):
+    """Touchdown: Δ_f→s, recording (F↑T, F↑N) and −θ̇_B⁺. Hard stop: the
+    stopper impact, q_mLS := μ q_LS (θ_B = 0 exactly), recording F_stopper↑
+    and ṗ_toe^v⁺."""
+    out[:] = y
+    q, qd = split(y)
+    if k == TOUCHDOWN:
+        qd_plus, lam = touchdown_impact(q, qd, p)
+        out[N_Q : 2 * N_Q] = qd_plus
+        out[CHK_T], out[CHK_N] = lam[0], lam[1]
+        out[CHK_B] = -spring_deflection(qd_plus, p)  # −θ̇_B⁺ (θ_B is linear in q)
+        out[CHK_TOE] = 0.0
+    elif k == STOPPER:
+        qd_plus, f_stop = stopper_impact(q, qd, p)
+        out[Q_MLS] = p[P_MU1] / p[P_MU2] * q[Q_LS]
+        out[N_Q : 2 * N_Q] = qd_plus
+        out[CHK_T], out[CHK_N] = 0.0, 0.0
+        out[CHK_B] = f_stop
+        out[CHK_TOE] = eqs.toe_velocity(out[:N_Q], qd_plus, p)[1]
+
+
+@njit(cache=True, error_model="numpy")
+def energy_parts(y, p):
+    """(torso, links, transmission, spring, gravity): the generated parts of
+    K_e (5.7) and V_e (5.10)–(5.11)."""
+    q, qd = split(y)
+    return (
+        eqs.energy_torso(q, qd, p),
+        eqs.energy_links(q, qd, p),
+        eqs.energy_transmission(q, qd, p),
+        eqs.energy_spring(q, qd, p),
+        eqs.energy_gravity(q, qd, p),
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def observe(y, mode, p, u):
+    """Per sample: the five energy parts, (F^T, F^N) in stance, θ_B, toe (x, y)."""
+    n = y.shape[0]
+    out = np.zeros((n, 10))
+    for i in range(n):
+        yi = y[i]
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = energy_parts(yi, p)
+        if mode[i] == STANCE:
+            out[i, 5], out[i, 6] = ground_reaction(yi, p, (u[i, 0], u[i, 1]))
+        q = yi[:N_Q]
+        out[i, 7] = spring_deflection(q, p)
+        toe = eqs.toe_position(q, p)
+        out[i, 8], out[i, 9] = toe[0], toe[1]
+    return out

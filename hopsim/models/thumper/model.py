@@ -1,0 +1,191 @@
+"""The Thumper model: phases, guards, parameters, states and observables."""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from ...hybrid.outcomes import Status
+from ...hybrid.system import Guard, HybridSystem, Phase
+from ...params import ParameterError
+from ..base import Model
+from ..generated import thumper_eqs as eqs
+from . import dynamics as dyn
+from .params import ThumperParams
+
+PHASES = (
+    Phase("flight", max_duration=60.0, overrun=Status.NO_TOUCHDOWN),
+    Phase("stance", max_duration=60.0, overrun=Status.STUCK),
+)
+
+
+def _check(name: str, phase: str, outcome: Status, description: str) -> Guard:
+    """An impact validity check: a terminal guard on a record slot, violated
+    only at its phase's start (the slot is constant during the phase)."""
+    return Guard(name, phase, -1, None, outcome=outcome, start_violation=outcome,
+                 description=description)  # fmt: skip
+
+
+GUARDS = (  # order = the indices of dynamics.actuated_guard
+    Guard("touchdown", "flight", -1, "stance", description="toe height reaches 0"),
+    Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
+    Guard.fall("torso_flight", "flight", -1, "torso pitched past horizontal", at_start=True),
+    Guard.fall("knee_flight", "flight", +1, "knee straight (q_LS = 0)"),
+    _check("stopper_pulls", "flight", Status.FELL, "hard-stop impulse not > 0 (Remark 5.6)"),
+    _check("toe_sinks", "flight", Status.FELL, "toe not rising after the hard stop (Remark 5.6)"),
+    Guard(
+        "stopper",
+        "stance",
+        +1,
+        "flight",
+        kind="liftoff",
+        description="spring back at its hard stop, theta_B = 0 (5.77)",
+    ),
+    Guard.fall("hip_ground", "stance", -1, "hip below ground"),
+    Guard.fall("torso_stance", "stance", -1, "torso pitched past horizontal", at_start=True),
+    Guard.fall("knee_stance", "stance", +1, "knee straight (q_LS = 0)"),
+    _check(
+        "impulse_pulls",
+        "stance",
+        Status.CONTACT_LOST,
+        "touchdown impulse would pull on the ground (Remark 5.5)",
+    ),
+    _check(
+        "impulse_slips",
+        "stance",
+        Status.SLIPPED,
+        "touchdown impulse outside the friction cone (Remark 5.5)",
+    ),
+    _check(
+        "impact_extends_spring",
+        "stance",
+        Status.FELL,
+        "touchdown impact would extend the spring past its stop",
+    ),
+    Guard.contact_lost(),
+    Guard.friction_cone(),
+)
+
+SYSTEM = HybridSystem(
+    name="thumper",
+    state_names=dyn.STATE_NAMES,
+    phases=PHASES,
+    guards=GUARDS,
+    vector_field=dyn.vector_field,
+    guard=dyn.guard,
+    reset=dyn.reset,
+)
+assert [g.name for g in GUARDS][dyn.FRICTION_CONE] == "friction_cone"
+
+
+class Thumper(Model):
+    """Thumper (Poulakakis 2009, ch. 5, App. B): torso, thigh and shin, the
+    cable-differential transmission with a unilateral series spring on the leg
+    shape, ground and hard-stop impacts. Inputs u = (u_LA, u_LS) (5.14)."""
+
+    name = "thumper"
+    title = "Thumper, torso and two-link leg with a compliant transmission"
+    source = "Poulakakis (2009) ch. 5, eq. (5.1)-(5.87), App. B"
+    ParamsType = ThumperParams
+    system = SYSTEM
+    conservative = False  # impacts dissipate; each phase conserves energy for u = 0
+    input_names = ("u_LA", "u_LS")
+    input_rates: ClassVar[dict[str, str]] = {"u_LA": "q_LAd", "u_LS": "q_mLSd"}
+    dynamics = staticmethod(dyn.dynamics)
+    actuated_guard = staticmethod(dyn.actuated_guard)
+    param_slots = (*eqs.PARAMETERS, "mu_s", "u_LA_max", "u_LS_max")
+
+    def pack(self) -> np.ndarray:
+        pr = self.params
+        return np.array([float(getattr(pr, n)) for n in self.param_slots])
+
+    @property
+    def mu(self) -> float:
+        """μ = μ1/μ2 (5.16): q_mLS = μ q_LS with the spring at its stop."""
+        return self.params.mu1 / self.params.mu2
+
+    def flight_state(
+        self,
+        q_LA: float,
+        q_LS: float,
+        q_Tor: float,
+        x_cm: float,
+        y_cm: float,
+        rates: tuple[float, float, float, float, float] = (0.0,) * 5,
+    ) -> np.ndarray:
+        """Full state of a flight configuration q_f with rates q̇_f (spring at
+        its stop, q_mLS = μ q_LS)."""
+        q = [q_LA, q_LS, self.mu * q_LS, q_Tor, x_cm, y_cm]
+        r = rates
+        qd = [r[0], r[1], self.mu * r[1], r[2], r[3], r[4]]
+        return np.array(q + qd + [0.0, 0.0, 0.0, 1.0])
+
+    def leg_shape(self, length: float) -> float:
+        """q_LS < 0 (knee ahead) of a hip–toe distance l = 2 d cos q_LS (5.3)."""
+        return -math.acos(length / (2.0 * self.params.d))
+
+    def default_state(self) -> dict[str, float]:
+        """An apex at 1.5 m/s: torso upright, leg 0.9 m long with the toe ahead
+        (ψ = −0.3 rad), the toe 5 cm above the ground."""
+        q_ls, q_la = self.leg_shape(0.9), -0.3
+        y = self.flight_state(q_la, q_ls, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0, 1.5, 0.0))
+        y[dyn.Y_CM] = 0.05 - eqs.toe_position(y[: dyn.N_Q], self.pack())[1]
+        return dict(zip(self.state_names, y, strict=True))
+
+    def validate_state(self, y: np.ndarray, mode: int) -> None:
+        p = self.pack()
+        q, qd = y[: dyn.N_Q], y[dyn.N_Q : 2 * dyn.N_Q]
+        if not q[dyn.Q_LS] < 0.0:
+            raise ParameterError(f"q_LS must be < 0 (knee ahead, THUMPER.md), got {q[1]:.4g}")
+        toe = eqs.toe_position(q, p)
+        if mode == dyn.FLIGHT:
+            if toe[1] < 0.0:
+                raise ParameterError(f"initial state has the toe {-toe[1]:.4g} m below ground")
+            if abs(dyn.spring_deflection(q, p)) > 1e-9 or abs(dyn.spring_deflection(qd, p)) > 1e-9:
+                raise ParameterError(
+                    "in flight the spring is at its stop (5.16): q_mLS = mu q_LS and "
+                    "q_mLSd = mu q_LSd; use Thumper.flight_state"
+                )
+            return
+        v = eqs.toe_velocity(q, qd, p)
+        if max(abs(toe[1]), abs(v[0]), abs(v[1])) > 1e-9:
+            raise ParameterError("stance start: the toe must be on the ground and at rest")
+        if dyn.spring_deflection(q, p) > 1e-12:
+            raise ParameterError("theta_B > 0: the spring is past its hard stop (5.4)")
+
+    def observables(
+        self, y: np.ndarray, mode: np.ndarray, u: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """Energies by part (torso, links, transmission, spring, gravity), the
+        ground reaction (F^T, F^N) (corrected (5.57)) in stance, the spring
+        deflection θ_B (5.4) and the toe."""
+        y = np.ascontiguousarray(y, dtype=float)
+        mode = np.asarray(mode, dtype=np.int64)
+        u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
+        o = dyn.observe(y, mode, self.pack(), u)
+        return {
+            "E_torso": o[:, 0],
+            "E_links": o[:, 1],
+            "E_transmission": o[:, 2],
+            "E_spring": o[:, 3],
+            "E_grav": o[:, 4],
+            "E_total": o[:, :5].sum(axis=1),
+            "F_T": o[:, 5],
+            "F_N": o[:, 6],
+            "theta_B": o[:, 7],
+            "x_foot": o[:, 8],
+            "z_foot": o[:, 9],
+        }
+
+    def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        q, p = np.ascontiguousarray(y[: dyn.N_Q]), self.pack()
+        hip = eqs.hip_position(q, p)
+        return {
+            "com": np.array([q[dyn.X_CM], q[dyn.Y_CM]]),
+            "hip": hip,
+            "torso_top": hip + 2.0 * (eqs.torso_position(q, p) - hip),
+            "knee": eqs.knee_position(q, p),
+            "foot": eqs.toe_position(q, p),
+        }

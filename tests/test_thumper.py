@@ -1,0 +1,181 @@
+"""Thumper (Poulakakis 2009 ch. 5): the generated unconstrained model, the
+constrained flight and stance, the touchdown and hard-stop impacts against
+their closed forms, and the invariants of issue 12 (toe at rest after
+touchdown, COM velocity kept and θ̇_B⁺ = 0 at the hard stop, kinetic energy
+never gained at an impact, flight angular momentum conserved for any torques,
+energy conserved for u = 0 within every phase)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from hopsim import simulate
+from hopsim.models.generated import thumper_eqs as eqs
+from hopsim.models.thumper import PARAMETER_SETS, Thumper, ThumperParams
+from hopsim.models.thumper import dynamics as dyn
+
+RNG = np.random.default_rng(12)
+N = dyn.N_Q
+
+
+@pytest.fixture(scope="module")
+def model():
+    return Thumper()
+
+
+@pytest.fixture(scope="module")
+def p(model):
+    return model.pack()
+
+
+@pytest.fixture(scope="module")
+def passive_run(model):
+    """u = 0 from the default apex: flight, touchdown, stance, hard stop, flight."""
+    return simulate(model, model.state(), phase="flight", t_end=1.0, dt_sample=1e-3)
+
+
+def random_state(model, p):
+    q = np.array([-0.2, model.leg_shape(0.85), 0.0, 0.1, 0.3, 0.0])
+    q += RNG.uniform(-0.1, 0.1, N) * np.array([1, 1, 0, 1, 1, 0])
+    q[dyn.Q_MLS] = model.mu * q[dyn.Q_LS] + RNG.uniform(-3.0, 0.0)  # θ_B ≥ 0 in q_mLS
+    q[dyn.Y_CM] -= eqs.toe_position(q, p)[1]  # toe on the ground
+    return q, RNG.uniform(-1.0, 1.0, N)
+
+
+def kinetic(q, qd, p):
+    return 0.5 * qd @ eqs.mass_matrix(q, p) @ qd
+
+
+def test_standin_parameters_state_their_provenance():
+    """Every value of the named set says whether P gives it (G) or it stands in (SI)."""
+    assert PARAMETER_SETS["standin"] == ThumperParams()
+    for name in ThumperParams.names():
+        doc = ThumperParams.__dataclass_fields__[name].metadata["doc"]
+        assert "G " in doc or "G:" in doc or "SI" in doc, name
+    assert Thumper().mu == pytest.approx(31.57, abs=0.005)  # (5.16)
+
+
+def test_mass_matrix_is_block_diagonal_5_9(model, p):
+    """D_e = blkdiag(A(q_s), m I₂) (5.9), A independent of (x_cm, y_cm), and
+    the kinetic energy is ½ q̇ᵀ D_e q̇."""
+    q, qd = random_state(model, p)
+    M = eqs.mass_matrix(q, p)
+    m = p[0] + p[3] + p[6]
+    np.testing.assert_allclose(M[4:, 4:], m * np.eye(2), atol=1e-12)
+    np.testing.assert_allclose(M[:4, 4:], 0.0, atol=1e-12)
+    shifted = q.copy()
+    shifted[4:] += (0.7, -0.2)
+    np.testing.assert_allclose(eqs.mass_matrix(shifted, p), M, atol=1e-12)
+    np.testing.assert_allclose(eqs.kinetic_energy(q, qd, p), kinetic(q, qd, p), rtol=1e-12)
+    parts = sum(f(q, qd, p) for f in (eqs.energy_torso, eqs.energy_links, eqs.energy_transmission))
+    assert parts == pytest.approx(eqs.kinetic_energy(q, qd, p), rel=1e-12)
+
+
+def test_stance_ground_reaction_is_corrected_5_57(model, p):
+    """The multiplier of the pinned toe is F_toe = m (ẍ_cm, ÿ_cm + g), the
+    corrected (5.57) (P_NOTES E11), for any inputs; the toe stays at rest."""
+    q, qd = random_state(model, p)
+    qd -= np.linalg.lstsq(eqs.toe_jacobian(q, p), eqs.toe_velocity(q, qd, p), rcond=None)[0]
+    u = (4.0, -7.0)
+    qdd, lam = dyn.constrained(dyn.STANCE, q, qd, p, u)
+    m, g = p[0] + p[3] + p[6], p[dyn.P_G]
+    np.testing.assert_allclose(lam, m * np.array([qdd[4], qdd[5] + g]), rtol=1e-10)
+    np.testing.assert_allclose(eqs.toe_acceleration(q, qd, qdd, p), 0.0, atol=1e-10)
+
+
+def test_touchdown_impact_5_62_5_76(model, p):
+    """Toe at rest after touchdown, impulse m (v_cm⁺ − v_cm⁻) (5.73), q̇_mLS
+    unchanged (the spring isolates the motor shaft, P_NOTES G6), and the
+    kinetic-energy loss is the closed form ½ Δq̇ᵀ M Δq̇ > 0."""
+    q, qd = random_state(model, p)
+    qd_plus, lam = dyn.touchdown_impact(q, qd, p)
+    np.testing.assert_allclose(eqs.toe_velocity(q, qd_plus, p), 0.0, atol=1e-12)
+    m = p[0] + p[3] + p[6]
+    np.testing.assert_allclose(lam, m * (qd_plus[4:] - qd[4:]), rtol=1e-10, atol=1e-12)
+    assert qd_plus[dyn.Q_MLS] == pytest.approx(qd[dyn.Q_MLS], abs=1e-12)
+    jump = qd - qd_plus
+    loss = kinetic(q, qd, p) - kinetic(q, qd_plus, p)
+    assert loss == pytest.approx(0.5 * jump @ eqs.mass_matrix(q, p) @ jump, rel=1e-9)
+    assert loss > 0.0
+
+
+def test_stopper_impact_5_77_5_87(model, p):
+    """Hard stop: θ̇_B⁺ = 0, v_cm unchanged (5.87), F_stopper↑ = −E_f q̇⁻/ν
+    with ν = E_f A⁻¹ E_fᵀ (5.85)–(5.86), and no kinetic energy gained."""
+    q, qd = random_state(model, p)
+    qd_plus, f_stop = dyn.stopper_impact(q, qd, p)
+    assert abs(dyn.spring_deflection(qd_plus, p)) < 1e-12
+    np.testing.assert_allclose(qd_plus[4:], qd[4:], atol=1e-12)
+    A = eqs.mass_matrix(q, p)[:4, :4]
+    E = dyn.flight_constraint(p)[0, :4]
+    nu = E @ np.linalg.solve(A, E)
+    assert f_stop == pytest.approx(-(E @ qd[:4]) / nu, rel=1e-10)
+    assert kinetic(q, qd_plus, p) <= kinetic(q, qd, p) + 1e-12
+
+
+def test_flight_angular_momentum_is_conserved_for_any_torques(model, p):
+    """∂L_f/∂q̇_Tor (angular momentum about the COM) is constant in flight for
+    any inputs (P_NOTES G4); the spring stays at its stop."""
+    y0 = model.flight_state(-0.2, model.leg_shape(0.88), 0.1, 0.0, 1.2, (1.0, -2.0, 0.5, 1.5, 0.3))
+
+    def f(t, y):
+        dy = np.zeros_like(y)
+        u = (20.0 * np.sin(9.0 * t), -15.0 + 30.0 * t)
+        dyn.dynamics(dyn.FLIGHT, t, y, p, u, dy)
+        return dy
+
+    sol = solve_ivp(
+        f, (0.0, 0.3), y0, method="DOP853", rtol=1e-11, atol=1e-12, t_eval=[0, 0.15, 0.3]
+    )
+    moment = [(eqs.mass_matrix(y[:N], p) @ y[N : 2 * N])[dyn.Q_TOR] for y in sol.y.T]
+    assert np.ptp(moment) < 1e-8 * (1.0 + abs(moment[0]))
+    assert abs(np.ptp(sol.y[:, :].T[:, 0])) > 1e-3  # the leg moved
+    assert max(abs(dyn.spring_deflection(y[:N], p)) for y in sol.y.T) < 1e-9
+
+
+def test_passive_run_conserves_energy_in_every_phase(passive_run, p):
+    """u = 0: energy constant within flight, stance and flight again; at each
+    impact it drops by exactly the closed-form kinetic-energy loss."""
+    tr = passive_run
+    names = [e.guard for e in tr.events]
+    assert names[:2] == ["touchdown", "stopper"], names
+    energy, mode = tr.observables["E_total"], tr.mode
+    cuts = np.flatnonzero(np.diff(mode) != 0) + 1
+    for seg in np.split(np.arange(len(energy)), cuts):
+        assert np.ptp(energy[seg]) <= 1e-8 * energy[0]
+    for e in tr.events[:2]:
+        y_minus, y_plus = e.y_before[: 2 * N], e.y_after[: 2 * N]
+        q = y_minus[:N]
+        jump = y_minus[N:] - y_plus[N:]
+        loss = 0.5 * jump @ eqs.mass_matrix(q, p) @ jump
+        assert loss > 0.0
+        before = sum(dyn.energy_parts(e.y_before, p))
+        after = sum(dyn.energy_parts(e.y_after, p))
+        assert before - after == pytest.approx(loss, rel=1e-8)
+    td = tr.events[0]
+    assert td.y_after[dyn.CHK_N] > 0.0  # Remark 5.5 holds on this landing
+    np.testing.assert_allclose(
+        eqs.toe_velocity(td.y_after[:N], td.y_after[N : 2 * N], p), 0.0, atol=1e-12
+    )
+    stop = tr.events[1]
+    assert stop.y_after[dyn.CHK_B] > 0.0 and stop.y_after[dyn.CHK_TOE] > 0.0  # Remark 5.6
+
+
+@pytest.mark.parametrize(
+    ("slot", "value", "status"),
+    [(dyn.CHK_N, -1.0, "CONTACT_LOST"), (dyn.CHK_T, 50.0, "SLIPPED"), (dyn.CHK_B, -0.1, "FELL")],
+)
+def test_invalid_touchdown_impact_is_an_outcome(model, p, slot, value, status):
+    """A stance entered after an impact that pulls on the ground, leaves the
+    friction cone (Remark 5.5) or extends the spring ends at once with that
+    outcome and its reason; the record slots hold what the reset computed."""
+    q = np.array([-0.1, model.leg_shape(0.9), 0.0, 0.0, 0.0, 0.0])
+    q[dyn.Q_MLS] = model.mu * q[dyn.Q_LS]
+    q[dyn.Y_CM] = -eqs.toe_position(q, p)[1]
+    y = np.concatenate([q, np.zeros(N), [0.0, 1.0, 0.0, 0.0]])
+    y[slot] = value
+    tr = simulate(model, y, phase="stance", t_end=0.2, dt_sample=1e-3)
+    assert tr.outcome.status.name == status, tr.outcome
+    assert tr.t[-1] == 0.0
