@@ -179,3 +179,61 @@ def test_invalid_touchdown_impact_is_an_outcome(model, p, slot, value, status):
     tr = simulate(model, y, phase="stance", t_end=0.2, dt_sample=1e-3)
     assert tr.outcome.status.name == status, tr.outcome
     assert tr.t[-1] == 0.0
+
+
+def test_generated_kinematics_are_THUMPER_md_5_3(model, p):
+    """Hip to toe is −l u(ψ) with l = 2 d cos q_LS (5.3), ψ = q_Tor + q_LA,
+    u(a) = (sin a, cos a); the knee at −d u(ψ + q_LS) from the hip; the torso
+    COM at L_T u(q_Tor); and the mass-weighted bodies centre on (x_cm, y_cm)."""
+    q, _ = random_state(model, p)
+    pr = model.params
+    psi = q[dyn.Q_TOR] + q[dyn.Q_LA]
+
+    def unit(a):
+        return np.array([np.sin(a), np.cos(a)])
+
+    hip = eqs.hip_position(q, p)
+    length = 2 * pr.d * np.cos(q[dyn.Q_LS])
+    np.testing.assert_allclose(eqs.toe_position(q, p) - hip, -length * unit(psi), atol=1e-12)
+    knee = eqs.knee_position(q, p)
+    np.testing.assert_allclose(knee - hip, -pr.d * unit(psi + q[dyn.Q_LS]), atol=1e-12)
+    torso = eqs.torso_position(q, p)
+    np.testing.assert_allclose(torso - hip, pr.L_T * unit(q[dyn.Q_TOR]), atol=1e-12)
+    thigh = hip - pr.c_Th * unit(psi + q[dyn.Q_LS])
+    shin = knee - pr.c_Sh * unit(psi - q[dyn.Q_LS])
+    centre = (pr.m_Tor * torso + pr.m_Th * thigh + pr.m_Sh * shin) / (pr.m_Tor + pr.m_Th + pr.m_Sh)
+    np.testing.assert_allclose(centre, q[4:], atol=1e-12)
+
+
+def test_generated_bias_is_the_euler_lagrange_remainder(model, p):
+    """h = Σ_j ∂M/∂q_j q̇_j q̇ − ∂T/∂q + ∂V/∂q (Euler–Lagrange, M q̈ + h = B u),
+    by central differences of the generated M, T and V; and B is (5.14)."""
+    q, qd = random_state(model, p)
+    eps = 1e-6
+    dM = np.zeros((N, N))
+    dT, dV = np.zeros(N), np.zeros(N)
+    for j in range(N):
+        e = np.zeros(N)
+        e[j] = eps
+        dM += (eqs.mass_matrix(q + e, p) - eqs.mass_matrix(q - e, p)) / (2 * eps) * qd[j]
+        dT[j] = (eqs.kinetic_energy(q + e, qd, p) - eqs.kinetic_energy(q - e, qd, p)) / (2 * eps)
+        dV[j] = (eqs.potential_energy(q + e, p) - eqs.potential_energy(q - e, p)) / (2 * eps)
+    np.testing.assert_allclose(eqs.bias(q, qd, p), dM @ qd - dT + dV, rtol=1e-6, atol=1e-6)
+    B = np.zeros((N, 2))
+    B[dyn.Q_LA, 0], B[dyn.Q_MLS, 1] = model.params.n_LA, 1.0
+    np.testing.assert_allclose(eqs.input_matrix(q, p), B)
+    theta_b = dyn.spring_deflection(q, p)
+    spring = 0.5 * model.params.k_T * theta_b**2
+    assert eqs.energy_spring(q, qd, p) == pytest.approx(spring, rel=1e-12)  # (5.5)
+
+
+def test_compiled_and_reference_paths_agree_on_a_passive_stride(model, passive_run):
+    """The scipy reference path through touchdown, stance and the hard stop
+    gives the compiled path's events and states."""
+    ref = simulate(
+        model, model.state(), phase="flight", t_end=0.3, dt_sample=1e-3, backend="reference"
+    )
+    assert [e.guard for e in ref.events] == [e.guard for e in passive_run.events][: len(ref.events)]
+    for a, b in zip(ref.events, passive_run.events, strict=False):
+        assert abs(a.t - b.t) < 1e-8
+        np.testing.assert_allclose(a.y_after[: 2 * N], b.y_after[: 2 * N], atol=1e-6)
