@@ -31,6 +31,9 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
     last stance of a run that ends in stance is cut short and left out).
 ``touchdown_loss:I``
     energy lost at the I-th touchdown, E⁻ − E⁺.
+``jump:KIND:I:NAME``
+    NAME just after the I-th event of KIND minus just before it (what a reset
+    changes, e.g. a velocity an impact must keep).
 ``peak:NAME``
     largest |NAME| over the samples of the run (a state coordinate or an
     observable, e.g. a closed loop's input).
@@ -125,6 +128,11 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
         if ev is None:
             return None
         return event_value(traj, ev, "E_total", False) - event_value(traj, ev, "E_total", True)
+    if head == "jump" and len(args) == 3:
+        ev = _nth(traj, args[0], args[1])
+        if ev is None:
+            return None
+        return event_value(traj, ev, args[2], True) - event_value(traj, ev, args[2], False)
     if head == "peak" and len(args) == 1:
         name = args[0]
         values = traj.x(name) if name in traj.state_names else traj.observables.get(name)

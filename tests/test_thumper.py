@@ -237,3 +237,27 @@ def test_compiled_and_reference_paths_agree_on_a_passive_stride(model, passive_r
     for a, b in zip(ref.events, passive_run.events, strict=False):
         assert abs(a.t - b.t) < 1e-8
         np.testing.assert_allclose(a.y_after[: 2 * N], b.y_after[: 2 * N], atol=1e-6)
+
+
+def test_drop_start_and_the_jump_metric(model, p):
+    """The ``drop`` start is at rest with the toe at the given height and the
+    spring on its stop; ``jump`` reads what a reset changes (zero COM velocity
+    change at the hard stop, an energy loss at touchdown)."""
+    from hopsim.metrics import evaluate
+    from hopsim.params import ParameterError
+
+    y = model.drop(height=0.1)
+    assert eqs.toe_position(y[:N], p)[1] == pytest.approx(0.1, abs=1e-14)
+    assert not y[N : 2 * N].any() and dyn.spring_deflection(y[:N], p) == pytest.approx(
+        0.0, abs=1e-12
+    )
+    model.validate_state(y, dyn.FLIGHT)
+    with pytest.raises(ParameterError, match="leg_length"):
+        model.drop(leg_length=1.2)
+    tr = simulate(model, y, phase="flight", t_end=0.3, dt_sample=1e-3)
+    assert abs(evaluate(tr, "jump:liftoff:1:x_cmd")) < 1e-12
+    assert evaluate(tr, "jump:touchdown:1:E_total") == pytest.approx(
+        -evaluate(tr, "touchdown_loss:1")
+    )
+    assert evaluate(tr, "jump:touchdown:1:E_total") < 0.0
+    assert evaluate(tr, "jump:touchdown:5:E_total") is None

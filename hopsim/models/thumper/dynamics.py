@@ -260,9 +260,10 @@ def energy_parts(y, p):
 
 @njit(cache=True, error_model="numpy")
 def observe(y, mode, p, u):
-    """Per sample: the five energy parts, (F^T, F^N) in stance, θ_B, toe (x, y)."""
+    """Per sample: the five energy parts, (F^T, F^N) in stance, θ_B, toe (x, y),
+    θ̇_B and the toe velocity."""
     n = y.shape[0]
-    out = np.zeros((n, 10))
+    out = np.zeros((n, 13))
     for i in range(n):
         yi = y[i]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = energy_parts(yi, p)
@@ -272,4 +273,7 @@ def observe(y, mode, p, u):
         out[i, 7] = spring_deflection(q, p)
         toe = eqs.toe_position(q, p)
         out[i, 8], out[i, 9] = toe[0], toe[1]
+        qd = yi[N_Q : 2 * N_Q]
+        out[i, 10] = spring_deflection(qd, p)  # θ_B is linear in q
+        out[i, 11], out[i, 12] = eqs.toe_velocity(q, qd, p)
     return out

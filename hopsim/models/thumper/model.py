@@ -96,6 +96,7 @@ class Thumper(Model):
     dynamics = staticmethod(dyn.dynamics)
     actuated_guard = staticmethod(dyn.actuated_guard)
     param_slots = (*eqs.PARAMETERS, "mu_s", "u_LA_max", "u_LS_max")
+    starts: ClassVar[dict[str, str]] = {"drop": "flight"}
 
     def pack(self) -> np.ndarray:
         pr = self.params
@@ -125,6 +126,19 @@ class Thumper(Model):
     def leg_shape(self, length: float) -> float:
         """q_LS < 0 (knee ahead) of a hip–toe distance l = 2 d cos q_LS (5.3)."""
         return -math.acos(length / (2.0 * self.params.d))
+
+    def drop(
+        self, height: float = 0.1, leg_length: float = 0.9, psi: float = 0.0, q_Tor: float = 0.0
+    ) -> np.ndarray:
+        """At rest in flight with the toe ``height`` above the ground: leg
+        length l (5.3), leg angle ψ = q_Tor + q_LA from the vertical, pitch q_Tor."""
+        if not 0.0 < leg_length < 2.0 * self.params.d:
+            raise ParameterError(f"leg_length must be in (0, 2 d = {2 * self.params.d:g}) m")
+        if height < 0.0:
+            raise ParameterError(f"height must be >= 0 (the toe above the ground), got {height}")
+        y = self.flight_state(psi - q_Tor, self.leg_shape(leg_length), q_Tor, 0.0, 0.0)
+        y[dyn.Y_CM] = height - eqs.toe_position(y[: dyn.N_Q], self.pack())[1]
+        return y
 
     def default_state(self) -> dict[str, float]:
         """An apex at 1.5 m/s: torso upright, leg 0.9 m long with the toe ahead
@@ -160,7 +174,7 @@ class Thumper(Model):
     ) -> dict[str, np.ndarray]:
         """Energies by part (torso, links, transmission, spring, gravity), the
         ground reaction (F^T, F^N) (corrected (5.57)) in stance, the spring
-        deflection θ_B (5.4) and the toe."""
+        deflection θ_B (5.4) and its rate, the toe and its velocity."""
         y = np.ascontiguousarray(y, dtype=float)
         mode = np.asarray(mode, dtype=np.int64)
         u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
@@ -175,8 +189,11 @@ class Thumper(Model):
             "F_T": o[:, 5],
             "F_N": o[:, 6],
             "theta_B": o[:, 7],
+            "theta_Bd": o[:, 10],
             "x_foot": o[:, 8],
             "z_foot": o[:, 9],
+            "xd_foot": o[:, 11],
+            "zd_foot": o[:, 12],
         }
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
