@@ -252,7 +252,7 @@ def test_drop_start_and_the_jump_metric(model, p):
         0.0, abs=1e-12
     )
     model.validate_state(y, dyn.FLIGHT)
-    with pytest.raises(ParameterError, match="leg_length"):
+    with pytest.raises(ParameterError, match="out of reach"):
         model.drop(leg_length=1.2)
     tr = simulate(model, y, phase="flight", t_end=0.3, dt_sample=1e-3)
     assert abs(evaluate(tr, "jump:liftoff:1:x_cmd")) < 1e-12
@@ -261,3 +261,19 @@ def test_drop_start_and_the_jump_metric(model, p):
     )
     assert evaluate(tr, "jump:touchdown:1:E_total") < 0.0
     assert evaluate(tr, "jump:touchdown:5:E_total") is None
+
+
+def test_touchdown_section_lifts_to_a_pinned_resting_toe(model, p, passive_run):
+    """A TD⁺ point lifted from the section has the toe at the origin and at
+    rest, θ_B = 0, and passes the stance start checks; reducing the run's
+    TD⁺ state and lifting it gives that state up to the toe's position."""
+    sec = model.sections()["touchdown"]
+    names = model.state_names
+    y_run = passive_run.events[0].y_after
+    y = sec.lift(names, sec.reduce(names, y_run))
+    np.testing.assert_allclose(eqs.toe_position(y[:N], p), 0.0, atol=1e-12)
+    np.testing.assert_allclose(eqs.toe_velocity(y[:N], y[N : 2 * N], p), 0.0, atol=1e-12)
+    assert dyn.spring_deflection(y[:N], p) == pytest.approx(0.0, abs=1e-12)
+    model.validate_state(y, dyn.STANCE)
+    np.testing.assert_allclose(y[N : 2 * N], y_run[N : 2 * N], atol=1e-9)
+    np.testing.assert_allclose(y[:4], y_run[:4], atol=1e-12)

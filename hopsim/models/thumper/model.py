@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from ...hybrid.outcomes import Status
+from ...hybrid.sections import Section
 from ...hybrid.system import Guard, HybridSystem, Phase
 from ...params import ParameterError
 from ..base import Model
@@ -125,6 +126,11 @@ class Thumper(Model):
 
     def leg_shape(self, length: float) -> float:
         """q_LS < 0 (knee ahead) of a hip–toe distance l = 2 d cos q_LS (5.3)."""
+        if not 0.0 < length < 2.0 * self.params.d:
+            raise ParameterError(
+                f"leg length {length:g} m out of reach: it must be in (0, 2 d = "
+                f"{2 * self.params.d:g}) m (5.3)"
+            )
         return -math.acos(length / (2.0 * self.params.d))
 
     def drop(
@@ -132,8 +138,6 @@ class Thumper(Model):
     ) -> np.ndarray:
         """At rest in flight with the toe ``height`` above the ground: leg
         length l (5.3), leg angle ψ = q_Tor + q_LA from the vertical, pitch q_Tor."""
-        if not 0.0 < leg_length < 2.0 * self.params.d:
-            raise ParameterError(f"leg_length must be in (0, 2 d = {2 * self.params.d:g}) m")
         if height < 0.0:
             raise ParameterError(f"height must be >= 0 (the toe above the ground), got {height}")
         y = self.flight_state(psi - q_Tor, self.leg_shape(leg_length), q_Tor, 0.0, 0.0)
@@ -141,12 +145,49 @@ class Thumper(Model):
         return y
 
     def default_state(self) -> dict[str, float]:
-        """An apex at 1.5 m/s: torso upright, leg 0.9 m long with the toe ahead
-        (ψ = −0.3 rad), the toe 5 cm above the ground."""
-        q_ls, q_la = self.leg_shape(0.9), -0.3
+        """An apex at 1.5 m/s: torso upright, the leg at 90 % of its reach
+        (0.9 m for d = 0.5 m) with the toe ahead (ψ = −0.3 rad), the toe 5 cm
+        above the ground."""
+        q_ls, q_la = self.leg_shape(1.8 * self.params.d), -0.3
         y = self.flight_state(q_la, q_ls, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0, 1.5, 0.0))
         y[dyn.Y_CM] = 0.05 - eqs.toe_position(y[: dyn.N_Q], self.pack())[1]
         return dict(zip(self.state_names, y, strict=True))
+
+    def stance_state(self, q_s: tuple[float, ...], qd_s: tuple[float, ...]) -> np.ndarray:
+        """Full state of a stance configuration q_s = (q_LA, q_LS, q_mLS, q_Tor)
+        with rates q̇_s and the toe at rest at the origin: the COM from
+        Υ_toe (5.36), its velocity Υ_q q̇_s (5.75); the record slots those of
+        a valid touchdown (a pushing impulse, the spring not extended)."""
+        p = self.pack()
+        q = np.array([*q_s, 0.0, 0.0], dtype=float)
+        qd = np.array([*qd_s, 0.0, 0.0], dtype=float)
+        q[4:] = -eqs.toe_position(q, p)
+        qd[4:] = -np.array(eqs.toe_velocity(q, qd, p))
+        return np.concatenate([q, qd, [0.0, 1.0, 0.0, 0.0]])
+
+    def sections(self) -> dict[str, Section]:
+        """``touchdown``: just after Δ_f→s (TD⁺) with the toe at the origin,
+        reduced to (q_LA, q_LS, q_Tor) and the rates q̇_s; θ_B = 0 there
+        (the spring leaves flight on its stop), so q_mLS = μ q_LS, and the
+        COM and its velocity follow from the pinned toe (:meth:`stance_state`)."""
+        coords = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")
+
+        def complete(v: dict[str, float]) -> dict[str, float]:
+            q_s = (v["q_LA"], v["q_LS"], self.mu * v["q_LS"], v["q_Tor"])
+            y = self.stance_state(q_s, (v["q_LAd"], v["q_LSd"], v["q_mLSd"], v["q_Tord"]))
+            return {n: float(y[i]) for i, n in enumerate(self.state_names) if n not in coords}
+
+        touchdown = Section(
+            "touchdown",
+            "touchdown",
+            "stance",
+            coords,
+            {},
+            after=True,
+            angles=("q_LA", "q_Tor"),
+            complete=complete,
+        )
+        return {"touchdown": touchdown}
 
     def validate_state(self, y: np.ndarray, mode: int) -> None:
         p = self.pack()
