@@ -277,3 +277,34 @@ def test_touchdown_section_lifts_to_a_pinned_resting_toe(model, p, passive_run):
     model.validate_state(y, dyn.STANCE)
     np.testing.assert_allclose(y[N : 2 * N], y_run[N : 2 * N], atol=1e-9)
     np.testing.assert_allclose(y[:4], y_run[:4], atol=1e-12)
+
+
+def test_reduced_mass_matrices_5_20_5_47(model, p):
+    """The multiplier solutions are P's reduced models: with q̇_e = Y q̇_s,
+    Y = [I₄; Υ_q] in stance, D_s = Yᵀ D_e Y = A + m Υ_qᵀ Υ_q (5.47) and
+    D_s q̈_s = Yᵀ (B u − h − D_e Ẏ q̇_s); in flight, Y_f maps q̇_f to q̇_e with
+    q̇_mLS = μ q̇_LS and D_f = Y_fᵀ D_e Y_f (5.20) gives the same q̈_f."""
+    q, qd = random_state(model, p)
+    J = eqs.toe_jacobian(q, p)
+    ups = -J[:, :4]  # Υ_q = ∂(p_cm − p_toe)/∂q_s: the toe Jacobian has J[:, 4:] = I₂
+    np.testing.assert_allclose(J[:, 4:], np.eye(2), atol=1e-12)
+    qd[4:] = ups @ qd[:4]  # toe at rest
+    M = eqs.mass_matrix(q, p)
+    m = p[0] + p[3] + p[6]
+    Y = np.vstack([np.eye(4), ups])
+    D_s = M[:4, :4] + m * ups.T @ ups
+    np.testing.assert_allclose(Y.T @ M @ Y, D_s, rtol=1e-12)
+    u = np.array([3.0, -8.0])
+    rhs = eqs.input_matrix(q, p) @ u - eqs.bias(q, qd, p)
+    qdd, _ = dyn.constrained(dyn.STANCE, q, qd, p, tuple(u))
+    ydot_qd = np.concatenate([np.zeros(4), -np.asarray(eqs.toe_bias(q, qd, p))])  # Ẏ q̇_s
+    np.testing.assert_allclose(D_s @ qdd[:4], Y.T @ (rhs - M @ ydot_qd), rtol=1e-9, atol=1e-9)
+    # flight: q_f = (q_LA, q_LS, q_Tor, x_cm, y_cm)
+    Y_f = np.zeros((N, 5))
+    Y_f[[0, 1, 3, 4, 5], [0, 1, 2, 3, 4]] = 1.0
+    Y_f[dyn.Q_MLS, 1] = model.mu
+    qd_f = Y_f @ RNG.uniform(-1.0, 1.0, 5)
+    rhs = eqs.input_matrix(q, p) @ u - eqs.bias(q, qd_f, p)
+    qdd, _ = dyn.constrained(dyn.FLIGHT, q, qd_f, p, tuple(u))
+    D_f = Y_f.T @ M @ Y_f
+    np.testing.assert_allclose(qdd, Y_f @ np.linalg.solve(D_f, Y_f.T @ rhs), rtol=1e-9, atol=1e-9)
