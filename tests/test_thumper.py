@@ -161,6 +161,12 @@ def test_passive_run_conserves_energy_in_every_phase(passive_run, p):
     )
     stop = tr.events[1]
     assert stop.y_after[dyn.CHK_B] > 0.0 and stop.y_after[dyn.CHK_TOE] > 0.0  # Remark 5.6
+    # the unpowered leg folds in flight until the unilateral stop would have to pull
+    assert names[2] == "stop_releases" and tr.outcome.status.name == "FELL"
+    assert "(5.16)" in tr.outcome.reason
+    y_end = tr.events[2].y_before
+    _, lam = dyn.constrained(dyn.FLIGHT, y_end[:N], y_end[N : 2 * N], p, (0.0, 0.0))
+    assert abs(lam[0]) < 1e-8
 
 
 @pytest.mark.parametrize(

@@ -14,7 +14,11 @@ solved numerically (pivoted elimination; no symbolic inverse). This is the
 reduced model of P written in the full coordinates:
 
 * flight (5.16)–(5.33): the spring locked at θ_B = 0, q_mLS = μ q_LS with
-  μ = μ1/μ2, E_f = [0 −μ 1 0 0 0] (5.18), (5.78); 5 DOF;
+  μ = μ1/μ2, E_f = [0 −μ 1 0 0 0] (5.18), (5.78); 5 DOF. λ is the stop's
+  torque on the motor shaft; the stop is unilateral, so the locked flight holds
+  only while λ ≥ 0 (P assumes it: a controller keeps the spring on its stop);
+  below, the spring would leave the stop, which P's flight model excludes, and
+  the run ends with that reason;
 * stance (5.34)–(5.60): the toe pinned, E_s = ∂p_toe/∂q_e; 4 DOF. λ is then
   the ground reaction on the toe, F_toe = (F^T, F^N) — the corrected (5.57)
   (P_NOTES E11), equal to m (ẍ_cm, ÿ_cm + g) because D_e = blkdiag(A, m I₂).
@@ -181,13 +185,15 @@ def ground_reaction(y, p, u):
     IMPACT_EXTENDS,
     CONTACT_LOST,
     FRICTION_CONE,
-) = range(15)
+    STOP_HOLDS,
+) = range(16)
+STOP_MARGIN = 1e-9  # N m: a force-free flight (λ = 0 up to rounding) keeps the stop
 
 
 @njit(cache=True, error_model="numpy")
 def actuated_guard(k, t, y, p, u):
     """Guard values with inputs u = (u_LA, u_LS); see the model's GUARDS."""
-    q, _qd = split(y)
+    q, qd = split(y)
     if k == TOUCHDOWN:
         return eqs.toe_position(q, p)[1]
     if k == COM_GROUND:
@@ -210,6 +216,9 @@ def actuated_guard(k, t, y, p, u):
         return p[P_MU_S] * y[CHK_N] - abs(y[CHK_T])
     if k == IMPACT_EXTENDS:  # THUMPER.md: the touchdown must not extend the spring
         return y[CHK_B]
+    if k == STOP_HOLDS:  # the unilateral stop can only push: λ ≥ 0 (5.16) holds
+        _, lam = constrained(FLIGHT, q, qd, p, u)
+        return lam[0] + STOP_MARGIN
     f_t, f_n = ground_reaction(y, p, u)
     if k == CONTACT_LOST:  # (5.58)
         return f_n

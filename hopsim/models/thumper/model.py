@@ -67,6 +67,13 @@ GUARDS = (  # order = the indices of dynamics.actuated_guard
     ),
     Guard.contact_lost(),
     Guard.friction_cone(),
+    Guard.fall(
+        "stop_releases",
+        "flight",
+        -1,
+        "the hard stop would have to pull: the spring leaves its stop in flight, "
+        "outside P's flight model (5.16)",
+    ),
 )
 
 SYSTEM = HybridSystem(
@@ -79,6 +86,7 @@ SYSTEM = HybridSystem(
     reset=dyn.reset,
 )
 assert [g.name for g in GUARDS][dyn.FRICTION_CONE] == "friction_cone"
+assert [g.name for g in GUARDS][dyn.STOP_HOLDS] == "stop_releases"
 
 
 class Thumper(Model):
