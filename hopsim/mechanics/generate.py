@@ -187,7 +187,7 @@ COORDINATES = {tuple(str(s) for s in spec.q)!r}
 PARAMETERS = {tuple(str(s) for s in spec.params)!r}
 INPUTS = {tuple(str(s) for s in spec.inputs)!r}
 POINTS = {tuple(spec.points)!r}
-'''
+''' + (f"ENERGIES = {tuple(spec.energies)!r}\n" if spec.energies else "")
     Q, QD, P = ("q", spec.q), ("qd", spec.qd), ("p", spec.params)
     qdd = tuple(sp.Symbol(f"{v}d", real=True) for v in spec.qd)
     U, QDD = ("u", spec.inputs), ("qdd", qdd)
@@ -220,6 +220,8 @@ POINTS = {tuple(spec.points)!r}
                 (Q, QD, QDD, P),
             ),
         ]
+    for name, e in spec.energies.items():
+        funcs.append(_function(spec, f"energy_{name}", f"Energy part {name}.", [e], (), (Q, QD, P)))
     lower = [d.M[i, j] for i in range(n) for j in range(i + 1)]
     rhs = list(d.B * sp.Matrix(list(spec.inputs)) - d.h) if k else list(-d.h)
     funcs.append(

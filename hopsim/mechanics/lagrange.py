@@ -167,6 +167,8 @@ class LagrangianSpec:
     Q: tuple[sp.Expr, ...] = ()  # generalized forces, linear in the inputs
     points: dict[str, tuple[sp.Expr, sp.Expr]] = field(default_factory=dict)
     module: str = ""  # dotted name of the generated module
+    # named parts of the energy (e.g. by body), each emitted as energy_<name>(q, qd, p)
+    energies: dict[str, sp.Expr] = field(default_factory=dict)
 
     @property
     def path(self) -> Path:
