@@ -23,6 +23,8 @@ MAX_FRICTION = 10.0  # friction coefficient (rubber on dry rough ground is about
 MAX_SPEED = 1e3  # m/s
 MAX_ENERGY = 1e9  # J
 MAX_GAIN = 1e6  # a feedback gain, in its own units
+MAX_RATIO = 1e3  # a transmission or gear ratio
+MAX_TORQUE = 1e5  # N m, a motor torque limit
 # A parameter that must be > 0 must also be at least this (SI units): below it
 # no robot's mass, length, stiffness, inertia or gravity lies, and a spring
 # preload m g / K_r or a stance frequency sqrt(K_r / m) overflows.
