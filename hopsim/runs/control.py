@@ -29,6 +29,7 @@ from .summary import (
     num_text,
     outcome_lines,
     rows_lines,
+    summary_head,
     write_run,
 )
 
@@ -136,13 +137,7 @@ def run(
         extra["max_rel_apex_error_last_3"] = max(abs(r["rel_error"]) for r in targets[-3:])
     status = traj.outcome.status.name.lower()
     summary = {
-        "scenario": scenario.name,
-        "title": scenario.title,
-        "source": scenario.source,
-        "kind": "control",
-        "model": loop.name,
-        "model_source": loop.source,
-        "parameters": model.params.to_dict(),
+        **summary_head(scenario, loop),  # the loop's name and source, the plant's parameters
         "controller": controller.describe(),
         "nominal_gait": gait,
         "disturbance": scenario.disturbance,

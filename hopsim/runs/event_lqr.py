@@ -44,7 +44,15 @@ from ..hybrid.trajectory import Trajectory
 from ..models.slip import energy
 from ..params import ParameterError
 from .kind import Kind
-from .summary import Report, finite_or_none, log, outcome_lines, rows_lines, write_run
+from .summary import (
+    Report,
+    finite_or_none,
+    log,
+    outcome_lines,
+    rows_lines,
+    summary_head,
+    write_run,
+)
 
 if TYPE_CHECKING:
     from ..scenarios import Scenario
@@ -205,13 +213,7 @@ def run(
         )
     status = traj.outcome.status.name.lower()
     summary = {
-        "scenario": scenario.name,
-        "title": scenario.title,
-        "source": scenario.source,
-        "kind": scenario.kind,
-        "model": loop.name,
-        "model_source": loop.source,
-        "parameters": model.params.to_dict(),
+        **summary_head(scenario, loop),  # the loop's name and source, the plant's parameters
         "gait": gait,
         "energy": E,
         "design": design.summary(),

@@ -18,6 +18,7 @@ from .summary import (
     finite_or_none,
     format_row,
     slug,
+    summary_head,
     write_summary,
 )
 
@@ -84,13 +85,7 @@ def run(scenario: Scenario, out: Path, backend: str, figures: bool, animation: b
         if figures:
             written += figures_of(traj, out / name / "figures", out)
     summary = {
-        "scenario": scenario.name,
-        "title": scenario.title,
-        "source": scenario.source,
-        "kind": "gaits",
-        "model": model.name,
-        "model_source": model.source,
-        "parameters": model.params.to_dict(),
+        **summary_head(scenario, model),
         "section": scenario.section,
         "gaits": gaits,
         "all_converged": all(g["converged"] for g in gaits),
