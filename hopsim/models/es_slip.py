@@ -56,6 +56,7 @@ from ..params import (
     param,
 )
 from .base import Model
+from .planar_leg import check_flight_leg
 from .slip import SLIP
 from .slip import equations as slip
 from .slip.equations import AL, DAL, DR, DXC, DZC, FLIGHT, LIFTOFF, STANCE, STATE_NAMES, XC, ZC, R
@@ -259,15 +260,9 @@ class ESSLIP(Model):
         just after a lift-off (the ``liftoff`` section) has it there."""
         pr = self.params
         if mode == FLIGHT:
-            foot = y[ZC] - pr.r0 * math.cos(y[AL])
-            if foot < -1e-12 * pr.r0:
-                raise ParameterError(
-                    f"initial state has the foot {-foot:.4g} m below the ground "
-                    f"(z_c = {y[ZC]:.6g} m, r0 cos alpha = {pr.r0 * math.cos(y[AL]):.6g} m); "
-                    "raise z_c or change alpha"
-                )
-            if y[R] != pr.r0 or y[DR] != 0.0 or y[DAL] != 0.0:
-                raise ParameterError("in flight the leg is held at r0: r = r0, rd = alphad = 0")
+            check_flight_leg(y[ZC], y[AL], y[R], y[DR], pr.r0, tolerance=1e-12 * pr.r0)
+            if y[DAL] != 0.0:
+                raise ParameterError("in flight the leg is held at r0: alphad must be 0")
             return
         _slip_checker(self).validate_state(y, mode)
 

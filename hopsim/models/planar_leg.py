@@ -141,12 +141,19 @@ def foot_on_ground(alpha: float, alphad: float, r: float, rd: float) -> dict[str
 
 
 def check_flight_leg(
-    z_c: float, alpha: float, r: float, rd: float, r0: float, rises: bool = False
+    z_c: float,
+    alpha: float,
+    r: float,
+    rd: float,
+    r0: float,
+    rises: bool = False,
+    tolerance: float = 0.0,
 ) -> None:
-    """A flight start: the foot above the ground (or below it but ``rises``
-    above it in this flight) and the leg at rest at r0."""
+    """A flight start: the foot above the ground (or below it by at most
+    ``tolerance``, or below it but ``rises`` above it in this flight) and the
+    leg at rest at r0."""
     foot = z_c - r0 * math.cos(alpha)
-    if foot < 0.0 and not rises:
+    if foot < -tolerance and not rises:
         raise ParameterError(
             f"initial state has the foot {-foot:.4g} m below the ground "
             f"(z_c = {z_c:.4g} m, r0 cos alpha = {r0 * math.cos(alpha):.4g} m) "
