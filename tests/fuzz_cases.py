@@ -42,11 +42,12 @@ PROFILE = os.environ.get("HOPSIM_FUZZ", "short")
 if PROFILE not in ("short", "long"):
     raise ValueError(f"HOPSIM_FUZZ must be short or long, got {PROFILE!r}")
 
-# draws per model and entry; the long profile sums to 10 000 per model
+# draws per model and entry; the long profile sums to 10 000 per model, plus
+# the ``hopsim run`` draws of the few models with a cheap scenario ("cli_run")
 DRAWS = {
     "short": {"compiled": 120, "reference": 12, "map": 100, "fixed_point": 30, "cli": 30},
     "long": {"compiled": 6000, "reference": 800, "map": 2200, "fixed_point": 500, "cli": 500},
-}[PROFILE]
+}[PROFILE] | {"cli_run": {"short": 3, "long": 150}[PROFILE]}
 # bench/fuzz.py splits the long profile into rounds, each with a fraction of the draws
 ROUNDS = int(os.environ.get("HOPSIM_FUZZ_ROUNDS", "1"))
 DRAWS = {entry: max(n // ROUNDS, 1) for entry, n in DRAWS.items()}
@@ -66,7 +67,7 @@ def draws(entry: str, name: str) -> int:
     """Draws of ``entry`` for model ``name``; a model without sections runs
     the draws of the map entries as compiled runs."""
     if entry == "compiled" and not MODELS[name]().sections():
-        return sum(n for e, n in DRAWS.items() if e != "reference")
+        return sum(n for e, n in DRAWS.items() if e not in ("reference", "cli_run"))
     return DRAWS[entry]
 
 
@@ -101,7 +102,7 @@ def number(draw, default: float, scale: float = 1.0, bounds: tuple[float, ...] =
     return draw(st.sampled_from(NON_FINITE))
 
 
-def _scale(value: float) -> float:
+def scale_of(value: float) -> float:
     return max(0.5 * abs(value), 0.1)
 
 
@@ -115,7 +116,7 @@ def parameters(draw, model_type) -> dict[str, float]:
     for f in fields:
         if draw(st.integers(0, 3)) == 0:
             bounds = tuple(b for b in (f.metadata.get("min"), f.metadata.get("max")) if b)
-            changes[f.name] = draw(number(f.default, _scale(f.default), bounds))
+            changes[f.name] = draw(number(f.default, scale_of(f.default), bounds))
     return changes
 
 
@@ -125,7 +126,7 @@ def perturbed(draw, base: np.ndarray, fraction: int = 3) -> np.ndarray:
     y = np.array(base, dtype=float)
     for i in range(len(y)):
         if draw(st.integers(0, fraction - 1)) == 0:
-            y[i] = draw(number(float(y[i]), _scale(float(y[i]))))
+            y[i] = draw(number(float(y[i]), scale_of(float(y[i]))))
     return y
 
 

@@ -1,11 +1,14 @@
 """Fuzz suite (issue 13 part 5): random parameters, starts and options of every
 registered model through ``simulate`` (both backends), ``ReturnMap``,
-``find_fixed_point`` and ``hopsim gaits find``. Each call ends within the
+``find_fixed_point``, ``hopsim gaits find`` and ``hopsim run``. Each call ends within the
 deadline in a typed outcome or a typed error, and returns no non-finite number
 (the rule of :func:`fuzz_cases.record`). ``HOPSIM_FUZZ=long`` (``make fuzz``)
 draws at least 10 000 times per model."""
 
 from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -24,12 +27,14 @@ from fuzz_cases import (
     profile_settings,
     record,
     run_cli,
+    scale_of,
     warm,
     write_counts,
 )
 from hypothesis import given
 from hypothesis import strategies as st
 
+from hopsim import scenarios
 from hopsim.analysis.fixed_points import find_fixed_point
 from hopsim.analysis.return_map import ReturnMap
 from hopsim.hybrid.simulate import simulate
@@ -217,6 +222,59 @@ def test_fuzz_cli_gaits_find(name):
         record(name, "cli", lambda: run_cli(argv), check_exit_code, argv)
 
     warm(name)
+    draw()
+
+
+# one cheap scenario per scenario kind that runs a model forward in time
+RUN_SCENARIOS = ("slip-stable", "hopper-controlled", "thumper-drop")
+
+
+@st.composite
+def run_settings(draw, scenario: str) -> list[str]:
+    """``--set`` options for ``hopsim run SCENARIO``: a short plausible t_end,
+    then drawn overrides of run options, the scenario's parameters and initial
+    coordinates, or names it does not have, as plausible numbers or as text."""
+    sc = scenarios.load(scenario)
+    argv = ["--set", f"t_end={draw(st.floats(0.01, 0.3))!r}"]
+    names = ["t_end", "dt_sample", "rtol", *sc.params, *sc.initial, "nonsense"]
+    for _ in range(draw(st.integers(0, 3))):
+        name = draw(st.sampled_from(names))
+        default = {**sc.params, **sc.initial}.get(name, 1.0)
+        value = draw(st.one_of(number(default, scale_of(default)).map(repr), TEXT_NUMBERS))
+        argv += ["--set", f"{name}={value}"]
+    return argv
+
+
+def check_report_folder(out) -> Callable[[int], str | None]:
+    """A run's exit code is 0, 1 or 2 and its report folder is all or nothing:
+    complete (with summary.json) or absent, and no partial folder beside it."""
+
+    def check(code: int) -> str | None:
+        if (why := check_exit_code(code)) is not None:
+            return why
+        partial = sorted(p.name for p in out.parent.glob(f".{out.name}.partial-*"))
+        if partial:
+            return f"partial report folder left beside --out: {partial}"
+        if out.exists() and not (out / "summary.json").is_file():
+            return f"report folder without summary.json after exit code {code}"
+        return None
+
+    return check
+
+
+@pytest.mark.parametrize("scenario", RUN_SCENARIOS)
+def test_fuzz_cli_run(scenario, tmp_path):
+    model = scenarios.load(scenario).model
+
+    @profile_settings("cli_run", model)
+    @given(run_settings(scenario))
+    def draw(settings):
+        out = tmp_path / "report"
+        shutil.rmtree(out, ignore_errors=True)
+        argv = ["run", scenario, "--out", str(out), "--no-figures", "--no-animation", *settings]
+        record(model, "cli_run", lambda: run_cli(argv), check_report_folder(out), argv)
+
+    warm(model)
     draw()
 
 
