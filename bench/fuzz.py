@@ -9,12 +9,14 @@ breaches (hangs, crashes, untyped exceptions, non-finite numbers returned). A
 child killed by a signal is a crash; one stopped by the per-call watchdog
 (``HARD_LIMIT`` in tests/fuzz_cases.py) is a hang.
 
-    python bench/fuzz.py [--profile long] [--out bench/results] [--rounds 10] [--minutes M]
+    python bench/fuzz.py [--profile long] [--out bench/results] [--rounds 10]
+                         [--jobs 1] [--minutes M]
 
 The draws run in ``--rounds`` pytest runs (10), each a fraction of every
 entry of every model with its own random seed, so a run stopped by
 ``--minutes`` (as Ctrl-C would; the counts so far, written every 500 draws,
-stay, marked ``stopped_by_time_limit``) has drawn every entry alike.
+stay, marked ``stopped_by_time_limit``) has drawn every entry alike. ``--jobs``
+runs that many rounds at once (one per core).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from concurrent.futures import ThreadPoolExecutor
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -82,6 +85,8 @@ def _round(env: dict, counts_path: Path, deadline: float | None) -> tuple[int, b
     limit, its counts)."""
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
     cmd += ["-W", "ignore::UserWarning", str(ROOT / "tests" / "test_fuzz.py")]
+    if deadline is not None and time.time() > deadline:  # never started
+        return 0, True, {}
     proc = subprocess.Popen(cmd, cwd=ROOT, env={**env, "HOPSIM_FUZZ_COUNTS": str(counts_path)})
     timed_out = False
     try:
@@ -99,6 +104,7 @@ def main() -> None:
     ap.add_argument("--profile", default="long", choices=["short", "long"])
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
     ap.add_argument("--rounds", type=int, default=10, help="the draws split into rounds (10)")
+    ap.add_argument("--jobs", type=int, default=1, help="rounds run at once (1)")
     ap.add_argument(
         "--minutes", type=float, default=None, help="stop after this long, keeping the counts"
     )
@@ -108,30 +114,37 @@ def main() -> None:
     rows: list[dict] = []
     failures: list[dict] = []
     codes: list[int] = []
-    timed_out = incomplete = False
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp:
-        for k in range(args.rounds):  # every round draws each entry of each model
-            code, timed_out, counts = _round(env, Path(tmp) / f"counts-{k}.json", deadline)
-            codes.append(code)
-            rows += counts.get("counts", [])
-            failures += counts.get("failures", [])
-            incomplete = incomplete or not counts.get("complete", False)
-            if timed_out or (deadline is not None and time.time() > deadline):
-                timed_out = True
-                break
+    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
+        # every round draws each entry of each model
+        rounds = [
+            pool.submit(_round, env, Path(tmp) / f"counts-{k}.json", deadline)
+            for k in range(args.rounds)
+        ]
+        ended = [r.result() for r in rounds]
+    for code, _, counts in ended:
+        codes.append(code)
+        rows += counts.get("counts", [])
+        failures += counts.get("failures", [])
+    timed_out = any(t for _, t, _ in ended)
+    incomplete = not all(counts.get("complete", False) for _, _, counts in ended)
     elapsed = time.perf_counter() - t0
     models = summarise(rows)
     # a round killed by a signal (not by the time limit) crashed; the watchdog
     # exits with 1 like a failing pytest but leaves its counts incomplete
-    crashed = sum(1 for c in codes if c < 0) - (1 if timed_out and codes[-1] < 0 else 0)
+    crashed = sum(1 for code, stopped, _ in ended if code < 0 and not stopped)
     result = {
         "benchmark": "fuzz suite, tests/test_fuzz.py",
         "profile": args.profile,
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
         "seconds": round(elapsed, 1),
-        "rounds": {"planned": args.rounds, "run": len(codes), "pytest_exit_codes": codes},
+        "rounds": {
+            "planned": args.rounds,
+            "run": sum(1 for _, _, counts in ended if counts),
+            "jobs": args.jobs,
+            "pytest_exit_codes": codes,
+        },
         "crashes": crashed,
         "stopped_early": timed_out or incomplete,
         "stopped_by_time_limit": timed_out,

@@ -3,7 +3,7 @@
 Every registered model (:data:`hopsim.models.MODELS`, so models that land later
 are fuzzed too) gets random parameters and starts, each number drawn as
 *plausible* (near its default), *extreme* (tiny, huge, at or past a bound) or
-*non-finite*. A call into hopsim must end, within :data:`DEADLINE` seconds, in
+*non-finite*. A call into hopsim must end, within :data:`DEADLINE` CPU seconds, in
 a result with a typed outcome or in a typed error (:data:`TYPED_ERRORS`); a
 result holds no non-finite number. :func:`record` checks one call, counts what
 it ended in (by model, entry and status or error type) and fails on anything
@@ -52,11 +52,13 @@ DRAWS = {
 ROUNDS = int(os.environ.get("HOPSIM_FUZZ_ROUNDS", "1"))
 DRAWS = {entry: max(n // ROUNDS, 1) for entry, n in DRAWS.items()}
 
-# s per call: a hang is far beyond it, a long bounded run within it (the
-# default budget of 10^6 integrator steps in one phase takes the ASLIP about
-# 15 s on a shared 2-core machine, e.g. with a torso inertia J = 1e-12 kg m²)
+# CPU seconds per call: a hang is far beyond it, a long bounded run within it
+# (the default budget of 10^6 integrator steps in one phase takes the ASLIP
+# about 15 s, e.g. with a torso inertia J = 1e-12 kg m²). CPU time, not wall
+# time: on a machine loaded by other work a bounded call takes longer by the
+# wall clock without being any nearer to a hang.
 DEADLINE = 120.0
-HARD_LIMIT = 600.0  # s: a call still running is stuck; the process exits
+HARD_LIMIT = 900.0  # wall s: a call still running is stuck; the process exits
 TYPED_ERRORS = (ParameterError,)
 
 COUNTS: Counter[tuple[str, str, str]] = Counter()  # (model, entry, what it ended in)
@@ -213,7 +215,7 @@ def record(
     """Run ``call`` once under the rule: count its ending, raise AssertionError
     on a hang, an untyped exception or a result that ``check`` rejects
     (``inputs`` are shown with the failure)."""
-    t = time.perf_counter()
+    t = time.process_time()
     failure = None
     # a call stuck in compiled code cannot be interrupted: past the hard limit
     # the process dumps its stack and exits (bench/fuzz.py counts it as a hang)
@@ -236,12 +238,12 @@ def record(
             failure = why
     finally:
         faulthandler.cancel_dump_traceback_later()
-    elapsed = time.perf_counter() - t
+    elapsed = time.process_time() - t
     if sum(COUNTS.values()) % 500 == 0:
         write_counts()
     if elapsed > DEADLINE:
         COUNTS[model, entry, "hang"] += 1
-        failure = f"call took {elapsed:.1f} s, beyond the deadline of {DEADLINE:g} s"
+        failure = f"call took {elapsed:.1f} s of CPU time, beyond the deadline of {DEADLINE:g} s"
     if failure is not None:
         if len(FAILURES) < 50:
             FAILURES.append(
