@@ -17,8 +17,11 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/hopsim run $(SCENARIO)
 
+# one pytest worker per core; a test file stays on one worker, so the kernels
+# its module fixtures compile are compiled once (the cache shares them across
+# workers and runs)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadfile --durations=15
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_return_map.py
