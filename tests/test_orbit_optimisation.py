@@ -182,3 +182,68 @@ def test_simulate_without_start_checks():
         simulate(model, y0, phase="flight", stop_at="liftoff")
     run = simulate(model, y0, phase="flight", stop_at="liftoff", check_start=False)
     assert [e.guard for e in run.events if e.guard != "apex"][:1] == ["touchdown"]
+
+
+@pytest.fixture(scope="module")
+def rtm_stored():
+    rec = no.load("rtm")
+    problem = no.rtm_problem(rec["n_samples"])
+    return rec, problem, problem.stride(rec["values"])
+
+
+def test_rtm_orbit_reproduces_its_cost_and_fig_4_5(rtm_stored):
+    """The RTM's orbit by (4.77): one stride from the record gives its cost
+    and P's Fig. 4.5 numbers (|u1ᵃ| < 6 N, u1 ≈ 900 N), with the lift-off
+    speed and apex height of the slip-embedding orbit (the same flight)."""
+    rec, _, s = rtm_stored
+    assert s.ok
+    assert s.mean_square("u2") + s.peak_abs("u1a") ** 2 == pytest.approx(rec["cost"], rel=1e-8)
+    assert s.peak_abs("u1a") < 6.0
+    assert float(s.samples["u1"].max()) == pytest.approx(900.0, rel=0.1)
+    assert min(s.samples["F_N"]) >= no.F_N_MIN - 1e-6
+    se = no.load("slip-embedding")["values"]
+    assert no.apex_height(s) == pytest.approx(no.apex_height(no.slip_embedding_problem(3)
+                                                            .stride(se)), abs=1e-9)  # fmt: skip
+    assert rec["values"]["xd_cm"] == se["xd_cm"]
+
+
+def test_rtm_orbit_is_periodic_and_its_alpha1_is_a4s(rtm_stored):
+    """A fixed point of the closed loop's map to 1e-9; the stored α1 is the
+    one (A.4) sets at its touchdown, so the first stride of the scenario is
+    the orbit's from its first touchdown on."""
+    from hopsim.control.rtm import liftoff_section as rtm_liftoff
+
+    rec, _, _ = rtm_stored
+    v = rec["values"]
+    loop = no.rtm_model(v)
+    rmap = ReturnMap(loop, rtm_liftoff(loop.plant))
+    assert np.max(np.abs(rmap.residual(np.array([v[c] for c in rmap.coords])))) < 1e-9
+    assert no.rtm_alpha1(v) == pytest.approx(v["alpha1"], abs=1e-12)
+
+
+def test_rtm_scenario_runs_the_stored_orbit_and_its_lqr(rtm_stored):
+    """rtm-nominal's plant, Bézier, start and LQR gain are the stored orbit's
+    and the design :func:`no.rtm_lqr` gives on it (no drift between the
+    two); the gain read back in P's coordinates is the design's, all
+    closed-loop multipliers inside the unit circle."""
+    from hopsim.control.rtm import GAINS, X_BAR
+    from hopsim.scenarios import load
+
+    rec, _, _ = rtm_stored
+    v = rec["values"]
+    in_p, on_section, loop = no.rtm_lqr(v)
+    assert in_p.max_abs < 1.0
+    sc = load("rtm-nominal")
+    table = sc.controller
+    np.testing.assert_allclose([table[n] for n in GAINS], on_section.K[0], atol=1e-6)
+    np.testing.assert_allclose([table[n] for n in X_BAR], on_section.x_bar, atol=1e-12)
+    for j in range(1, 6):
+        assert table[f"alpha{j}"] == v[f"alpha{j}"]
+    for n in ("qu_max", "phi_td_bar", "theta_bar"):
+        assert table[n] == v[n], n
+    assert sc.params["phi_td"] == v["phi_td_bar"]
+    apex = no.apex_state(v, "rtm")
+    for name, value in sc.initial.items():
+        if name != "x_cm":
+            assert value == pytest.approx(apex[name], abs=1e-12), name
+    np.testing.assert_allclose(loop.controller.thesis_gain(loop.plant), in_p.K[0], atol=1e-9)

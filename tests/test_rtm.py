@@ -19,8 +19,9 @@ from hopsim.control.rtm import RigidTargetModel, thesis_coordinates
 from hopsim.models import aslip as a
 from hopsim.models.aslip import ASLIP
 
-# the nominal gait of the scenario rtm-nominal: α fitted to the SLIP-embedding
-# nominal stance l(q_u) with α0 = α6 = l0 (hopsim/scenarios/rtm-nominal.toml)
+# a nominal gait: α fitted (least squares) to the stance leg length l(q_u) of
+# the SLIP-embedding orbit before (4.77) with α0 = α6 = l0 (the scenario
+# rtm-nominal runs the orbit optimised by (4.77), tests/test_orbit_optimisation.py)
 ALPHA = (0.9, 0.8327740257051288, 0.7696916121304083, 0.7684673613061064, 0.7696916121211251,
          0.8327740257099961, 0.9)  # fmt: skip
 QU_MIN, QU_MAX = 1.3159692897169024, 1.8256233638713115
@@ -257,17 +258,3 @@ def test_lqr_brings_a_speed_error_back(lqr):
             xi = r.x
         errors[label] = abs(xi[0] - X_BAR[0])
     assert errors["lqr"] < 1e-3 < errors["open"]
-
-
-def test_scenario_holds_this_gain(lqr):
-    """The gain and the point in hopsim/scenarios/rtm-nominal.toml are the
-    ones this design gives (no drift between the two)."""
-    from hopsim.control.rtm import GAINS
-    from hopsim.control.rtm import X_BAR as X_NAMES
-    from hopsim.scenarios import load
-
-    *_, on_section = lqr
-    table = load("rtm-nominal").controller
-    np.testing.assert_allclose([table[n] for n in GAINS], on_section.K[0], atol=1e-6)
-    np.testing.assert_allclose([table[n] for n in X_NAMES], X_BAR, atol=1e-12)
-    assert table["phi_td_bar"] == PHI_TD

@@ -31,8 +31,11 @@ EXPLAINED_ROWS = {
         "steps before the fall, numerical gait (1.530, 0.202, -0.946)",
     },
     "raibert-constant-speed": {"forward speed at the last apex [m/s]"},  # S contradicts itself
-    # P's nominal orbit is optimised by (4.77)-(4.78); the RTM's is fitted, not optimised
-    "rtm-nominal": {"peak leg actuator force |u1^a| on the nominal orbit [N] (Fig. 4.5)"},
+    # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
+    "rtm-nominal": {
+        f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"
+        for c in ("φ", "θ", "l̇", "φ̇", "θ̇")
+    },
 }
 
 

@@ -114,5 +114,11 @@ class Controller:
         :class:`~hopsim.models.base.Model`."""
         return dict.fromkeys((*self.state_names, *self.discrete_names), 0.0)
 
+    def metrics(self, plant: Any) -> dict[str, float]:
+        """Numbers of the controller itself that a scenario's ``[[compare]]``
+        rows may read beside the run's (e.g. a gain in a thesis's
+        coordinates); none by default."""
+        return {}
+
     def describe(self) -> dict[str, Any]:
         return {"controller": self.name, **self.params}

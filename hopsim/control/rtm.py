@@ -259,6 +259,21 @@ class RigidTargetModel(Controller):
         return {"alpha0": pr["alpha0_bar"], "alpha1": pr["alpha1_bar"],
                 "qu_min": pr["qu_min_bar"], "phi_td": pr["phi_td_bar"]}  # fmt: skip
 
+    def thesis_gain(self, plant) -> np.ndarray:
+        """The applied LQR gain in P's coordinates (φ, θ, l̇, φ̇, θ̇)
+        (:func:`thesis_coordinates`): K_P = K H⁻¹ with H = ∂x_s⁻/∂x at x̄,
+        the inverse of :func:`thesis_lqr`'s K = K_P H."""
+        pr = self.params
+        x_bar = np.array([pr[n] for n in X_BAR])
+        K = np.array([pr[n] for n in GAINS])
+        return K @ np.linalg.inv(_thesis_jacobian(plant, x_bar))
+
+    def metrics(self, plant) -> dict[str, float]:
+        """``lqr_K_phi`` … ``lqr_K_thetad``: :meth:`thesis_gain` (P prints
+        K = (0.1839, 0.4555, −0.0048, 0.0887, 0.1902), §4.6.3)."""
+        names = (f"lqr_K_{c}" for c in THESIS_COORDS)
+        return dict(zip(names, map(float, self.thesis_gain(plant)), strict=True))
+
     def with_lqr(self, design: Any) -> RigidTargetModel:
         """This controller with the gain of ``design``
         (:class:`~hopsim.analysis.event_lqr.EventLQR` on :func:`liftoff_section`
@@ -306,6 +321,19 @@ def thesis_coordinates(plant, x: np.ndarray) -> np.ndarray:
 THESIS_COORDS = ("phi", "theta", "ld", "phid", "thetad")
 
 
+def _thesis_jacobian(plant, x_bar: np.ndarray, h: float = 1e-6) -> np.ndarray:
+    """H = ∂x_s⁻/∂x of :func:`thesis_coordinates` at ``x_bar`` (central
+    differences, step ``h``, on a closed-form map)."""
+    d = len(x_bar)
+    H = np.empty((d, d))
+    for j in range(d):
+        e = np.zeros(d)
+        e[j] = h
+        H[:, j] = (thesis_coordinates(plant, x_bar + e)
+                   - thesis_coordinates(plant, x_bar - e)) / (2.0 * h)  # fmt: skip
+    return H
+
+
 def thesis_lqr(plant, design: Any, Q: np.ndarray | None = None, R: np.ndarray | None = None):
     """The LQR of P (4.73)–(4.74) in P's coordinates x_s⁻ = (φ, θ, l̇, φ̇, θ̇)
     (:func:`thesis_coordinates`) from ``design``, a linearisation on
@@ -315,13 +343,7 @@ def thesis_lqr(plant, design: Any, Q: np.ndarray | None = None, R: np.ndarray | 
     P's coordinates, the same design on the section with K = K_P H: the gain
     the controller applies, :meth:`RigidTargetModel.with_lqr`)."""
     d = len(design.x_bar)
-    h = 1e-6
-    H = np.empty((d, d))
-    for j in range(d):
-        e = np.zeros(d)
-        e[j] = h
-        H[:, j] = (thesis_coordinates(plant, design.x_bar + e)
-                   - thesis_coordinates(plant, design.x_bar - e)) / (2.0 * h)  # fmt: skip
+    H = _thesis_jacobian(plant, design.x_bar)
     A = H @ design.A @ np.linalg.inv(H)
     B = H @ design.B
     Q = np.eye(d) if Q is None else np.asarray(Q, dtype=float)

@@ -133,6 +133,7 @@ def run(
             f"effort_ratio_{u}": last[u] / first[u] if first.get(u) else float("nan") for u in names
         },
     }
+    extra.update(controller.metrics(model))
     if targets:
         extra["max_rel_apex_error_last_3"] = max(abs(r["rel_error"]) for r in targets[-3:])
     status = traj.outcome.status.name.lower()
