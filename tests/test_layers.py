@@ -87,6 +87,7 @@ LAZY: dict[str, dict[str, str]] = {
     "hopsim.runs.summary": dict.fromkeys(("hopsim.viz.figures", "hopsim.viz.animate"), FIGURES),
     "hopsim.runs.basin": {"hopsim.viz.basin": FIGURES},
     "hopsim.runs.comparison": {"hopsim.viz.compare": FIGURES},
+    "hopsim.runs.aslip_transients": {"hopsim.viz.transients": FIGURES},
     "hopsim.runs.family": {"hopsim.viz.gaits": FIGURES},
     "hopsim.runs.passive_gaits": {"hopsim.viz.passive_gaits": FIGURES},
     "hopsim.hybrid.kernel_cache": {"hopsim": VERSION},

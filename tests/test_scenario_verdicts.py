@@ -31,6 +31,8 @@ EXPLAINED_ROWS = {
         "steps before the fall, numerical gait (1.530, 0.202, -0.946)",
     },
     "raibert-constant-speed": {"forward speed at the last apex [m/s]"},  # S contradicts itself
+    # our SLIP-embedding orbit leaves 5 N of F^N at lift-off (P's is not printed)
+    "slip-embedding-vs-rtm-pitch": {"SLIP embedding rejects δθ = −6° (1 = yes)"},
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {
         f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"

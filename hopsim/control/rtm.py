@@ -44,6 +44,16 @@ carried to P's coordinates for the cost Q = I there by :func:`thesis_lqr`.
 (It is applied here, not by :class:`~.event_lqr.EventLQRController`, because
 that controller has no continuous law and controllers do not compose.)
 The discrete state ``phi_td`` holds the last φ^td (for reports).
+
+Saturation (P §4.6.3: the RTM "tends to violate the unilateral constraint
+... it was necessary to include saturation on the control forces so that the
+ground constraints are respected"; the scheme is in P's reference [45] only,
+P_NOTES D4). Ours, with ``saturate = 1``: where the law's (u1, u2) would give
+a normal ground force F^N = u1 cos ψ − (u2/l) sin ψ (3.9) below
+``F_N_floor`` (1 N by default: the contact guard fires at F^N < 0), u1 is
+raised to the value that gives F^N = ``F_N_floor``, u2 kept: the leg pushes
+just enough to keep the toe on the ground, and the output error then leaves
+ÿ = v until the law's force is feasible again. Off by default.
 """
 
 from __future__ import annotations
@@ -84,6 +94,8 @@ LAYOUT = Layout(
         "K_P",
         "K_V",
         "eps",
+        "saturate",
+        "F_N_floor",
         "phi_td_bar",
         *GAINS,
         *X_BAR,
@@ -123,7 +135,8 @@ def outputs(y, p, at):
 def stance_forces(y, p, at):
     """(u1, u2), the total leg force and the hip torque of the input–output
     linearisation (module docstring), on the ASLIP's generated stance
-    accelerations (3.7)–(3.8)."""
+    accelerations (3.7)–(3.8); with ``saturate`` u1 is raised where it would
+    leave the normal ground force below ``F_N_floor`` (module docstring)."""
     accelerations = eqs.accelerations
     pm = (p[at[PL.m]], p[at[PL.J]], p[at[PL.L]], p[at[PL.g]])
     q = (y[at[S.l]], y[at[S.phi]], y[at[S.theta]])
@@ -142,7 +155,14 @@ def stance_forces(y, p, at):
     a12 = (f2[0] - f0[0]) + w * (f2[1] - f0[1] + f2[2] - f0[2])
     a21, a22 = f1[2] - f0[2], f2[2] - f0[2]
     det = a11 * a22 - a12 * a21
-    return (a22 * r1 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det
+    u1, u2 = (a22 * r1 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det
+    if p[at[Q.saturate]] != 0.0:
+        # F^N = u1 cos ψ − (u2/l) sin ψ (3.9, sign fixed) ≥ the floor: raise u1
+        psi = y[at[S.theta]] + y[at[S.phi]]
+        c, leg = math.cos(psi), y[at[S.l]]
+        if c > 0.0 and u1 * c - u2 / leg * math.sin(psi) < p[at[Q.F_N_floor]]:
+            u1 = (p[at[Q.F_N_floor]] + u2 / leg * math.sin(psi)) / c
+    return u1, u2
 
 
 @njit(cache=True, error_model="numpy")
@@ -196,6 +216,8 @@ class RigidTargetModel(Controller):
         K_P: float = 100.0,
         K_V: float = 20.0,
         eps: float = 1.0,
+        saturate: bool | float = False,
+        F_N_floor: float = 1.0,
         **named: float,
     ) -> RigidTargetModel:
         """The controller on the ASLIP ``plant`` (built with
@@ -206,7 +228,8 @@ class RigidTargetModel(Controller):
         θ_d = ``theta_bar`` (α7), φ̄^td (default the plant's ``phi_td``),
         P §4.6.3's gains K_P = 100, K_V = 20, ε = 1, and the LQR gain and
         point (``K_xd`` … ``K_thd``, ``xd_bar`` … ``thd_bar``; default 0:
-        φ^td = φ̄^td)."""
+        φ^td = φ̄^td); ``saturate`` and ``F_N_floor``: the saturation of the
+        module docstring."""
         pr = plant.params
         if pr.extended_liftoff != 1.0 or pr.unloaded_liftoff != 0.0:
             raise ParameterError(
@@ -227,15 +250,17 @@ class RigidTargetModel(Controller):
         if unknown:
             raise ParameterError(
                 f"rtm: unknown parameter(s) {', '.join(unknown)}; known: qu_min, qu_max, "
-                f"alpha, alpha0 … alpha6, theta_bar, phi_td_bar, K_P, K_V, eps, "
+                f"alpha, alpha0 … alpha6, theta_bar, phi_td_bar, K_P, K_V, eps, saturate, "
+                f"F_N_floor, "
                 f"{', '.join((*GAINS, *X_BAR))}"
             )
         values = {n: float(named.get(n, 0.0)) for n in (*GAINS, *X_BAR)}
         return cls(
             **dict(zip(ALPHA_FIXED, map(float, alpha[2:]), strict=True)),
             alpha0_bar=alpha[0], alpha1_bar=alpha[1], qu_min_bar=qu_min, theta_bar=theta_bar,
-            qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps,
-            phi_td_bar=pr.phi_td if phi_td_bar is None else phi_td_bar, **values,
+            qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps, saturate=float(saturate),
+            F_N_floor=F_N_floor, phi_td_bar=pr.phi_td if phi_td_bar is None else phi_td_bar,
+            **values,
         )  # fmt: skip
 
     def validate(self) -> None:
@@ -243,6 +268,10 @@ class RigidTargetModel(Controller):
         for n in ("K_P", "K_V", "eps"):
             if not pr[n] > 0.0:
                 raise ParameterError(f"rtm: {n} must be > 0 (P §4.6.3), got {pr[n]}")
+        if pr["saturate"] not in (0.0, 1.0):
+            raise ParameterError(f"rtm: saturate is 0 or 1, got {pr['saturate']}")
+        if not math.isfinite(pr["F_N_floor"]) or pr["F_N_floor"] < 0.0:
+            raise ParameterError(f"rtm: F_N_floor must be >= 0 N, got {pr['F_N_floor']}")
         if not pr["qu_min_bar"] < pr["qu_max"]:
             raise ParameterError(
                 f"rtm: need qu_min < qu_max (P (A.1)), got {pr['qu_min_bar']}, {pr['qu_max']}"

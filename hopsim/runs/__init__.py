@@ -6,7 +6,17 @@ when it loads, run into its report folder and shown on the command line;
 (with its ``KIND``), one entry below and its scenario files.
 """
 
-from . import basin, comparison, control, event_lqr, family, gaits, passive_gaits, simulate
+from . import (
+    aslip_transients,
+    basin,
+    comparison,
+    control,
+    event_lqr,
+    family,
+    gaits,
+    passive_gaits,
+    simulate,
+)
 from .kind import Kind
 from .summary import Report
 
@@ -21,6 +31,7 @@ KINDS: dict[str, Kind] = {
         passive_gaits.KIND,
         comparison.KIND,
         event_lqr.KIND,
+        aslip_transients.KIND,
     )
 }
 

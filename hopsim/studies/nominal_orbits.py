@@ -92,13 +92,14 @@ START = {
 }  # fmt: skip
 
 
-def slip_embedding_model(values: dict[str, float]):
+def slip_embedding_model(values: dict[str, float], enlarged: bool = True):
     """The closed loop ASLIP (Table 4.1, lift-off at r = r0 only) + SLIP
-    embedding with the decision ``values`` (θ̄, k, r0, Δr, ψ̄, ẋ̄, Ē)."""
+    embedding with the decision ``values`` (θ̄, k, r0, Δr, ψ̄, ẋ̄, Ē), with
+    the touchdown rule (4.75)–(4.76) (``enlarged``) or (4.67)–(4.68)."""
 
     plant = ASLIP(unloaded_liftoff=0.0, r0=values["r0"])
     ctrl = SLIPEmbedding.for_plant(
-        plant, theta_bar=values["theta_bar"], enlarged=True, k=values["k"], dr=values["dr"],
+        plant, theta_bar=values["theta_bar"], enlarged=enlarged, k=values["k"], dr=values["dr"],
         E_bar=values["E_bar"], psi_bar=values["psi_bar"], xd_bar=values["xd_bar"], **GAINS,
     )  # fmt: skip
     return close_loop(plant, ctrl)
@@ -155,13 +156,14 @@ RTM_START = {
 RTM_PARAMS = ("alpha2", "alpha3", "alpha4", "alpha5", "qu_max", "phi_td_bar", "theta_bar")
 
 
-def rtm_model(values: dict[str, float]):
+def rtm_model(values: dict[str, float], saturate: bool = False):
     """The closed loop ASLIP (Table 4.1, lift-off on l = l0, l̇ > 0, leg held
     at l^td = l0) + the rigid target model with P's gains (§4.6.3) and no
     LQR (φ^td = φ̄^td) for the decision ``values``: α2 … α5 (α0 = α6 = l0;
     α1 is re-set at every touchdown by (A.4), so its nominal value is the
     orbit's touchdown value, :func:`rtm_alpha1`, or α2 while designing),
-    q_u^max, φ̄^td and θ_d = α7 (q_u^min = π/2 − φ̄^td − θ_d, the touchdown's)."""
+    q_u^max, φ̄^td and θ_d = α7 (q_u^min = π/2 − φ̄^td − θ_d, the touchdown's);
+    ``saturate``: the controller's F^N saturation (:mod:`hopsim.control.rtm`)."""
 
     phi, th = values["phi_td_bar"], values["theta_bar"]
     plant = ASLIP(unloaded_liftoff=0.0, extended_liftoff=1.0, l_td=L0, phi_td=phi)
@@ -169,7 +171,7 @@ def rtm_model(values: dict[str, float]):
     alpha = (L0, a1, *(values[f"alpha{j}"] for j in range(2, 6)), L0)
     ctrl = rtm.RigidTargetModel.for_plant(
         plant, qu_min=0.5 * math.pi - phi - th, qu_max=values["qu_max"], alpha=alpha,
-        theta_bar=th, phi_td_bar=phi,
+        theta_bar=th, phi_td_bar=phi, saturate=saturate,
     )  # fmt: skip
     return close_loop(plant, ctrl)
 
@@ -260,14 +262,15 @@ def rtm_alpha1(values: dict[str, float]) -> float:
     return float(td.z_after[loop.discrete_names.index("alpha1")])
 
 
-def rtm_lqr(values: dict[str, float]):
+def rtm_lqr(values: dict[str, float], saturate: bool = False):
     """The event-based LQR (4.73)–(4.74) on the RTM orbit ``values``: dlqr
     (Q = I, R = 1) on the central-difference linearisation of the closed
     loop's return map in the input φ̄^td, in P's coordinates
     (:func:`hopsim.control.rtm.thesis_lqr`). Returns (the design in P's
     coordinates, the same on the lift-off section: the gain the controller
-    applies) and the closed loop with it."""
-    loop = rtm_model(values)
+    applies) and the closed loop with it (``saturate``: its F^N saturation,
+    inactive on the orbit, whose F^N ≥ 5 N)."""
+    loop = rtm_model(values, saturate)
     sec = rtm.liftoff_section(loop.plant)
     rmap = ReturnMap(loop, sec, inputs=("phi_td_bar",))
     design = design_event_lqr(rmap, np.array([values[c] for c in sec.coords]), method="fd")
