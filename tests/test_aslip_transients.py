@@ -6,13 +6,18 @@ The scenarios themselves run in tests/test_scenario_verdicts.py."""
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hopsim import ParameterError
 from hopsim.control import close_loop
+from hopsim.scenarios import load
 from hopsim.studies import aslip_transients as at
+
+SEED = Path(__file__).resolve().parents[2] / "shared" / "seeds" / "001_a5a3fdf8ec1f0a65.txt"
 
 
 def test_strides_to_counts_from_the_first_lift_off_after_the_start():
@@ -62,6 +67,20 @@ def test_saturation_misuse_raises(rtm_nominal):
         close_loop(rtm_nominal.loop.plant, type(ctrl)(**{**ctrl.params, "saturate": 2.0}))
     with pytest.raises(ParameterError, match="unknown controller"):
         at.nominal("raibert")
+
+
+def test_table_4_2_prints_p_numbers_from_the_seed():
+    """Every number of the thesis table in table-4-2.toml is on P's Table
+    4.2 rows in the seed (and all eight rows are there)."""
+    text = SEED.read_text()
+    table = text[text.index("Table 4.2: Control Effort") : text.index("4.6.4 Qualitative")]
+    rows = load("table-4-2").options["thesis"]
+    assert len(rows) == 8
+    printed = {float(x) for x in re.findall(r"\d+(?:\.\d+)?", table)}
+    for r in rows:
+        for key in ("strides", "u1a", "u2", "W1", "W2"):
+            if r.get("rejected", True):
+                assert float(r[key]) in printed, (r, key)
 
 
 def test_kind_refuses_unknown_options():

@@ -33,6 +33,10 @@ EXPLAINED_ROWS = {
     "raibert-constant-speed": {"forward speed at the last apex [m/s]"},  # S contradicts itself
     # our SLIP-embedding orbit leaves 5 N of F^N at lift-off (P's is not printed)
     "slip-embedding-vs-rtm-pitch": {"SLIP embedding rejects δθ = −6° (1 = yes)"},
+    "table-4-2": {
+        "δẋ = +0.9 m/s: SLIP embedding rejects it (1 = yes)",
+        "δẋ = −1.4 m/s: the saturated RTM rejects it (1 = yes)",  # P's saturation not printed
+    },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {
         f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"
