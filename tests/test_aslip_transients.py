@@ -110,3 +110,14 @@ def test_figures_of_two_short_runs(rtm_nominal, tmp_path):
     paths = save_transient_figures(runs, desired, tmp_path, "x", "test", steps=2)
     assert [p.name for p in paths] == ["x_pitch_speed.png", "x_leg_forces.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_largest_rejected_stops_at_the_first_failure():
+    """The scan of enlarged-basin: δθ = 1° is rejected, 30° is not (the torso
+    cannot be caught), so the largest rejected is 1° and the scan ends there."""
+    se = at.nominal("slip-embedding-touchdown")
+    assert se.loop.controller.params["enlarged"] == 0.0
+    best, rows = at.largest_rejected(se, [1.0, 30.0, 31.0], 4)
+    assert best == 1.0
+    assert [r["rejected"] for r in rows] == [1.0, 0.0]
+    assert rows[1]["outcome"]

@@ -37,6 +37,10 @@ EXPLAINED_ROWS = {
         "δẋ = +0.9 m/s: SLIP embedding rejects it (1 = yes)",
         "δẋ = −1.4 m/s: the saturated RTM rejects it (1 = yes)",  # P's saturation not printed
     },
+    "enlarged-basin": {
+        "largest rejected δθ < 0, (4.67)–(4.68) minus (4.75)–(4.76) [deg] (> 0: the enlarged rule "
+        "rejects more)"
+    },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {
         f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"
