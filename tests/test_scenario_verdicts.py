@@ -31,8 +31,21 @@ EXPLAINED_ROWS = {
         "steps before the fall, numerical gait (1.530, 0.202, -0.946)",
     },
     "raibert-constant-speed": {"forward speed at the last apex [m/s]"},  # S contradicts itself
-    # P's nominal orbit is optimised by (4.77)-(4.78); the RTM's is fitted, not optimised
-    "rtm-nominal": {"peak leg actuator force |u1^a| on the nominal orbit [N] (Fig. 4.5)"},
+    # our SLIP-embedding orbit leaves 5 N of F^N at lift-off (P's is not printed)
+    "slip-embedding-vs-rtm-pitch": {"SLIP embedding rejects δθ = −6° (1 = yes)"},
+    "table-4-2": {
+        "δẋ = +0.9 m/s: SLIP embedding rejects it (1 = yes)",
+        "δẋ = −1.4 m/s: the saturated RTM rejects it (1 = yes)",  # P's saturation not printed
+    },
+    "enlarged-basin": {
+        "largest rejected δθ < 0, (4.67)–(4.68) minus (4.75)–(4.76) [deg] (> 0: the enlarged rule "
+        "rejects more)"
+    },
+    # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
+    "rtm-nominal": {
+        f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"
+        for c in ("φ", "θ", "l̇", "φ̇", "θ̇")
+    },
 }
 
 

@@ -44,6 +44,16 @@ carried to P's coordinates for the cost Q = I there by :func:`thesis_lqr`.
 (It is applied here, not by :class:`~.event_lqr.EventLQRController`, because
 that controller has no continuous law and controllers do not compose.)
 The discrete state ``phi_td`` holds the last φ^td (for reports).
+
+Saturation (P §4.6.3: the RTM "tends to violate the unilateral constraint
+... it was necessary to include saturation on the control forces so that the
+ground constraints are respected"; the scheme is in P's reference [45] only,
+P_NOTES D4). Ours, with ``saturate = 1``: where the law's (u1, u2) would give
+a normal ground force F^N = u1 cos ψ − (u2/l) sin ψ (3.9) below
+``F_N_floor`` (1 N by default: the contact guard fires at F^N < 0), u1 is
+raised to the value that gives F^N = ``F_N_floor``, u2 kept: the leg pushes
+just enough to keep the toe on the ground, and the output error then leaves
+ÿ = v until the law's force is feasible again. Off by default.
 """
 
 from __future__ import annotations
@@ -84,6 +94,8 @@ LAYOUT = Layout(
         "K_P",
         "K_V",
         "eps",
+        "saturate",
+        "F_N_floor",
         "phi_td_bar",
         *GAINS,
         *X_BAR,
@@ -123,7 +135,8 @@ def outputs(y, p, at):
 def stance_forces(y, p, at):
     """(u1, u2), the total leg force and the hip torque of the input–output
     linearisation (module docstring), on the ASLIP's generated stance
-    accelerations (3.7)–(3.8)."""
+    accelerations (3.7)–(3.8); with ``saturate`` u1 is raised where it would
+    leave the normal ground force below ``F_N_floor`` (module docstring)."""
     accelerations = eqs.accelerations
     pm = (p[at[PL.m]], p[at[PL.J]], p[at[PL.L]], p[at[PL.g]])
     q = (y[at[S.l]], y[at[S.phi]], y[at[S.theta]])
@@ -142,7 +155,14 @@ def stance_forces(y, p, at):
     a12 = (f2[0] - f0[0]) + w * (f2[1] - f0[1] + f2[2] - f0[2])
     a21, a22 = f1[2] - f0[2], f2[2] - f0[2]
     det = a11 * a22 - a12 * a21
-    return (a22 * r1 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det
+    u1, u2 = (a22 * r1 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det
+    if p[at[Q.saturate]] != 0.0:
+        # F^N = u1 cos ψ − (u2/l) sin ψ (3.9, sign fixed) ≥ the floor: raise u1
+        psi = y[at[S.theta]] + y[at[S.phi]]
+        c, leg = math.cos(psi), y[at[S.l]]
+        if c > 0.0 and u1 * c - u2 / leg * math.sin(psi) < p[at[Q.F_N_floor]]:
+            u1 = (p[at[Q.F_N_floor]] + u2 / leg * math.sin(psi)) / c
+    return u1, u2
 
 
 @njit(cache=True, error_model="numpy")
@@ -196,6 +216,8 @@ class RigidTargetModel(Controller):
         K_P: float = 100.0,
         K_V: float = 20.0,
         eps: float = 1.0,
+        saturate: bool | float = False,
+        F_N_floor: float = 1.0,
         **named: float,
     ) -> RigidTargetModel:
         """The controller on the ASLIP ``plant`` (built with
@@ -206,7 +228,8 @@ class RigidTargetModel(Controller):
         θ_d = ``theta_bar`` (α7), φ̄^td (default the plant's ``phi_td``),
         P §4.6.3's gains K_P = 100, K_V = 20, ε = 1, and the LQR gain and
         point (``K_xd`` … ``K_thd``, ``xd_bar`` … ``thd_bar``; default 0:
-        φ^td = φ̄^td)."""
+        φ^td = φ̄^td); ``saturate`` and ``F_N_floor``: the saturation of the
+        module docstring."""
         pr = plant.params
         if pr.extended_liftoff != 1.0 or pr.unloaded_liftoff != 0.0:
             raise ParameterError(
@@ -227,15 +250,17 @@ class RigidTargetModel(Controller):
         if unknown:
             raise ParameterError(
                 f"rtm: unknown parameter(s) {', '.join(unknown)}; known: qu_min, qu_max, "
-                f"alpha, alpha0 … alpha6, theta_bar, phi_td_bar, K_P, K_V, eps, "
+                f"alpha, alpha0 … alpha6, theta_bar, phi_td_bar, K_P, K_V, eps, saturate, "
+                f"F_N_floor, "
                 f"{', '.join((*GAINS, *X_BAR))}"
             )
         values = {n: float(named.get(n, 0.0)) for n in (*GAINS, *X_BAR)}
         return cls(
             **dict(zip(ALPHA_FIXED, map(float, alpha[2:]), strict=True)),
             alpha0_bar=alpha[0], alpha1_bar=alpha[1], qu_min_bar=qu_min, theta_bar=theta_bar,
-            qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps,
-            phi_td_bar=pr.phi_td if phi_td_bar is None else phi_td_bar, **values,
+            qu_max=qu_max, K_P=K_P, K_V=K_V, eps=eps, saturate=float(saturate),
+            F_N_floor=F_N_floor, phi_td_bar=pr.phi_td if phi_td_bar is None else phi_td_bar,
+            **values,
         )  # fmt: skip
 
     def validate(self) -> None:
@@ -243,6 +268,10 @@ class RigidTargetModel(Controller):
         for n in ("K_P", "K_V", "eps"):
             if not pr[n] > 0.0:
                 raise ParameterError(f"rtm: {n} must be > 0 (P §4.6.3), got {pr[n]}")
+        if pr["saturate"] not in (0.0, 1.0):
+            raise ParameterError(f"rtm: saturate is 0 or 1, got {pr['saturate']}")
+        if not math.isfinite(pr["F_N_floor"]) or pr["F_N_floor"] < 0.0:
+            raise ParameterError(f"rtm: F_N_floor must be >= 0 N, got {pr['F_N_floor']}")
         if not pr["qu_min_bar"] < pr["qu_max"]:
             raise ParameterError(
                 f"rtm: need qu_min < qu_max (P (A.1)), got {pr['qu_min_bar']}, {pr['qu_max']}"
@@ -258,6 +287,21 @@ class RigidTargetModel(Controller):
         pr = self.params
         return {"alpha0": pr["alpha0_bar"], "alpha1": pr["alpha1_bar"],
                 "qu_min": pr["qu_min_bar"], "phi_td": pr["phi_td_bar"]}  # fmt: skip
+
+    def thesis_gain(self, plant) -> np.ndarray:
+        """The applied LQR gain in P's coordinates (φ, θ, l̇, φ̇, θ̇)
+        (:func:`thesis_coordinates`): K_P = K H⁻¹ with H = ∂x_s⁻/∂x at x̄,
+        the inverse of :func:`thesis_lqr`'s K = K_P H."""
+        pr = self.params
+        x_bar = np.array([pr[n] for n in X_BAR])
+        K = np.array([pr[n] for n in GAINS])
+        return K @ np.linalg.inv(_thesis_jacobian(plant, x_bar))
+
+    def metrics(self, plant) -> dict[str, float]:
+        """``lqr_K_phi`` … ``lqr_K_thetad``: :meth:`thesis_gain` (P prints
+        K = (0.1839, 0.4555, −0.0048, 0.0887, 0.1902), §4.6.3)."""
+        names = (f"lqr_K_{c}" for c in THESIS_COORDS)
+        return dict(zip(names, map(float, self.thesis_gain(plant)), strict=True))
 
     def with_lqr(self, design: Any) -> RigidTargetModel:
         """This controller with the gain of ``design``
@@ -306,6 +350,19 @@ def thesis_coordinates(plant, x: np.ndarray) -> np.ndarray:
 THESIS_COORDS = ("phi", "theta", "ld", "phid", "thetad")
 
 
+def _thesis_jacobian(plant, x_bar: np.ndarray, h: float = 1e-6) -> np.ndarray:
+    """H = ∂x_s⁻/∂x of :func:`thesis_coordinates` at ``x_bar`` (central
+    differences, step ``h``, on a closed-form map)."""
+    d = len(x_bar)
+    H = np.empty((d, d))
+    for j in range(d):
+        e = np.zeros(d)
+        e[j] = h
+        H[:, j] = (thesis_coordinates(plant, x_bar + e)
+                   - thesis_coordinates(plant, x_bar - e)) / (2.0 * h)  # fmt: skip
+    return H
+
+
 def thesis_lqr(plant, design: Any, Q: np.ndarray | None = None, R: np.ndarray | None = None):
     """The LQR of P (4.73)–(4.74) in P's coordinates x_s⁻ = (φ, θ, l̇, φ̇, θ̇)
     (:func:`thesis_coordinates`) from ``design``, a linearisation on
@@ -315,13 +372,7 @@ def thesis_lqr(plant, design: Any, Q: np.ndarray | None = None, R: np.ndarray | 
     P's coordinates, the same design on the section with K = K_P H: the gain
     the controller applies, :meth:`RigidTargetModel.with_lqr`)."""
     d = len(design.x_bar)
-    h = 1e-6
-    H = np.empty((d, d))
-    for j in range(d):
-        e = np.zeros(d)
-        e[j] = h
-        H[:, j] = (thesis_coordinates(plant, design.x_bar + e)
-                   - thesis_coordinates(plant, design.x_bar - e)) / (2.0 * h)  # fmt: skip
+    H = _thesis_jacobian(plant, design.x_bar)
     A = H @ design.A @ np.linalg.inv(H)
     B = H @ design.B
     Q = np.eye(d) if Q is None else np.asarray(Q, dtype=float)
