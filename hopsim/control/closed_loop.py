@@ -92,6 +92,7 @@ class ClosedLoop(Model):
         self.source = f"{plant.source}; {controller.source}"
         self.conservative = False
         self.initial_phase = plant.initial_phase
+        self.skeleton = plant.skeleton
         module = _closed_module(plant, controller, self.layout)
         self.system = _closed_system(plant, controller, module)
         self._observe_inputs = module.inputs

@@ -472,6 +472,8 @@ class ASLIP(Model):
     input_rates: ClassVar[dict[str, str]] = {"u1a": "ld", "u2": "phid"}
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
+    # the leg from the toe to the hip; the torso from the hip through the COM
+    skeleton: ClassVar[tuple[tuple[str, ...], ...]] = (("foot", "hip"), ("hip", "torso_top"))
 
     def pack(self) -> np.ndarray:
         pr = self.params
@@ -623,6 +625,9 @@ class ASLIP(Model):
         }
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
+        """COM, hip L behind it along the torso axis θ, the toe l from the hip
+        at ψ = θ + φ from the vertical (P (3.6)), and the torso's far end (the
+        torso drawn 2L long, its COM at the middle)."""
         L, th, psi = self.params.L, y[TH], y[TH] + y[PHI]
         com = np.array([y[X], y[Y]])
         axis = np.array([math.cos(th), math.sin(th)])

@@ -39,6 +39,10 @@ class Model:
     actuated_guard: ClassVar = None
     # named starting states a scenario's [start] table may use: method -> its phase
     starts: ClassVar[dict[str, str]] = {}
+    # how the points of drawing() are joined in a picture: chains of point
+    # names, the first the leg (from the foot), the others the body; empty:
+    # the leg from "foot" to "com" and a line from "com" to every other point
+    skeleton: ClassVar[tuple[tuple[str, ...], ...]] = ()
 
     def __init__(self, params: Params | None = None, **changes: float) -> None:
         base = params if params is not None else self.ParamsType()

@@ -110,6 +110,31 @@ class _Scene:
     moving: list[Artist]
     update: Callable[[int], tuple[list[_Text], list[tuple[float, float, float, float]]]]
     modes: np.ndarray
+    artists: dict[str, Artist]  # the moving artists by name: leg, joints, body, com, trail
+
+
+def skeleton(model, points: dict[str, np.ndarray]) -> tuple[tuple[str, ...], ...]:
+    """The chains of named points a frame draws (:attr:`Model.skeleton`): the
+    first the leg, from the foot; the others the body. A model that declares
+    none gets the leg from the foot to the COM and a line from the COM to each
+    other point."""
+    declared = tuple(getattr(model, "skeleton", ()))
+    if declared:
+        missing = sorted({n for chain in declared for n in chain} - set(points))
+        if missing:
+            raise ValueError(
+                f"{model.name}'s skeleton names {', '.join(missing)}, which its drawing() "
+                f"does not give (it gives {', '.join(points)})"
+            )
+        return declared
+    leg = ("foot", "com") if "foot" in points else ()
+    return (leg, *(("com", k) for k in points if k not in ("com", "foot")))
+
+
+def _polyline(points: dict[str, np.ndarray], chains: tuple[tuple[str, ...], ...]):
+    """x and y of ``chains`` as one line, broken by NaN between chains."""
+    xy = [v for chain in chains for v in (*(points[n] for n in chain), (np.nan, np.nan))]
+    return [float(v[0]) for v in xy[:-1]], [float(v[1]) for v in xy[:-1]]
 
 
 def _font(props: FontProperties, dpi: int) -> ImageFont.FreeTypeFont:
@@ -135,7 +160,8 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
     trail_pts = [model.drawing(trail_y[i], int(trail_modes[i])) for i in range(trail_t.size)]
     com_path = np.array([p["com"] for p in trail_pts])
     L = leg_scale(traj, trail_pts)
-    radius = 0.08 * L
+    declared = bool(getattr(model, "skeleton", ()))
+    radius = (0.05 if declared else 0.08) * L  # smaller on a drawn torso
 
     # view: fixed height over the whole run; the camera follows the COM in x
     xy = np.vstack([np.array(list(p.values())).reshape(-1, 2) for p in frames] + [com_path])
@@ -169,12 +195,16 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
     hatch = np.array([[(x, 0.0), (x - 0.12 * L, -0.12 * L)] for x in xs])
     ground = ax.add_collection(LineCollection(hatch, colors="0.45", lw=0.7, zorder=1))
 
+    chains = skeleton(model, frames[0])
+    leg_chain, body_chains = chains[0], chains[1:]
     (trail,) = ax.plot([], [], color="tab:blue", lw=1.0, alpha=0.7, zorder=2)
     (leg,) = ax.plot([], [], color="k", lw=2.0, solid_capstyle="round", zorder=4)
-    (foot,) = ax.plot([], [], "o", color="k", ms=3, zorder=4)
-    (extra,) = ax.plot([], [], color="0.3", lw=1.2, zorder=4)
-    body = Circle((0.0, 0.0), radius, facecolor="tab:blue", edgecolor="k", lw=0.6, zorder=6)
-    ax.add_patch(body)
+    (joints,) = ax.plot([], [], "o", color="k", ms=3, zorder=5)
+    # a declared body (a torso) is a thick bar under the COM; else thin lines
+    (body,) = ax.plot([], [], color="0.25" if declared else "0.3", lw=4.0 if declared else 1.2,
+                      solid_capstyle="round", zorder=3 if declared else 4)  # fmt: skip
+    com = Circle((0.0, 0.0), radius, facecolor="tab:blue", edgecolor="k", lw=0.6, zorder=6)
+    ax.add_patch(com)
     speed_note = f"  (×{speed:.2g} speed)" if speed > 1.01 else ""
     fell = not traj.outcome.ok
 
@@ -200,16 +230,15 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
         p = frames[k]
         c = p["com"]
         color = phase_color(d.phases, int(modes[k]))
-        if "foot" in p:
-            leg.set_data([p["foot"][0], c[0]], [p["foot"][1], c[1]])
-            foot.set_data([p["foot"][0]], [p["foot"][1]])
+        if leg_chain:
+            leg.set_data(*_polyline(p, (leg_chain,)))
+            ends = [n for n in leg_chain if n != "com"]  # the foot and the joints
+            joints.set_data([p[n][0] for n in ends], [p[n][1] for n in ends])
         leg.set_color(color)
-        others = [v for key, v in p.items() if key not in ("com", "foot")]
-        if others:
-            ex = [v for o in others for v in (c, o, (np.nan, np.nan))]
-            extra.set_data([e[0] for e in ex], [e[1] for e in ex])
-        body.center = (c[0], c[1])
-        body.set_facecolor(color)
+        if body_chains:
+            body.set_data(*_polyline(p, body_chains))
+        com.center = (c[0], c[1])
+        com.set_facecolor(color)
         m = TRAIL_STEPS * k + 1
         trail.set_data(com_path[:m, 0], com_path[:m, 1])
         left, top = ax.transAxes.transform((0.02, 0.96))  # the caption's corner
@@ -229,7 +258,9 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
             texts.append(_Text((x, y + tick_pad), text, "mt", tick_font))
         return texts, marks
 
-    moving: list[Artist] = [trail, leg, foot, extra, body]
+    artists: dict[str, Artist] = {"trail": trail, "leg": leg, "joints": joints, "body": body,
+                                  "com": com}  # fmt: skip
+    moving: list[Artist] = list(artists.values())
     if follow:
         moving.append(ground)
     for a in moving:
@@ -244,7 +275,7 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
         ax.xaxis.set_label_coords(0.5, ax.transAxes.inverted().transform((0, label.y1))[1])
         ax.xaxis.label.set_va("top")
         ax.tick_params(axis="x", bottom=False, labelbottom=False)
-    return _Scene(fig, sorted(moving, key=lambda a: a.get_zorder()), update, modes)
+    return _Scene(fig, sorted(moving, key=lambda a: a.get_zorder()), update, modes, artists)
 
 
 def _render(scene: _Scene, indices: Iterable[int]) -> Iterator[np.ndarray]:

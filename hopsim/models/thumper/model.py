@@ -102,6 +102,10 @@ class Thumper(Model):
     conservative = False  # impacts dissipate; each phase conserves energy for u = 0
     input_names = ("u_LA", "u_LS")
     input_rates: ClassVar[dict[str, str]] = {"u_LA": "q_LAd", "u_LS": "q_mLSd"}
+    skeleton: ClassVar[tuple[tuple[str, ...], ...]] = (
+        ("foot", "knee", "hip"),
+        ("hip", "torso_top"),
+    )
     dynamics = staticmethod(dyn.dynamics)
     actuated_guard = staticmethod(dyn.actuated_guard)
     param_slots = (*eqs.PARAMETERS, "mu_s", "u_LA_max", "u_LS_max")
