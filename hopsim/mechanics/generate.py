@@ -18,6 +18,14 @@ and :func:`emit` writes them, after common-subexpression elimination
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
 (unrolled Cholesky) at run time, with no symbolic inverse and no allocation.
+For every contact set of the spec (points held fixed in a phase) it also
+writes the multiplier system of the constrained accelerations and the rigid
+impact that brings those points to rest, assembled from M, h, B and the
+points' J and J̇q̇ and solved numerically (``<set>_constrained``,
+``<set>_impact``).
+
+:func:`write` puts the module where the spec says, or at a given path (a
+model defined outside hopsim: docs/USER_MODELS.md).
 
 Command line: ``python -m hopsim.mechanics.generate NAME`` rewrites the
 checked-in module of the spec ``NAME`` (:data:`SPECS`); ``--check`` only
@@ -29,6 +37,7 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
@@ -159,6 +168,64 @@ def _cholesky_solve(n: int) -> list[str]:
     return out
 
 
+def _contact_functions(spec: LagrangianSpec, name: str, held: tuple[str, ...]) -> list[str]:
+    """``<name>_constrained`` and ``<name>_impact`` of the points ``held``
+    fixed: the block systems with their stacked Jacobian E (rows x, y per
+    point), assembled and solved numerically (:func:`solve`), with λ (Λ) the
+    force (impulse) on each point, (x, y) per point in order."""
+    n, k, c = len(spec.q), len(spec.inputs), 2 * len(held)
+    shown = ", ".join(held)
+    head = [
+        f"    A = np.zeros(({n + c}, {n + c}))",
+        f"    b = np.zeros({n + c})",
+        "    M = mass_matrix(q, p)",
+        f"    A[:{n}, :{n}] = M",
+    ]
+    rows = []
+    for i, pt in enumerate(held):
+        lo, hi = n + 2 * i, n + 2 * i + 2
+        rows += [
+            f"    E = {pt}_jacobian(q, p)",
+            f"    A[{lo}:{hi}, :{n}] = E",
+            f"    A[:{n}, {lo}:{hi}] = -E.T",
+        ]
+    forced = [f"    b[:{n}] = -bias(q, qd, p)"]
+    if k:
+        forced += [
+            "    Bu = input_matrix(q, p)",
+            f"    for j in range({k}):",
+            f"        b[:{n}] += Bu[:, j] * u[j]",
+        ]
+    forced += [
+        f"    b[{n + 2 * i}:{n + 2 * i + 2}] = -{pt}_bias(q, qd, p)" for i, pt in enumerate(held)
+    ]
+    constrained = [
+        '@njit(cache=True, error_model="numpy")',
+        f"def {name}_constrained(q, qd, p, u):",
+        f'    """(q̈, λ) with {shown} held: [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇),',
+        "    M q̈ + h = B u + Eᵀ λ; λ the force on each held point, (x, y) per point.",
+        '    Assembled and solved numerically."""',
+        *head,
+        *rows,
+        *forced,
+        "    sol = solve(A, b)",
+        f"    return sol[:{n}], sol[{n}:]",
+    ]
+    impact = [
+        '@njit(cache=True, error_model="numpy")',
+        f"def {name}_impact(q, qd, p):",
+        f'    """(q̇⁺, Λ) of a rigid inelastic impact that brings {shown} to rest:',
+        "    [M −Eᵀ; E 0] (q̇⁺, Λ) = (M q̇⁻, 0), so M (q̇⁺ − q̇⁻) = Eᵀ Λ and E q̇⁺ = 0;",
+        '    Λ the impulse on each point, (x, y) per point."""',
+        *head,
+        *rows,
+        f"    b[:{n}] = M @ qd",
+        "    sol = solve(A, b)",
+        f"    return sol[:{n}], sol[{n}:]",
+    ]
+    return ["\n".join(constrained), "\n".join(impact)]
+
+
 def emit(spec: LagrangianSpec) -> str:
     """The text of the generated module of ``spec``."""
     d = derive(spec)
@@ -166,8 +233,9 @@ def emit(spec: LagrangianSpec) -> str:
     qn = ", ".join(str(s) for s in spec.q)
     params = ", ".join(str(s) for s in spec.params)
     inputs = ", ".join(str(s) for s in spec.inputs)
-    command = f"python -m hopsim.mechanics.generate {spec.name}"
-    header = f'''"""Equations of motion of {spec.name}: GENERATED, do not edit.
+    command = spec.regenerate or f"python -m hopsim.mechanics.generate {spec.name}"
+    header = (
+        f'''"""Equations of motion of {spec.name}: GENERATED, do not edit.
 
 From: {spec.source}
 Lagrangian and points: {spec.spec}
@@ -187,7 +255,10 @@ COORDINATES = {tuple(str(s) for s in spec.q)!r}
 PARAMETERS = {tuple(str(s) for s in spec.params)!r}
 INPUTS = {tuple(str(s) for s in spec.inputs)!r}
 POINTS = {tuple(spec.points)!r}
-''' + (f"ENERGIES = {tuple(spec.energies)!r}\n" if spec.energies else "")
+'''
+        + (f"ENERGIES = {tuple(spec.energies)!r}\n" if spec.energies else "")
+        + (f"CONTACTS = {dict(spec.contacts)!r}\n" if spec.contacts else "")
+    )
     Q, QD, P = ("q", spec.q), ("qd", spec.qd), ("p", spec.params)
     qdd = tuple(sp.Symbol(f"{v}d", real=True) for v in spec.qd)
     U, QDD = ("u", spec.inputs), ("qdd", qdd)
@@ -236,6 +307,8 @@ POINTS = {tuple(spec.points)!r}
             tail=_cholesky_solve(n),
         )
     )
+    for name, held in spec.contacts.items():
+        funcs += _contact_functions(spec, name, held)
     funcs.append(
         '''@njit(cache=True, error_model="numpy")
 def solve(A, b):
@@ -266,6 +339,19 @@ def solve(A, b):
     return header + "\n\n" + "\n\n\n".join(funcs) + "\n"
 
 
+def write(spec: LagrangianSpec, path: Path | None = None, check: bool = False) -> bool:
+    """Write the generated module of ``spec`` to ``path`` (default: hopsim's
+    own :attr:`LagrangianSpec.path`); with ``check`` write nothing. Returns
+    whether the file was (``check``: is) up to date."""
+    path = spec.path if path is None else Path(path)
+    text = emit(spec)
+    same = path.exists() and path.read_text() == text
+    if not check and not same:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return same
+
+
 def main(argv: list[str] | None = None) -> int:
     specs = SPECS
     ap = argparse.ArgumentParser(prog="python -m hopsim.mechanics.generate", description=__doc__)
@@ -273,13 +359,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="only compare with the checked-in file")
     a = ap.parse_args(argv)
     spec = specs[a.name]()
-    text = emit(spec)
+    same = write(spec, check=a.check)
     if a.check:
-        same = spec.path.exists() and spec.path.read_text() == text
         print(f"{spec.module}: {'up to date' if same else 'OUT OF DATE'}")
         return 0 if same else 1
-    spec.path.parent.mkdir(parents=True, exist_ok=True)
-    spec.path.write_text(text)
     print(f"wrote {spec.module}")
     return 0
 

@@ -169,8 +169,23 @@ class LagrangianSpec:
     module: str = ""  # dotted name of the generated module
     # named parts of the energy (e.g. by body), each emitted as energy_<name>(q, qd, p)
     energies: dict[str, sp.Expr] = field(default_factory=dict)
+    # contact sets: name -> the points held fixed (e.g. {"stance": ("toe",)}),
+    # each emitted as <name>_constrained(q, qd, p, u) and <name>_impact(q, qd, p)
+    contacts: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    # the command that rewrites the generated module (default: hopsim's generator)
+    regenerate: str = ""
+
+    def __post_init__(self) -> None:
+        for name, held in self.contacts.items():
+            unknown = [pt for pt in held if pt not in self.points]
+            if unknown or not held:
+                raise ValueError(
+                    f"{self.name}: contact set {name!r} must hold declared points; "
+                    f"unknown: {unknown}, declared: {', '.join(self.points)}"
+                )
 
     @property
     def path(self) -> Path:
+        """Where :attr:`module` lives in this repository (hopsim's own specs)."""
         root = Path(__file__).resolve().parents[2]
         return root.joinpath(*self.module.split(".")).with_suffix(".py")

@@ -16,6 +16,25 @@ MODELS: dict[str, type[Model]] = {
 }
 
 
+def register(cls: type[Model]) -> type[Model]:
+    """Add a model class defined outside hopsim (e.g. one generated from its
+    Lagrangian, docs/USER_MODELS.md) to :data:`MODELS`, so that scenarios and
+    the report find it by name; usable as a class decorator. A name taken by
+    another class raises (the same class imported again replaces itself)."""
+    known = MODELS.get(cls.name)
+    same = known is not None and (known.__module__, known.__qualname__) == (
+        cls.__module__,
+        cls.__qualname__,
+    )
+    if known is not None and not same:
+        raise ParameterError(
+            f"model name {cls.name!r} is taken by {known.__module__}.{known.__qualname__}; "
+            "give the new model another name"
+        )
+    MODELS[cls.name] = cls
+    return cls
+
+
 def get_model(name: str) -> type[Model]:
     try:
         return MODELS[name]
@@ -23,4 +42,13 @@ def get_model(name: str) -> type[Model]:
         raise ParameterError(f"unknown model {name!r}; known: {', '.join(MODELS)}") from None
 
 
-__all__ = ["ASLIP", "MODELS", "SLIP", "BodySLIP", "Model", "PitchingSLIP", "get_model"]
+__all__ = [
+    "ASLIP",
+    "MODELS",
+    "SLIP",
+    "BodySLIP",
+    "Model",
+    "PitchingSLIP",
+    "get_model",
+    "register",
+]

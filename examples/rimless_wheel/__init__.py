@@ -1,0 +1,1 @@
+"""A rimless wheel defined outside hopsim from its Lagrangian: docs/USER_MODELS.md."""
