@@ -236,3 +236,37 @@ def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
     assert mod.kinetic_energy(qn, qdn, p) == pytest.approx(T, rel=1e-14)
     assert mod.potential_energy(qn, p) == pytest.approx(1.5 * 9.81 * 1.3 * np.sin(0.4), rel=1e-14)
     np.testing.assert_allclose(mod.mass_position(qn, p), [1.3 * np.cos(0.4), 1.3 * np.sin(0.4)])
+
+
+def _central(f, x, h):
+    """Central differences of the tuple-valued ``f`` at ``x``, column by column."""
+    cols = []
+    for j in range(len(x)):
+        e = np.zeros(len(x))
+        e[j] = h * max(1.0, abs(x[j]))
+        cols.append((np.array(f(x + e)) - np.array(f(x - e))) / (2 * e[j]))
+    return np.array(cols).T
+
+
+def test_acceleration_jacobians_match_central_differences():
+    """∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂u of the ASLIP's generated stance (what the
+    variational equations need, solved numerically from the symbolic partials)
+    against central differences of the generated accelerations."""
+    from hopsim.models import ASLIP
+    from hopsim.models.generated import aslip_eqs as eqs
+
+    n, k = len(eqs.COORDINATES), len(eqs.INPUTS)
+    rng = np.random.default_rng(3)
+    p = ASLIP().pack()
+    base = np.array([0.9, -1.3, 1.57])  # (l, φ, θ) near an upright torso
+    for _ in range(5):
+        q = base + 0.1 * rng.standard_normal(n)
+        qd, u = rng.standard_normal(n), tuple(100.0 * rng.standard_normal(k))
+        dq, dqd, du = eqs.acceleration_jacobians(q, qd, p, u)
+        h = 1e-6
+        fd_q = _central(lambda v, qd=qd, u=u: eqs.accelerations(v, qd, p, u), q, h)
+        fd_qd = _central(lambda v, q=q, u=u: eqs.accelerations(q, v, p, u), qd, h)
+        fd_u = _central(lambda v, q=q, qd=qd: eqs.accelerations(q, qd, p, tuple(v)), np.array(u), h)
+        for exact, fd in ((dq, fd_q), (dqd, fd_qd), (du, fd_u)):
+            scale = max(1.0, np.abs(fd).max())
+            np.testing.assert_allclose(exact, fd, atol=1e-6 * scale)

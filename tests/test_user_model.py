@@ -68,6 +68,26 @@ def test_ground_force_is_the_multiplier(example):
     assert inertia * qdd[2] == pytest.approx(0.7 + moment, abs=1e-12)
 
 
+def test_generated_impact_is_the_symbolic_one(example):
+    """The generated strike map against hopsim.mechanics.impact.impact_map on
+    the spec's own M and next-foot Jacobian (sympy, numpy's solver)."""
+    import sympy as sp
+
+    from hopsim.mechanics.impact import contact_jacobian, impact_map
+
+    spec, eqs, model, _ = example
+    s = spec.spec()
+    M = sp.hessian(s.T, s.qd)
+    reference = impact_map(M, contact_jacobian(s.points["next_foot"], s.q), s.q, s.params)
+    wheel = model.RimlessWheel(J=0.3, alpha=0.3)
+    y = wheel.state(**wheel.strike_state(-1.2))
+    y[2] = -0.3  # the next foot is down
+    qd, impulse = eqs.strike_impact(y[:3], y[3:], wheel.pack())
+    qd_ref, impulse_ref = reference(y[:3], y[3:], wheel.pack())
+    np.testing.assert_allclose(qd, qd_ref, atol=1e-13)
+    np.testing.assert_allclose(impulse, impulse_ref, atol=1e-13)
+
+
 def test_simulate_conserves_energy_and_the_strike_is_the_closed_form(example, numbers):
     nums, _ = numbers
     assert nums["energy_drift"] < 1e-8  # J, of about 10 J in a stance phase

@@ -18,6 +18,11 @@ and :func:`emit` writes them, after common-subexpression elimination
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
 (unrolled Cholesky) at run time, with no symbolic inverse and no allocation.
+With ``variational=True`` the partials the variational equations need come
+with them: the forcing's
+Jacobians with the accelerations held (∂(B u − h)/∂q − (∂M/∂q) q̈ and
+−∂h/∂q̇), and ``acceleration_jacobians(q, qd, p, u)`` solving M X = those
+numerically for ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂u (differentiating M q̈ + h = B u).
 For every contact set of the spec (points held fixed in a phase) it also
 writes the multiplier system of the constrained accelerations and the rigid
 impact that brings those points to rest, assembled from M, h, B and the
@@ -168,6 +173,57 @@ def _cholesky_solve(n: int) -> list[str]:
     return out
 
 
+def _acceleration_derivatives(
+    spec: LagrangianSpec, d: Derived, rhs: list[sp.Expr], qdd: tuple[sp.Symbol, ...]
+) -> list[str]:
+    """What the variational equations need of the free system M q̈ = B u − h:
+    the partials of the forcing with the accelerations held,
+    ∂(B u − h)/∂q − (∂M/∂q) q̈ and −∂h/∂q̇ (symbolic, no inverse), and
+    ``acceleration_jacobians`` solving M X = those (and B) numerically for
+    ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂u."""
+    n, k = len(spec.q), len(spec.inputs)
+    q, qd = list(spec.q), list(spec.qd)
+    Q, QD, P = ("q", spec.q), ("qd", spec.qd), ("p", spec.params)
+    U, QDD = ("u", spec.inputs), ("qdd", qdd)
+    f = sp.Matrix(rhs)
+    held = [
+        sp.diff(f[i], q[j]) - sum(sp.diff(d.M[i, b], q[j]) * qdd[b] for b in range(n))
+        for i in range(n)
+        for j in range(n)
+    ]
+    rates = [sp.diff(f[i], qd[j]) for i in range(n) for j in range(n)]
+    accelerations = ", ".join(f"a[{i}]" for i in range(n))
+    return [
+        _function(
+            spec,
+            "forcing_position_jacobian",
+            "∂(B u − h)/∂q − (∂M/∂q) q̈, the accelerations q̈ held.",
+            held,
+            (n, n),
+            (Q, QD, QDD, P, U),
+        ),
+        _function(
+            spec, "forcing_rate_jacobian", "∂(B u − h)/∂q̇ = −∂h/∂q̇.", rates, (n, n), (Q, QD, P, U)
+        ),
+        f'''@njit(cache=True, error_model="numpy")
+def acceleration_jacobians(q, qd, p, u):
+    """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂u) of M q̈ = B u − h for the variational
+    equations: M X = (forcing_position_jacobian, forcing_rate_jacobian, B)
+    solved numerically column by column."""
+    a = accelerations(q, qd, p, u)
+    qdd = np.array([{accelerations}])
+    M = mass_matrix(q, p)
+    rhs = np.zeros(({n}, {2 * n + k}))
+    rhs[:, :{n}] = forcing_position_jacobian(q, qd, qdd, p, u)
+    rhs[:, {n}:{2 * n}] = forcing_rate_jacobian(q, qd, p, u)
+    rhs[:, {2 * n}:] = input_matrix(q, p)
+    out = np.zeros(({n}, {2 * n + k}))
+    for j in range({2 * n + k}):
+        out[:, j] = solve(M.copy(), rhs[:, j].copy())
+    return out[:, :{n}], out[:, {n}:{2 * n}], out[:, {2 * n}:]''',
+    ]
+
+
 def _contact_functions(spec: LagrangianSpec, name: str, held: tuple[str, ...]) -> list[str]:
     """``<name>_constrained`` and ``<name>_impact`` of the points ``held``
     fixed: the block systems with their stacked Jacobian E (rows x, y per
@@ -307,6 +363,8 @@ POINTS = {tuple(spec.points)!r}
             tail=_cholesky_solve(n),
         )
     )
+    if spec.variational:
+        funcs += _acceleration_derivatives(spec, d, rhs, qdd)
     for name, held in spec.contacts.items():
         funcs += _contact_functions(spec, name, held)
     funcs.append(

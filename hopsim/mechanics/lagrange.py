@@ -174,6 +174,8 @@ class LagrangianSpec:
     contacts: dict[str, tuple[str, ...]] = field(default_factory=dict)
     # the command that rewrites the generated module (default: hopsim's generator)
     regenerate: str = ""
+    # also emit the partials the variational equations need (acceleration_jacobians)
+    variational: bool = False
 
     def __post_init__(self) -> None:
         for name, held in self.contacts.items():

@@ -48,6 +48,7 @@ def aslip() -> LagrangianSpec:
         Q=(u1, u2, sp.S.Zero),
         points={"com": (x_cm, y_cm), "hip": (-leg * sp.sin(psi), leg * sp.cos(psi))},
         module="hopsim.models.generated.aslip_eqs",
+        variational=True,
     )
 
 
