@@ -193,7 +193,30 @@ def _acceleration_derivatives(
     ]
     rates = [sp.diff(f[i], qd[j]) for i in range(n) for j in range(n)]
     accelerations = ", ".join(f"a[{i}]" for i in range(n))
+    qdv, qddv = sp.Matrix(qd), sp.Matrix(list(qdd))
+    points = []
+    for name, (_, J, dJqd) in d.points.items():
+        acc = (J * qddv + dJqd).jacobian(q).row_join(dJqd.jacobian(qd))
+        points += [
+            _function(
+                spec,
+                f"{name}_velocity_partials",
+                f"∂(J q̇)/∂q of {name}.",
+                list((J * qdv).jacobian(q)),
+                (2, n),
+                (Q, QD, P),
+            ),
+            _function(
+                spec,
+                f"{name}_acceleration_partials",
+                f"[∂(J q̈ + J̇ q̇)/∂q with q̈ held, ∂(J̇ q̇)/∂q̇] of {name}.",
+                list(acc),
+                (2, 2 * n),
+                (Q, QD, QDD, P),
+            ),
+        ]
     return [
+        *points,
         _function(
             spec,
             "forcing_position_jacobian",
@@ -220,7 +243,7 @@ def acceleration_jacobians(q, qd, p, u):
     out = np.zeros(({n}, {2 * n + k}))
     for j in range({2 * n + k}):
         out[:, j] = solve(M.copy(), rhs[:, j].copy())
-    return out[:, :{n}], out[:, {n}:{2 * n}], out[:, {2 * n}:]''',
+    return out[:, :{n}].copy(), out[:, {n}:{2 * n}].copy(), out[:, {2 * n}:].copy()''',
     ]
 
 

@@ -55,6 +55,7 @@ from typing import ClassVar
 import numpy as np
 from numba import njit
 
+from ..hybrid.derivatives import Derivatives
 from ..hybrid.outcomes import Status
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase, indices
@@ -385,6 +386,151 @@ SYSTEM = HybridSystem(
 )
 
 
+# ------------------------------------------------------- exact first derivatives
+# ∂f/∂y, ∂g/∂y, ∂R/∂y and ∂flow/∂y0 of the passive ASLIP for the variational
+# equations (:mod:`hopsim.analysis.variational`), from the generated partials
+# of the stance equations (acceleration_jacobians, com_*_partials).
+
+Q_SLOTS = (LEG, PHI, TH)  # where q_s = (l, φ, θ) and q̇_s sit in the state
+QD_SLOTS = (DLEG, DPHI, DTH)
+
+
+@njit(cache=True, error_model="numpy")
+def dfdy(mode, t, y, p):
+    """∂f/∂y: flight (3.3) is linear; in stance ∂q̈/∂(q, q̇) of (3.7) with the
+    spring's u1 = k_A (l_nat − l), and the COM rows J q̇, J q̈ + J̇ q̇ (3.6)."""
+    out = np.zeros((10, 10))
+    out[TH, DTH] = 1.0
+    if mode == FLIGHT:
+        out[X, DX] = out[Y, DY] = 1.0
+        return out
+    q, qd = stance_q(y)
+    qa = np.array([q[0], q[1], q[2]])
+    qda = np.array([qd[0], qd[1], qd[2]])
+    u = (leg_force(y, p, 0.0), 0.0)
+    aq, aqd, au = eqs.acceleration_jacobians(qa, qda, p, u)
+    aq[:, 0] -= p[P_KA] * au[:, 0]  # the spring force depends on l
+    qdd = np.array(eqs.accelerations(qa, qda, p, u))
+    Jc = eqs.com_jacobian(qa, p)
+    vel = eqs.com_velocity_partials(qa, qda, p)
+    acc = eqs.com_acceleration_partials(qa, qda, qdd, p)
+    acc_q = acc[:, :3] + Jc @ aq
+    acc_qd = acc[:, 3:] + Jc @ aqd
+    out[LEG, DLEG] = out[PHI, DPHI] = 1.0
+    for j in range(3):
+        for i, row in enumerate((DLEG, DPHI, DTH)):
+            out[row, Q_SLOTS[j]] = aq[i, j]
+            out[row, QD_SLOTS[j]] = aqd[i, j]
+        for i, row in enumerate((X, Y)):
+            out[row, Q_SLOTS[j]] = vel[i, j]
+            out[row, QD_SLOTS[j]] = Jc[i, j]
+        for i, row in enumerate((DX, DY)):
+            out[row, Q_SLOTS[j]] = acc_q[i, j]
+            out[row, QD_SLOTS[j]] = acc_qd[i, j]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def dgdy(k, t, y, p):
+    """∂g/∂y of the passive guards (:func:`actuated_guard` with u = 0)."""
+    out = np.zeros(10)
+    psi = y[TH] + y[PHI]
+    s, c = math.sin(psi), math.cos(psi)
+    leg = y[LEG]
+    if k == TOUCHDOWN:
+        out[Y] = 1.0
+        out[LEG] = -c
+        out[PHI] = leg * s
+        out[TH] = leg * s - p[P_L] * math.cos(y[TH])
+    elif k == APEX:
+        out[DY] = 1.0
+    elif k == COM_GROUND:
+        out[Y] = 1.0
+    elif k in (TORSO_FLIGHT, TORSO_STANCE):
+        out[TH] = math.cos(y[TH])
+    elif k == UNLOADED:
+        out[LEG] = 1.0 if p[P_UNLOADED] != 0.0 else 0.0
+    elif k == LIFTOFF:
+        if p[P_EXTENDED] == 0.0:
+            r = toe_to_com(y, p)
+            out[LEG] = (leg - p[P_L] * math.sin(y[PHI])) / r
+            out[PHI] = -p[P_L] * leg * math.cos(y[PHI]) / r
+    elif k == EXTENDED:
+        out[LEG] = 1.0 if p[P_EXTENDED] != 0.0 else 0.0
+    elif k == LEG_HORIZONTAL:
+        out[TH] = out[PHI] = s
+    elif k == LEG_COLLAPSED:
+        out[LEG] = 1.0
+    else:  # CONTACT_LOST, FRICTION_CONE: F^T = −u1 sin ψ, F^N = u1 cos ψ (3.9), u2 = 0
+        u1 = leg_force(y, p, 0.0)
+        dn_l, dn_psi = -p[P_KA] * c, -u1 * s
+        if k == FRICTION_CONE:
+            sign = 1.0 if -u1 * s >= 0.0 else -1.0
+            dn_l = p[P_MU] * dn_l - sign * p[P_KA] * s
+            dn_psi = p[P_MU] * dn_psi + sign * u1 * c
+        out[LEG] = dn_l
+        out[TH] = out[PHI] = dn_psi
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def dRdy(k, t, y, p):
+    """∂R/∂y of the resets: touchdown (3.14) through the stance coordinates
+    from the hip vector and q̇_s = J(q_s)⁻¹ (ẋ_cm, ẏ_cm, θ̇) (3.15); lift-off
+    (3.15) with the leg then held at α_f; the apex is the identity."""
+    out = np.eye(10)
+    if k == TOUCHDOWN:
+        after = np.empty(10)
+        reset(k, t, y, p, after)
+        psi = y[PHI] + y[TH]
+        dx, dz = y[LEG] * math.sin(psi), y[Y] - p[P_L] * math.sin(y[TH])
+        r2 = dx * dx + dz * dz
+        cols = (Y, LEG, PHI, TH)  # ∂(dx, dz)/∂ of these
+        ddx = np.array([0.0, math.sin(psi), y[LEG] * math.cos(psi), y[LEG] * math.cos(psi)])
+        ddz = np.array([1.0, 0.0, 0.0, -p[P_L] * math.cos(y[TH])])
+        dl = (dx * ddx + dz * ddz) / math.sqrt(r2)
+        dphi = (dz * ddx - dx * ddz) / r2
+        dphi[3] -= 1.0
+        q = np.array([after[LEG], after[PHI], y[TH]])
+        qd = np.array([after[DLEG], after[DPHI], after[DTH]])
+        Jinv = np.linalg.inv(full_jacobian((q[0], q[1], q[2]), p))
+        dq = np.zeros((3, 10))  # ∂q⁺/∂y
+        for i, col in enumerate(cols):
+            dq[0, col], dq[1, col] = dl[i], dphi[i]
+        dq[2, TH] = 1.0
+        dJ = np.zeros((3, 3))  # ∂(J(q) w)/∂q at w = q̇⁺
+        dJ[:2, :] = eqs.com_velocity_partials(q, qd, p)
+        dqd = -Jinv @ dJ @ dq
+        for i, col in enumerate((DX, DY, DTH)):
+            dqd[:, col] += Jinv[:, i]
+        out[LEG, :], out[PHI, :] = dq[0], dq[1]
+        out[DLEG, :], out[DPHI, :], out[DTH, :] = dqd[0], dqd[1], dqd[2]
+    elif k in (UNLOADED, LIFTOFF, EXTENDED):
+        q, qd = stance_q(y)
+        qa = np.array([q[0], q[1], q[2]])
+        qda = np.array([qd[0], qd[1], qd[2]])
+        Jc = eqs.com_jacobian(qa, p)
+        vel = eqs.com_velocity_partials(qa, qda, p)
+        for row in (Y, DX, DY, LEG, PHI, DLEG, DPHI):
+            out[row, :] = 0.0
+        for j in range(3):
+            out[Y, Q_SLOTS[j]] = Jc[1, j]
+            out[DX, Q_SLOTS[j]], out[DY, Q_SLOTS[j]] = vel[0, j], vel[1, j]
+            out[DX, QD_SLOTS[j]], out[DY, QD_SLOTS[j]] = Jc[0, j], Jc[1, j]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def dflow(mode, tau, y0, p):
+    """∂flow/∂y0 of the closed-form flight (3.3)."""
+    out = np.eye(10)
+    out[X, DX] = out[Y, DY] = out[TH, DTH] = tau
+    return out
+
+
+DERIVATIVES = Derivatives(dfdy=dfdy, dgdy=dgdy, dRdy=dRdy, dflow=dflow)
+
+
 # --------------------------------------------------------------------------- energy
 
 
@@ -472,6 +618,8 @@ class ASLIP(Model):
     input_rates: ClassVar[dict[str, str]] = {"u1a": "ld", "u2": "phid"}
     dynamics = staticmethod(dynamics)
     actuated_guard = staticmethod(actuated_guard)
+    # ∂f/∂y, ∂g/∂y, ∂R/∂y for exact Jacobians of the passive model's return maps
+    derivatives: ClassVar[Derivatives] = DERIVATIVES
     # the leg from the toe to the hip; the torso from the hip through the COM
     skeleton: ClassVar[tuple[tuple[str, ...], ...]] = (("foot", "hip"), ("hip", "torso_top"))
 

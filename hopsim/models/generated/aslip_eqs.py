@@ -456,6 +456,176 @@ def accelerations(q, qd, p, u):
 
 
 @njit(cache=True, error_model="numpy")
+def com_velocity_partials(q, qd, p):
+    """∂(J q̇)/∂q of com."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phid*x1
+    x3 = thetad*x1
+    x4 = math.sin(x0)
+    x5 = l*x4
+    x6 = -ld*x1 + phid*x5
+    x7 = l*x2 + ld*x4
+    out = np.zeros((2, 3))
+    out[0, 0] = -x2 - x3
+    out[0, 1] = thetad*x5 + x6
+    out[0, 2] = thetad*(-L*math.cos(theta) + l*x4) + x6
+    out[1, 0] = -phid*x4 - thetad*x4
+    out[1, 1] = -l*x3 - x7
+    out[1, 2] = thetad*(-L*math.sin(theta) - l*x1) - x7
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def com_acceleration_partials(q, qd, qdd, p):
+    """[∂(J q̈ + J̇ q̇)/∂q with q̈ held, ∂(J̇ q̇)/∂q̇] of com."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    ldd = qdd[0]
+    phidd = qdd[1]
+    thetadd = qdd[2]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phidd*x1
+    x3 = thetadd*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = x5 + x6
+    x8 = l*x1
+    x9 = thetad*x8
+    x10 = ld*x4
+    x11 = phid*x8
+    x12 = x10 + x11
+    x13 = x12 + x9
+    x14 = l*x4
+    x15 = ld*x7 - ldd*x1 + phid*x13 + phidd*x14
+    x16 = L*math.sin(theta) + x8
+    x17 = -L*math.cos(theta) + l*x4
+    x18 = phid*x1
+    x19 = thetad*x1
+    x20 = l*x6
+    x21 = ld*x1
+    x22 = l*x5
+    x23 = -2*x21 + 2*x22
+    x24 = thetad*x17
+    x25 = -x18 - x19
+    x26 = ldd*x4
+    x27 = l*x2
+    x28 = -x21 + x22
+    x29 = x20 + x28
+    x30 = -x16
+    x31 = 2*x10 + 2*x11
+    out = np.zeros((2, 6))
+    out[0, 0] = phid*x7 + thetad*x7 - x2 - x3
+    out[0, 1] = thetad*x13 + thetadd*x14 + x15
+    out[0, 2] = thetad*(thetad*x16 + x12) + thetadd*x17 + x15
+    out[0, 3] = -2*x18 - 2*x19
+    out[0, 4] = 2*x20 + x23
+    out[0, 5] = x23 + 2*x24
+    out[1, 0] = phid*x25 - phidd*x4 + thetad*x25 - thetadd*x4
+    out[1, 1] = -l*x3 + ld*x25 + phid*x29 + thetad*x29 - x26 - x27
+    out[1, 2] = ld*x25 + phid*x29 + thetad*(x24 + x28) + thetadd*x30 - x26 - x27
+    out[1, 3] = -2*x5 - 2*x6
+    out[1, 4] = -x31 - 2*x9
+    out[1, 5] = 2*thetad*x30 - x31
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def hip_velocity_partials(q, qd, p):
+    """∂(J q̇)/∂q of hip."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phid*x1
+    x3 = thetad*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = l*x5 + l*x6 - ld*x1
+    x8 = -l*x2 - l*x3 - ld*x4
+    out = np.zeros((2, 3))
+    out[0, 0] = -x2 - x3
+    out[0, 1] = x7
+    out[0, 2] = x7
+    out[1, 0] = -x5 - x6
+    out[1, 1] = x8
+    out[1, 2] = x8
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def hip_acceleration_partials(q, qd, qdd, p):
+    """[∂(J q̈ + J̇ q̇)/∂q with q̈ held, ∂(J̇ q̇)/∂q̇] of hip."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    ldd = qdd[0]
+    phidd = qdd[1]
+    thetadd = qdd[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phidd*x1
+    x3 = thetadd*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = x5 + x6
+    x8 = phidd*x4
+    x9 = thetadd*x4
+    x10 = ld*x4
+    x11 = phid*x1
+    x12 = l*x11
+    x13 = thetad*x1
+    x14 = l*x13
+    x15 = x10 + x12 + x14
+    x16 = l*x8 + l*x9 + ld*x7 - ldd*x1 + phid*x15 + thetad*x15
+    x17 = ld*x1
+    x18 = l*x5
+    x19 = l*x6
+    x20 = -2*x17 + 2*x18 + 2*x19
+    x21 = -x11 - x13
+    x22 = -x17 + x18 + x19
+    x23 = -l*x2 - l*x3 + ld*x21 - ldd*x4 + phid*x22 + thetad*x22
+    x24 = -2*x10 - 2*x12 - 2*x14
+    out = np.zeros((2, 6))
+    out[0, 0] = phid*x7 + thetad*x7 - x2 - x3
+    out[0, 1] = x16
+    out[0, 2] = x16
+    out[0, 3] = -2*x11 - 2*x13
+    out[0, 4] = x20
+    out[0, 5] = x20
+    out[1, 0] = phid*x21 + thetad*x21 - x8 - x9
+    out[1, 1] = x23
+    out[1, 2] = x23
+    out[1, 3] = -2*x5 - 2*x6
+    out[1, 4] = x24
+    out[1, 5] = x24
+    return out
+
+
+@njit(cache=True, error_model="numpy")
 def forcing_position_jacobian(q, qd, qdd, p, u):
     """∂(B u − h)/∂q − (∂M/∂q) q̈, the accelerations q̈ held."""
     l = q[0]
@@ -702,7 +872,7 @@ def acceleration_jacobians(q, qd, p, u):
     out = np.zeros((3, 8))
     for j in range(8):
         out[:, j] = solve(M.copy(), rhs[:, j].copy())
-    return out[:, :3], out[:, 3:6], out[:, 6:]
+    return out[:, :3].copy(), out[:, 3:6].copy(), out[:, 6:].copy()
 
 
 @njit(cache=True, error_model="numpy")
