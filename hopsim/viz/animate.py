@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import textwrap
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
@@ -185,7 +186,8 @@ def _scene(traj: Trajectory, d: RunData, times: np.ndarray, speed: float, dpi: i
         ax.set_xlim(mid - width / 2, mid + width / 2)
     ax.set_xlabel("$x$ [m]")
     ax.set_ylabel("$z$ [m]")
-    fig.suptitle(model.title, fontsize=10)
+    # a closed loop's long title on two lines rather than off the frame
+    fig.suptitle("\n".join(textwrap.wrap(model.title, int(13 * fig_w))), fontsize=10)
 
     # ground with tick marks so that motion shows when the camera follows
     g0, g1 = x_lo - width, x_hi + width
