@@ -456,6 +456,426 @@ def accelerations(q, qd, p, u):
 
 
 @njit(cache=True, error_model="numpy")
+def com_velocity_partials(q, qd, p):
+    """∂(J q̇)/∂q of com."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phid*x1
+    x3 = thetad*x1
+    x4 = math.sin(x0)
+    x5 = l*x4
+    x6 = -ld*x1 + phid*x5
+    x7 = l*x2 + ld*x4
+    out = np.zeros((2, 3))
+    out[0, 0] = -x2 - x3
+    out[0, 1] = thetad*x5 + x6
+    out[0, 2] = thetad*(-L*math.cos(theta) + l*x4) + x6
+    out[1, 0] = -phid*x4 - thetad*x4
+    out[1, 1] = -l*x3 - x7
+    out[1, 2] = thetad*(-L*math.sin(theta) - l*x1) - x7
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def com_acceleration_partials(q, qd, qdd, p):
+    """[∂(J q̈ + J̇ q̇)/∂q with q̈ held, ∂(J̇ q̇)/∂q̇] of com."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    ldd = qdd[0]
+    phidd = qdd[1]
+    thetadd = qdd[2]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phidd*x1
+    x3 = thetadd*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = x5 + x6
+    x8 = l*x1
+    x9 = thetad*x8
+    x10 = ld*x4
+    x11 = phid*x8
+    x12 = x10 + x11
+    x13 = x12 + x9
+    x14 = l*x4
+    x15 = ld*x7 - ldd*x1 + phid*x13 + phidd*x14
+    x16 = L*math.sin(theta) + x8
+    x17 = -L*math.cos(theta) + l*x4
+    x18 = phid*x1
+    x19 = thetad*x1
+    x20 = l*x6
+    x21 = ld*x1
+    x22 = l*x5
+    x23 = -2*x21 + 2*x22
+    x24 = thetad*x17
+    x25 = -x18 - x19
+    x26 = ldd*x4
+    x27 = l*x2
+    x28 = -x21 + x22
+    x29 = x20 + x28
+    x30 = -x16
+    x31 = 2*x10 + 2*x11
+    out = np.zeros((2, 6))
+    out[0, 0] = phid*x7 + thetad*x7 - x2 - x3
+    out[0, 1] = thetad*x13 + thetadd*x14 + x15
+    out[0, 2] = thetad*(thetad*x16 + x12) + thetadd*x17 + x15
+    out[0, 3] = -2*x18 - 2*x19
+    out[0, 4] = 2*x20 + x23
+    out[0, 5] = x23 + 2*x24
+    out[1, 0] = phid*x25 - phidd*x4 + thetad*x25 - thetadd*x4
+    out[1, 1] = -l*x3 + ld*x25 + phid*x29 + thetad*x29 - x26 - x27
+    out[1, 2] = ld*x25 + phid*x29 + thetad*(x24 + x28) + thetadd*x30 - x26 - x27
+    out[1, 3] = -2*x5 - 2*x6
+    out[1, 4] = -x31 - 2*x9
+    out[1, 5] = 2*thetad*x30 - x31
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def hip_velocity_partials(q, qd, p):
+    """∂(J q̇)/∂q of hip."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phid*x1
+    x3 = thetad*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = l*x5 + l*x6 - ld*x1
+    x8 = -l*x2 - l*x3 - ld*x4
+    out = np.zeros((2, 3))
+    out[0, 0] = -x2 - x3
+    out[0, 1] = x7
+    out[0, 2] = x7
+    out[1, 0] = -x5 - x6
+    out[1, 1] = x8
+    out[1, 2] = x8
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def hip_acceleration_partials(q, qd, qdd, p):
+    """[∂(J q̈ + J̇ q̇)/∂q with q̈ held, ∂(J̇ q̇)/∂q̇] of hip."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    ldd = qdd[0]
+    phidd = qdd[1]
+    thetadd = qdd[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = phidd*x1
+    x3 = thetadd*x1
+    x4 = math.sin(x0)
+    x5 = phid*x4
+    x6 = thetad*x4
+    x7 = x5 + x6
+    x8 = phidd*x4
+    x9 = thetadd*x4
+    x10 = ld*x4
+    x11 = phid*x1
+    x12 = l*x11
+    x13 = thetad*x1
+    x14 = l*x13
+    x15 = x10 + x12 + x14
+    x16 = l*x8 + l*x9 + ld*x7 - ldd*x1 + phid*x15 + thetad*x15
+    x17 = ld*x1
+    x18 = l*x5
+    x19 = l*x6
+    x20 = -2*x17 + 2*x18 + 2*x19
+    x21 = -x11 - x13
+    x22 = -x17 + x18 + x19
+    x23 = -l*x2 - l*x3 + ld*x21 - ldd*x4 + phid*x22 + thetad*x22
+    x24 = -2*x10 - 2*x12 - 2*x14
+    out = np.zeros((2, 6))
+    out[0, 0] = phid*x7 + thetad*x7 - x2 - x3
+    out[0, 1] = x16
+    out[0, 2] = x16
+    out[0, 3] = -2*x11 - 2*x13
+    out[0, 4] = x20
+    out[0, 5] = x20
+    out[1, 0] = phid*x21 + thetad*x21 - x8 - x9
+    out[1, 1] = x23
+    out[1, 2] = x23
+    out[1, 3] = -2*x5 - 2*x6
+    out[1, 4] = x24
+    out[1, 5] = x24
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def forcing_position_jacobian(q, qd, qdd, p, u):
+    """∂(B u − h)/∂q − (∂M/∂q) q̈, the accelerations q̈ held."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    ldd = qdd[0]
+    phidd = qdd[1]
+    thetadd = qdd[2]
+    m = p[0]
+    L = p[2]
+    g = p[3]
+    x0 = phi + theta
+    x1 = math.sin(x0)
+    x2 = phid*x1
+    x3 = thetad*x1
+    x4 = x2 + x3
+    x5 = 2*x1
+    x6 = -x4
+    x7 = (1/2)*m
+    x8 = x7*(-x4*x5 - x5*x6)
+    x9 = 2*x2
+    x10 = 2*x3
+    x11 = x10 + x9
+    x12 = -x11
+    x13 = math.cos(x0)
+    x14 = phid*x13
+    x15 = 2*x14
+    x16 = thetad*x13
+    x17 = 2*x16
+    x18 = -x15 - x17
+    x19 = -x14 - x16
+    x20 = ld*x13
+    x21 = l*x2
+    x22 = -x20 + x21
+    x23 = l*x3 + x22
+    x24 = ld*x1
+    x25 = l*x14 + x24
+    x26 = l*x16 + x25
+    x27 = -x26
+    x28 = L*math.cos(theta)
+    x29 = l*x1
+    x30 = x28 - x29
+    x31 = thetad*x30 + x20 - x21
+    x32 = L*math.sin(theta)
+    x33 = l*x13
+    x34 = x32 + x33
+    x35 = -x34
+    x36 = thetad*x35 - x25
+    x37 = x11*x36 + x18*x31
+    x38 = x26*x5
+    x39 = 4*x1
+    x40 = 2*x13
+    x41 = x31*x40
+    x42 = x36*x5
+    x43 = x23*x40 + x41 - x42
+    x44 = phid*x7
+    x45 = x27*x5
+    x46 = -x30
+    x47 = thetad*x46
+    x48 = x22 + x47
+    x49 = x40*x48
+    x50 = x41 + x49
+    x51 = -x38 - x45 - x50
+    x52 = thetad*x7
+    x53 = x13**2
+    x54 = 2*l
+    x55 = x1**2
+    x56 = x53*x54 + x54*x55
+    x57 = x30*x5
+    x58 = x35*x40
+    x59 = x57 + x58
+    x60 = thetadd*x7
+    x61 = -g*m*x1
+    x62 = ld*x8 + x61
+    x63 = thetad*x34
+    x64 = x25 + x63
+    x65 = l*x9 - 2*x20
+    x66 = l*x10 + x65
+    x67 = l*x15 + 2*x24
+    x68 = l*x17 + x67
+    x69 = -x68
+    x70 = 2*x33
+    x71 = x6*x70
+    x72 = x4*x70 + x71
+    x73 = x43 + x45
+    x74 = -x72 - x73
+    x75 = 4*l
+    x76 = phidd*x7
+    x77 = -x50 - x72
+    x78 = ld*x7
+    x79 = x61 + x78*(-4*x13*x19 - x39*x6)
+    x80 = -g*l*m*x13
+    x81 = x30*x70
+    x82 = 2*x29
+    x83 = x35*x82 - x81
+    x84 = -x26*x70
+    x85 = x31*x82
+    x86 = x48*x82 + x85
+    x87 = -x27*x70 + x84 + x86
+    x88 = x36*x70
+    x89 = -4*x27*x33 + x85 + x88
+    x90 = x31*x66 + x36*x68
+    x91 = 2*x47 + x65
+    x92 = 2*thetad*x35 - x67
+    x93 = 2*x32 + x70
+    x94 = -x93
+    x95 = 2*x28 - x82
+    x96 = 2*l*x1*x19 + x19*x95 + x4*x94 - x71 - x73
+    x97 = x13*x94
+    x98 = x1*x95
+    x99 = -x95
+    x100 = x19*x95 + x19*x99 + x4*x94 - x41 - x49 + x6*x94
+    x101 = x97 + x98
+    x102 = x33*x95
+    x103 = -x102 + x29*x94
+    x104 = ldd*x7
+    x105 = x23*x95 + x26*x94
+    x106 = x105 + x23*x99 + x27*x94 + x86
+    out = np.zeros((3, 3))
+    out[0, 0] = (1/2)*m*(x12*x6 + x18*x19) - phid*x8 - thetad*x8
+    out[0, 1] = (1/2)*m*(x12*x27 + x18*x23 + x37) - x44*(-x27*x39 - x38 - x43) - x51*x52 - x60*(-x56 - x59) - x62
+    out[0, 2] = (1/2)*m*(x12*x36 + x18*x48 + x37) - x44*x51 - x52*(-x42 - x5*x64 - x50) - x60*(-x46*x5 - x57) - x62
+    out[1, 0] = (1/2)*m*(x19*x66 + x37 + x6*x69) - x44*x74 - x52*x77 - x60*(x56 - x57 - x58) - x76*(x53*x75 + x55*x75) - x79
+    out[1, 1] = (1/2)*m*(x23*x66 + x27*x69 + x90) - x44*(x23*x82 + x84 + x89) - x52*x87 - x60*x83 - x74*x78 - x80
+    out[1, 2] = (1/2)*m*(x36*x69 + x48*x66 + x90) - x44*x87 - x52*(-x64*x70 + x86 - x88) - x60*(-x46*x70 - x81) - x77*x78 - x80
+    out[2, 0] = (1/2)*m*(x19*x91 + x37 + x6*x92) - x100*x52 - x44*x96 - x60*(-x101 - x59) - x76*(x56 - x97 - x98) - x79
+    out[2, 1] = (1/2)*m*(x23*x91 + x27*x92 + x90) - x103*x76 - x104*(-x101 - x56) - x106*x52 - x44*(x105 + 4*x23*x29 + x89) - x60*(x103 + x83) - x78*x96 - x80
+    out[2, 2] = -g*m*x35 + (1/2)*m*(x31*x91 + x36*x92 + x36*(2*x63 + x67) + x48*x91) - x100*x78 - x104*(-x1*x99 - x98) - x106*x44 - x52*(x31*x99 + x36*x93 + 2*x36*x94 + x48*x95 + 2*x48*x99 + x64*x94) - x60*(x30*x94 + x35*x95 + x35*x99 + x46*x94) - x76*(-x102 - x33*x99)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def forcing_rate_jacobian(q, qd, p, u):
+    """∂(B u − h)/∂q̇ = −∂h/∂q̇."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    m = p[0]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.cos(x0)
+    x2 = math.sin(x0)
+    x3 = phid*x2
+    x4 = 2*x3
+    x5 = thetad*x2
+    x6 = 2*x5
+    x7 = -x4 - x6
+    x8 = phid*x1
+    x9 = 2*x8
+    x10 = thetad*x1
+    x11 = 2*x10
+    x12 = -x11 - x9
+    x13 = (1/2)*m
+    x14 = -x3 - x5
+    x15 = 2*x1
+    x16 = -x10 - x8
+    x17 = 2*x2
+    x18 = l*x1
+    x19 = l*x2
+    x20 = ld*x1
+    x21 = l*x3
+    x22 = L*math.cos(theta)
+    x23 = -x19 + x22
+    x24 = thetad*x23 + x20 - x21
+    x25 = x17*x24
+    x26 = L*math.sin(theta)
+    x27 = -x18 - x26
+    x28 = ld*x2
+    x29 = l*x8 + x28
+    x30 = thetad*x27 - x29
+    x31 = x15*x30
+    x32 = x25 + x31
+    x33 = -l*x10 - x29
+    x34 = -x20 + x21
+    x35 = l*x5 + x34
+    x36 = -x23
+    x37 = x17*x23
+    x38 = thetad*x13
+    x39 = x1**2
+    x40 = 2*l
+    x41 = x2**2
+    x42 = x39*x40 + x40*x41
+    x43 = x15*x27
+    x44 = x37 + x43
+    x45 = phid*x13
+    x46 = thetad*x36
+    x47 = x34 + x46
+    x48 = -x25 - x31
+    x49 = 2*x18
+    x50 = 2*x19
+    x51 = l*x4 - 2*x20
+    x52 = l*x6 + x51
+    x53 = l*x9 + 2*x28
+    x54 = -l*x11 - x53
+    x55 = 4*l
+    x56 = ld*x13
+    x57 = x24*x49
+    x58 = -2*l*x2*x30 + x57
+    x59 = x23*x49
+    x60 = x27*x50 - x59
+    x61 = x30*x50 - x57
+    x62 = 2*x22 - x50
+    x63 = -x62
+    x64 = x2*x62
+    x65 = -2*x26 - x49
+    x66 = x1*x65
+    x67 = x64 + x66
+    x68 = 2*x46 + x51
+    x69 = 2*thetad*x27 - x53
+    x70 = x18*x62
+    x71 = x19*x65 - x70
+    x72 = x24*x65 + x30*x63
+    out = np.zeros((3, 3))
+    out[0, 0] = x13*(x1*x7 - x12*x2) - x13*(x14*x15 - x16*x17)
+    out[0, 1] = (1/2)*m*(-x12*x18 - x19*x7 - x32) - x13*(2*x1*x33 - x17*x35 - x32)
+    out[0, 2] = (1/2)*m*(x12*x27 + x23*x7 + x48) - x13*(-x17*x47 - x25) - x38*(-x17*x36 - x37) - x45*(-x42 - x44)
+    out[1, 0] = x13*(x1*x54 - x2*x52 - x32) - x13*(-x14*x50 - x16*x49 - x32)
+    out[1, 1] = (1/2)*m*(-x18*x52 - x19*x54 - x58) - x13*(-x33*x50 - x35*x49 - x58) - x56*(x39*x55 + x41*x55)
+    out[1, 2] = (1/2)*m*(x23*x54 + x27*x52 + x61) - x13*(-x47*x49 - x57) - x38*(-x36*x49 - x59) - x45*x60 - x56*(-x37 + x42 - x43)
+    out[2, 0] = (1/2)*m*(x1*x69 - x2*x68 - x32) - x13*(x14*x62 + x16*x65 + x48) - x38*(-x2*x63 - x64) - x45*(-x42 - x67)
+    out[2, 1] = (1/2)*m*(-x18*x68 - x19*x69 - x58) - x13*(x33*x62 + x35*x65 + x61) - x38*(-x18*x63 - x70) - x45*x71 - x56*(x42 - x64 - x66)
+    out[2, 2] = (1/2)*m*(x23*x69 + x27*x68 + x72) - x13*(x30*x62 + x47*x65 + x72) - x38*(x23*x65 + x27*x62 + x27*x63 + x36*x65) - x45*(x60 + x71) - x56*(-x44 - x67)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def acceleration_jacobians(q, qd, p, u):
+    """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂u) of M q̈ = B u − h for the variational
+    equations: M X = (forcing_position_jacobian, forcing_rate_jacobian, B)
+    solved numerically column by column."""
+    a = accelerations(q, qd, p, u)
+    qdd = np.array([a[0], a[1], a[2]])
+    M = mass_matrix(q, p)
+    rhs = np.zeros((3, 8))
+    rhs[:, :3] = forcing_position_jacobian(q, qd, qdd, p, u)
+    rhs[:, 3:6] = forcing_rate_jacobian(q, qd, p, u)
+    rhs[:, 6:] = input_matrix(q, p)
+    out = np.zeros((3, 8))
+    for j in range(8):
+        out[:, j] = solve(M.copy(), rhs[:, j].copy())
+    return out[:, :3].copy(), out[:, 3:6].copy(), out[:, 6:].copy()
+
+
+@njit(cache=True, error_model="numpy")
 def solve(A, b):
     """x with A x = b by Gaussian elimination with partial pivoting, in place
     on A and b (small dense systems such as impact maps; no LAPACK call)."""
