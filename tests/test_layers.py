@@ -94,6 +94,14 @@ LAZY: dict[str, dict[str, str]] = {
         "hopsim.hybrid.reference": "import cost: scipy.integrate, for the reference backend only"
     },
     "hopsim.store.atlas": {"hopsim": VERSION},
+    "hopsim.studies.slip_basin": {
+        "hopsim.analysis.sweep": "import cost: pyarrow, for the process that runs the sweep "
+        "(its workers import only the task, hopsim.analysis.sweep_task)"
+    },
+    "hopsim.analysis.stability": {
+        "hopsim.analysis.variational": "import cost: scipy.integrate, for exact Jacobians "
+        "only (every sweep worker imports hopsim.analysis)"
+    },
 }
 
 

@@ -15,7 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .return_map import ReturnMap
-from .variational import exact_jacobian
 
 
 def jacobian(rmap: ReturnMap, x: np.ndarray, step: float | None = None) -> np.ndarray:
@@ -113,6 +112,8 @@ def stability(
     if method == "auto":
         method = "exact" if getattr(rmap.model, "derivatives", None) is not None else "fd"
     if method == "exact":
+        from .variational import exact_jacobian
+
         J = exact_jacobian(rmap, x)
     elif method == "fd":
         J = jacobian(rmap, x, step)

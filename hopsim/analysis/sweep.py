@@ -14,7 +14,9 @@ The points are cut into chunks of ``chunk_size`` (the last one shorter) that run
   workers, :mod:`hopsim.processes`, which a command may start before its own
   imports; this process computes chunks while the workers start, and every
   worker loads the compiled kernels from the kernel cache,
-  :mod:`hopsim.hybrid.kernel_cache`, and keeps them),
+  :mod:`hopsim.hybrid.kernel_cache`, and keeps them; a worker imports the
+  task's module and :mod:`.sweep_task`, not this one, and sends back columns,
+  which this process makes tables and writes),
 * on a Dask cluster (``scheduler="tcp://host:port"``; ``hopsim`` must be
   importable on the workers),
 * or on any ``concurrent.futures.Executor`` passed as ``executor``.
@@ -46,7 +48,6 @@ import concurrent.futures as cf
 import contextlib
 import fcntl
 import hashlib
-import importlib
 import json
 import logging
 import math
@@ -65,13 +66,14 @@ import pyarrow.parquet as pq
 
 from ..params import ParameterError
 from ..processes import local_executor
+from .sweep_task import INDEX, run_chunk, task_path
+from .sweep_task import batched as batched  # re-exported: a task module may take it from here
 
 FORMAT = "hopsim-sweep/1"
 MANIFEST = "manifest.json"
 RESULTS = "results.parquet"
 CHUNK_DIR = "chunks"
 LOCK = ".lock"
-INDEX = "index"  # column of the point's position in the grid
 _META_HASH = b"hopsim.sweep.hash"
 _META_CHUNK = b"hopsim.sweep.chunk"
 MANIFEST_EVERY = 1.0  # s between rewrites of the manifest's chunk checksums
@@ -220,97 +222,12 @@ def parse_values(text: str, name: str = "value") -> list[float]:
 
 
 # --------------------------------------------------------------------------- tasks
+# (the worker side, which imports no pyarrow: :mod:`.sweep_task`)
 
 
-def batched(batch: Callable[[list[dict]], Mapping[str, Any]]):
-    """Decorator: give a point task its chunk form ``batch(points) -> columns``.
-
-    The runner calls ``batch`` once per chunk; it must return, for every result
-    name, an array with one entry per point, equal to what the task gives."""
-
-    def attach(task: Callable[[dict], dict]) -> Callable[[dict], dict]:
-        task.batch = batch  # type: ignore[attr-defined]
-        return task
-
-    return attach
-
-
-def task_path(task: Callable | str) -> str:
-    """``module:qualname`` of a module-level task (checked importable)."""
-    if isinstance(task, str):
-        path = task
-    else:
-        mod, qual = getattr(task, "__module__", None), getattr(task, "__qualname__", "")
-        if not mod or "<" in qual or mod == "__main__":
-            raise ParameterError(
-                f"sweep tasks must be module-level functions of an importable module "
-                f"(workers import them by name), got {task!r}"
-            )
-        path = f"{mod}:{qual}"
-    fn = _resolve(path)
-    if not isinstance(task, str) and fn is not task:
-        raise ParameterError(f"{path} does not name the task {task!r}")
-    return path
-
-
-_TASKS: dict[str, Callable] = {}
-
-
-def _resolve(path: str) -> Callable:
-    if path not in _TASKS:
-        mod, _, qual = path.partition(":")
-        try:
-            obj: Any = importlib.import_module(mod)
-            for part in qual.split("."):
-                obj = getattr(obj, part)
-        except (ImportError, AttributeError) as exc:
-            raise ParameterError(f"cannot import the sweep task {path!r}: {exc}") from exc
-        if not callable(obj):
-            raise ParameterError(f"sweep task {path!r} is not callable")
-        _TASKS[path] = obj
-    return _TASKS[path]
-
-
-def _as_column(name: str, values: Any, n: int) -> pa.Array:
-    if isinstance(values, np.ndarray):
-        arr = pa.array(values)
-    else:
-        values = [v.item() if isinstance(v, np.generic) else v for v in values]
-        arr = pa.array(values)
-    if len(arr) != n:
-        raise ValueError(f"sweep task returned {len(arr)} values of {name!r} for {n} points")
-    return arr
-
-
-def run_chunk(payload: tuple) -> tuple[int, pa.Table, float]:
-    """Worker side: evaluate one chunk; returns (chunk, table, seconds)."""
-    path, constants, names, rows, start, chunk = payload
-    t0 = time.perf_counter()
-    task = _resolve(path)
-    points = [{**constants, **dict(zip(names, row, strict=True))} for row in rows]
-    batch = getattr(task, "batch", None)
-    if batch is not None:
-        cols = dict(batch(points))
-    else:
-        results = [task(pt) for pt in points]
-        keys = list(results[0]) if results else []
-        for i, r in enumerate(results):
-            if list(r) != keys:
-                raise ValueError(
-                    f"sweep task {path} returned keys {list(r)} at point {start + i}, "
-                    f"{keys} at point {start}"
-                )
-        cols = {k: [r[k] for r in results] for k in keys}
-    n = len(rows)
-    clash = sorted(set(cols) & {INDEX, *names})
-    if clash:
-        raise ValueError(f"sweep task {path} returned columns named like the grid: {clash}")
-    arrays = {INDEX: pa.array(np.arange(start, start + n, dtype=np.int64))}
-    for j, name in enumerate(names):
-        arrays[name] = pa.array([row[j] for row in rows])
-    for k, v in cols.items():
-        arrays[k] = _as_column(k, v, n)
-    return chunk, pa.table(arrays), time.perf_counter() - t0
+def chunk_table(columns: Mapping[str, Any]) -> pa.Table:
+    """The table of one chunk from the columns :func:`run_chunk` returns."""
+    return pa.table({name: pa.array(values) for name, values in columns.items()})
 
 
 # --------------------------------------------------------------------------- progress
@@ -626,8 +543,8 @@ def _finished(
     submit: Callable[[tuple], cf.Future],
     payloads: Iterator[tuple],
     in_flight: int,
-    here: Callable[[tuple], tuple[int, pa.Table, float]] | None = None,
-) -> Iterator[tuple[int, pa.Table, float]]:
+    here: Callable[[tuple], tuple[int, dict, float]] | None = None,
+) -> Iterator[tuple[int, dict, float]]:
     """Results of ``payloads`` as they finish, at most ``in_flight`` submitted
     at once. With ``here``, this process computes too: whenever no submitted
     payload has finished it runs the next one itself (``here(payload)``), so it
@@ -768,8 +685,12 @@ def run_sweep(
                 )
             else:
                 finished = (run_chunk(pl) for pl in payloads)
-            for c, table, seconds in finished:
-                computed[c] = table
+            for c, columns, seconds in finished:
+                try:
+                    table = computed[c] = chunk_table(columns)
+                except pa.ArrowException as exc:
+                    _note(c, exc)
+                    raise
                 table = table.replace_schema_metadata(
                     {_META_HASH: digest.encode(), _META_CHUNK: str(c).encode()}
                 )

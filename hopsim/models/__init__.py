@@ -1,26 +1,70 @@
-"""Running models by name."""
+"""Running models by name.
+
+The models other than the SLIP family are imported on first use
+(:mod:`hopsim.lazy`): a process that runs one model, e.g. a basin-sweep worker
+on the SLIP, does not load the others' modules (Thumper's generated equations,
+the ASLIP's, ...). :data:`MODELS` imports them all when first asked for.
+"""
 
 from __future__ import annotations
 
-from ..params import ParameterError
-from .aslip import ASLIP
-from .base import Model
-from .es_slip import ESSLIP
-from .hopper1d import Hopper1D
-from .monopod import Monopod
-from .slip import SLIP, BodySLIP, PitchingSLIP
-from .thumper import Thumper
+from typing import TYPE_CHECKING, Any
 
-MODELS: dict[str, type[Model]] = {
-    m.name: m for m in (SLIP, PitchingSLIP, BodySLIP, Hopper1D, Monopod, ASLIP, ESSLIP, Thumper)
+from ..lazy import exports
+from ..params import ParameterError
+from .base import Model
+from .slip import SLIP, BodySLIP, PitchingSLIP
+
+if TYPE_CHECKING:
+    from .aslip import ASLIP
+    from .es_slip import ESSLIP
+    from .hopper1d import Hopper1D
+    from .monopod import Monopod
+    from .thumper import Thumper
+
+    MODELS: dict[str, type[Model]]
+
+_LAZY = {
+    ".hopper1d": ("Hopper1D",),
+    ".monopod": ("Monopod",),
+    ".aslip": ("ASLIP",),
+    ".es_slip": ("ESSLIP",),
+    ".thumper": ("Thumper",),
 }
+_lazy_getattr, __dir__ = exports(__name__, _LAZY)
+_ORDER = ("SLIP", "PitchingSLIP", "BodySLIP", "Hopper1D", "Monopod", "ASLIP", "ESSLIP", "Thumper")
+
+
+def _models() -> dict[str, type[Model]]:
+    """Every model by its name, in the order of :data:`_ORDER` (imported now)."""
+    if "MODELS" not in globals():
+        found = (globals().get(c) or _lazy_getattr(c) for c in _ORDER)
+        globals()["MODELS"] = {m.name: m for m in found}
+    return globals()["MODELS"]
+
+
+def __getattr__(name: str) -> Any:
+    return _models() if name == "MODELS" else _lazy_getattr(name)
 
 
 def get_model(name: str) -> type[Model]:
+    models = _models()
     try:
-        return MODELS[name]
+        return models[name]
     except KeyError:
-        raise ParameterError(f"unknown model {name!r}; known: {', '.join(MODELS)}") from None
+        raise ParameterError(f"unknown model {name!r}; known: {', '.join(models)}") from None
 
 
-__all__ = ["ASLIP", "MODELS", "SLIP", "BodySLIP", "Model", "PitchingSLIP", "get_model"]
+__all__ = [
+    "ASLIP",
+    "ESSLIP",
+    "MODELS",
+    "SLIP",
+    "BodySLIP",
+    "Hopper1D",
+    "Model",
+    "Monopod",
+    "PitchingSLIP",
+    "Thumper",
+    "get_model",
+]

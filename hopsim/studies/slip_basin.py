@@ -24,13 +24,12 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pyarrow as pa
 
 from ..analysis.return_map import ReturnMap
-from ..analysis.sweep import Grid, SweepResult, batched, run_sweep
+from ..analysis.sweep_task import batched
 from ..hybrid import kernel_cache
 from ..hybrid.validation import check_tolerances
 from ..models.slip import DXC as _XD
@@ -38,6 +37,11 @@ from ..models.slip import SLIP
 from ..models.slip import ZC as _Z
 from ..params import ParameterError
 from . import slip_basin_template as basin_template
+
+if TYPE_CHECKING:
+    import pyarrow as pa
+
+    from ..analysis.sweep import Grid, SweepResult
 
 INVALID_START = -1  # status of an initial apex the model cannot start from (foot below ground)
 
@@ -254,6 +258,8 @@ def basin_task(point: Mapping[str, Any]) -> dict[str, Any]:
 
 def basin_grid(alphas: Sequence[float], xd0: Sequence[float], z0: Sequence[float]) -> Grid:
     """The (α_TD × ẋ0 × z0) product grid, z0 fastest."""
+    from ..analysis.sweep import Grid
+
     return Grid.product(alpha_TD=alphas, xd0=xd0, z0=z0)
 
 
@@ -294,6 +300,8 @@ def run_basin(
         **{k: float(v) for k, v in params.items()},
     }
     sweep_kw.setdefault("label", "basin")
+    from ..analysis.sweep import run_sweep
+
     return run_sweep(basin_task, basin_grid(alphas, xd0, z0), out, constants=constants, **sweep_kw)
 
 
