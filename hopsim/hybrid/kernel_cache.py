@@ -274,7 +274,7 @@ def _exec_in_memory(name: str, text: str) -> types.ModuleType:
 
 def _hashable(value) -> object:
     if isinstance(value, np.ndarray):
-        return ("array", value.dtype.name, tuple(value.tolist()))
+        return ("array", value.dtype.str, tuple(value.tolist()))
     return value
 
 

@@ -10,8 +10,11 @@ M(q), h(q, q̇), B (:mod:`..generated.thumper_eqs`)
     [ M  −Eᵀ ] [ q̈ ]   [ B u − h ]
     [ E   0  ] [ λ  ] = [ −Ė q̇   ],
 
-solved numerically (pivoted elimination; no symbolic inverse). This is the
-reduced model of P written in the full coordinates:
+solved numerically, no symbolic inverse (:func:`kkt_solve`): M is positive
+definite, so with its Cholesky factor q̈ = M⁻¹ (B u − h) + M⁻¹ Eᵀ λ and λ from
+the k × k system (E M⁻¹ Eᵀ) λ = −Ė q̇ − E M⁻¹ (B u − h) (k = 1 or 2; an
+elimination of the whole (6 + k)-system cost three times as much per
+evaluation). This is the reduced model of P written in the full coordinates:
 
 * flight (5.16)–(5.33): the spring locked at θ_B = 0, q_mLS = μ q_LS with
   μ = μ1/μ2, E_f = [0 −μ 1 0 0 0] (5.18), (5.78); 5 DOF. λ is the stop's
@@ -85,28 +88,75 @@ def flight_constraint(p):
 
 
 @njit(cache=True, error_model="numpy")
+def kkt_solve(M, rhs, E, e_rhs):
+    """(x, λ) with [M −Eᵀ; E 0] (x, λ) = (rhs, e_rhs) for a positive definite
+    M (n × n) and E (k × n) of full rank: the Cholesky factor M = L Lᵀ, the
+    solves M⁻¹ rhs and M⁻¹ Eᵀ, then (E M⁻¹ Eᵀ) λ = e_rhs − E M⁻¹ rhs and
+    x = M⁻¹ rhs + M⁻¹ Eᵀ λ."""
+    n, k = M.shape[0], E.shape[0]
+    L = np.zeros((n, n))
+    for j in range(n):
+        acc = M[j, j]
+        for m in range(j):
+            acc -= L[j, m] * L[j, m]
+        L[j, j] = math.sqrt(acc)
+        for i in range(j + 1, n):
+            acc = M[i, j]
+            for m in range(j):
+                acc -= L[i, m] * L[j, m]
+            L[i, j] = acc / L[j, j]
+    # columns: rhs, then the rows of E (the columns of Eᵀ); solved in place
+    X = np.empty((n, k + 1))
+    X[:, 0] = rhs
+    X[:, 1:] = E.T
+    for c in range(k + 1):
+        for i in range(n):  # L z = b
+            acc = X[i, c]
+            for m in range(i):
+                acc -= L[i, m] * X[m, c]
+            X[i, c] = acc / L[i, i]
+        for i in range(n - 1, -1, -1):  # Lᵀ x = z
+            acc = X[i, c]
+            for m in range(i + 1, n):
+                acc -= L[m, i] * X[m, c]
+            X[i, c] = acc / L[i, i]
+    S = np.empty((k, k))
+    r = np.empty(k)
+    for a in range(k):
+        acc = e_rhs[a]
+        for i in range(n):
+            acc -= E[a, i] * X[i, 0]
+        r[a] = acc
+        for b in range(k):
+            acc = 0.0
+            for i in range(n):
+                acc += E[a, i] * X[i, b + 1]
+            S[a, b] = acc
+    lam = eqs.solve(S, r)
+    x = X[:, 0].copy()
+    for b in range(k):
+        for i in range(n):
+            x[i] += X[i, b + 1] * lam[b]
+    return x, lam
+
+
+@njit(cache=True, error_model="numpy")
 def constrained(mode, q, qd, p, u):
     """(q̈, λ) of the phase ``mode``: the multiplier system of the module
     docstring. Flight: λ (1) the locked spring's torque on the motor shaft;
     stance: λ (2) the ground reaction (F^T, F^N) on the toe."""
-    M = eqs.mass_matrix(q, p)
-    rhs = eqs.input_matrix(q, p) @ np.array([u[0], u[1]]) - eqs.bias(q, qd, p)
+    B = eqs.input_matrix(q, p)
+    rhs = eqs.bias(q, qd, p)
+    for i in range(N_Q):
+        rhs[i] = B[i, 0] * u[0] + B[i, 1] * u[1] - rhs[i]
     if mode == FLIGHT:
         E = flight_constraint(p)
-        bias = np.zeros(1)
+        e_rhs = np.zeros(1)
     else:
         E = eqs.toe_jacobian(q, p)
-        bias = eqs.toe_bias(q, qd, p)
-    k = E.shape[0]
-    A = np.zeros((N_Q + k, N_Q + k))
-    b = np.zeros(N_Q + k)
-    A[:N_Q, :N_Q] = M
-    A[:N_Q, N_Q:] = -E.T
-    A[N_Q:, :N_Q] = E
-    b[:N_Q] = rhs
-    b[N_Q:] = -bias
-    x = eqs.solve(A, b)
-    return x[:N_Q], x[N_Q:]
+        e_rhs = eqs.toe_bias(q, qd, p)
+        e_rhs[0], e_rhs[1] = -e_rhs[0], -e_rhs[1]
+    return kkt_solve(eqs.mass_matrix(q, p), rhs, E, e_rhs)
 
 
 @njit(cache=True, error_model="numpy")
@@ -114,15 +164,7 @@ def impact(q, qd_minus, p, E):
     """(q̇⁺, Λ): [M −Eᵀ; E 0] (q̇⁺, Λ) = (M q̇⁻, 0), the rigid impact with the
     velocity constraints E q̇⁺ = 0 (so M (q̇⁺ − q̇⁻) = Eᵀ Λ)."""
     M = eqs.mass_matrix(q, p)
-    k = E.shape[0]
-    A = np.zeros((N_Q + k, N_Q + k))
-    b = np.zeros(N_Q + k)
-    A[:N_Q, :N_Q] = M
-    A[:N_Q, N_Q:] = -E.T
-    A[N_Q:, :N_Q] = E
-    b[:N_Q] = M @ qd_minus
-    x = eqs.solve(A, b)
-    return x[:N_Q], x[N_Q:]
+    return kkt_solve(M, M @ qd_minus, E, np.zeros(E.shape[0]))
 
 
 @njit(cache=True, error_model="numpy")
