@@ -34,7 +34,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ..models.hopper1d import energy, spring_force
+from ..models.hopper1d import energy_of, spring_force_of
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .layout import Layout
@@ -44,14 +44,22 @@ VARIANTS = ("plain", "saturated", "force-margin")  # eq. (13), (20), (22)
 # After the named parameters the packed array holds the number of targets,
 # the targets and their energies (``tail`` onwards).
 LAYOUT = Layout(
-    reads=("qd",),
-    plant_params=("m2", "g"),
+    reads=("z_b", "zd_b", "q", "qd"),
+    plant_params=("m0", "m1", "m2", "K_r", "r0", "l", "g"),
     phases=("stance",),
     guards=("apex",),
     discrete=("z_des", "E_des", "jump"),
     params=("gamma_E", "variant", "beta"),
 )
 L = LAYOUT.slots
+Y, PL = L.state, L.plant
+
+
+@njit(inline="always")
+def _masses(p, at):
+    """(m0, m1, m2, K_r, r0, l) read through the layout."""
+    return (p[at[PL.m0]], p[at[PL.m1]], p[at[PL.m2]], p[at[PL.K_r]], p[at[PL.r0]],
+            p[at[PL.l]])  # fmt: skip
 
 
 @njit
@@ -59,13 +67,16 @@ def law(mode, t, y, p, at):
     """Stance: eq. (13), (20)–(21) or (22) by the variant code; flight: 0."""
     if mode != at[L.phase.stance]:
         return (0.0,)
-    f = -p[at[L.param.gamma_E]] * (energy(y, p) - p[at[L.discrete.E_des]]) * y[at[L.state.qd]]
+    m0, m1, m2, K_r, r0, link = _masses(p, at)
+    g, q = p[at[PL.g]], y[at[Y.q]]
+    E = energy_of(m0, m1, m2, K_r, r0, link, g, y[at[Y.z_b]], y[at[Y.zd_b]], q, y[at[Y.qd]])
+    f = -p[at[L.param.gamma_E]] * (E - p[at[L.discrete.E_des]]) * y[at[Y.qd]]
     variant = p[at[L.param.variant]]
     if variant == 1.0:  # eq. (20)–(21)
         f = max(f, 0.0)
     elif variant == 2.0:  # eq. (22)
-        weight = p[at[L.plant.m2]] * p[at[L.plant.g]]
-        f = max(f, -p[at[L.param.beta]] * (weight - spring_force(y, p)))
+        weight = m2 * g
+        f = max(f, -p[at[L.param.beta]] * (weight - spring_force_of(m0, m1, m2, K_r, r0, link, q)))
     return (f,)
 
 

@@ -41,7 +41,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ..models.monopod import energy
+from ..models.monopod import stance_energy
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .flight_torque import PROFILES, profile_value, solve_profile
@@ -69,8 +69,8 @@ DISCRETE = (
 # After the named parameters the packed array holds the schedule of eq. (96):
 # its length, times and values (``tail`` onwards).
 LAYOUT = Layout(
-    reads=("xd_c", "zd_c", "alpha", "alphad", "phi", "phid", "rd"),
-    plant_params=("J_l", "J_b", "K_h", "r0", "g"),
+    reads=("xd_c", "zd_c", "alpha", "alphad", "phi", "phid", "r", "rd"),
+    plant_params=("m", "K_r", "J_l", "J_b", "K_h", "r0", "g"),
     phases=("flight",),
     guards=("liftoff",),
     memory=("xd_err_int",),  # ∫ (ẋ_c − ẋ_des) dt over flights, eq. (97)
@@ -88,6 +88,7 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
+ENERGY_PARTS = ("E_kin_trans", "E_kin_rot", "E_grav", "E_spring", "E_hip")  # the plant's
 # short names: plant state, plant parameter, own parameter, continuous and discrete state
 Y, PL, Q, S, Z = L.state, L.plant, L.param, L.memory, L.discrete
 
@@ -110,7 +111,10 @@ def law(mode, t, y, p, at):
     f = p[at[Z.f_adapt]]
     gamma_E = p[at[Q.gamma_E]]
     if gamma_E > 0.0:  # eq. (13) with the total energy
-        f -= gamma_E * (energy(mode, y, p, dK) - p[at[Z.E_des]]) * y[at[Y.rd]]
+        E = stance_energy(p[at[PL.m]], p[at[PL.K_r]], p[at[PL.r0]], p[at[PL.g]], p[at[PL.J_l]],
+                          p[at[PL.J_b]], p[at[PL.K_h]], dK, y[at[Y.alpha]], y[at[Y.alphad]],
+                          y[at[Y.phi]], y[at[Y.phid]], y[at[Y.r]], y[at[Y.rd]])  # fmt: skip
+        f -= gamma_E * (E - p[at[Z.E_des]]) * y[at[Y.rd]]
     return (0.0, f, dK)
 
 
@@ -304,12 +308,15 @@ class HyonEmuraController(Controller):
         passive gait started at TD⁺ with μ_TD = 0 the speed is the flight speed)."""
         if plant is None:
             raise ParameterError(f"{self.name} needs the plant to set up its states")
-        y, p = np.asarray(plant_state, dtype=float), plant.pack()
+        y = np.asarray(plant_state, dtype=float)
         memory = dict.fromkeys((*self.state_names, *self.discrete_names), 0.0)
         memory["K_h"] = float(plant.params.K_h)
-        # the flight formula holds in stance too for a state with the foot on the ground
+        # the flight formula holds in stance too for a state with the foot on the ground;
+        # the plant's energy parts summed in the order of its total
         flight = plant.system.phase_index("flight")
-        memory["E_des"] = float(energy(flight, y, p)) if self.E_des is None else self.E_des
+        parts = plant.observables(y[None, :], np.array([flight]))
+        E = float(sum(parts[k][0] for k in ENERGY_PARTS))
+        memory["E_des"] = E if self.E_des is None else self.E_des
         memory["xd_des"] = plant.named(y)["xd_c"] if self.xd_des is None else self.xd_des
         return memory
 

@@ -24,21 +24,45 @@ import math
 import numpy as np
 from numba import njit
 
-from ..models.slip import energy, foot_momentum
-from ..models.slip.derivatives import denergy, dfoot_momentum
+from ..models.slip.derivatives import stance_denergy, stance_dfoot_momentum
+from ..models.slip.equations import stance_energy, stance_foot_momentum
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .layout import Layout
 
 LAYOUT = Layout(
-    reads=("alpha", "r", "rd"),
-    plant_params=("m", "g"),
+    reads=("alpha", "alphad", "r", "rd"),
+    plant_params=("m", "K_r", "r0", "g", "J_c", "preload"),
     phases=("stance",),
     guards=("touchdown",),
     memory=("l_int",),
     params=("gamma_E", "D_l", "E_des", "l_f_des", "tracking", "sign"),
 )
 L = LAYOUT.slots
+Y, PL = L.state, L.plant
+ENERGY_PARTS = ("E_kin_trans", "E_kin_rot", "E_grav", "E_spring")  # the plant's observables
+
+
+@njit(inline="always")
+def _stance(y, p, at):
+    """(m, K_r, r0, g, J_c, preload, α, α̇, r, ṙ) read through the layout, the
+    arguments of the plant's stance energy."""
+    return (p[at[PL.m]], p[at[PL.K_r]], p[at[PL.r0]], p[at[PL.g]], p[at[PL.J_c]],
+            p[at[PL.preload]],
+            y[at[Y.alpha]], y[at[Y.alphad]], y[at[Y.r]], y[at[Y.rd]])  # fmt: skip
+
+
+@njit(inline="always")
+def _energy(y, p, at):
+    """E in stance (S eq. (37) with J_c and the preload)."""
+    m, K_r, r0, g, J_c, pre, al, ald, r, rd = _stance(y, p, at)
+    return stance_energy(m, K_r, r0, g, J_c, pre, al, ald, r, rd)
+
+
+@njit(inline="always")
+def _foot_momentum(y, p, at):
+    """l_f in stance (S eq. (39))."""
+    return stance_foot_momentum(p[at[PL.m]], p[at[PL.J_c]], y[at[Y.r]], y[at[Y.alphad]])
 
 
 @njit
@@ -50,8 +74,8 @@ def law(mode, t, y, p, at):
     target = p[at[L.param.l_f_des]]
     if p[at[L.param.tracking]] != 0.0:
         target += y[at[L.memory.l_int]]
-    tau = p[at[L.param.sign]] * p[at[L.param.D_l]] * (foot_momentum(mode, y, p) - target)
-    f = -p[at[L.param.gamma_E]] * (energy(mode, y, p) - p[at[L.param.E_des]]) * y[at[L.state.rd]]
+    tau = p[at[L.param.sign]] * p[at[L.param.D_l]] * (_foot_momentum(y, p, at) - target)
+    f = -p[at[L.param.gamma_E]] * (_energy(y, p, at) - p[at[L.param.E_des]]) * y[at[L.state.rd]]
     return (f, tau)
 
 
@@ -80,11 +104,13 @@ def dudy(mode, t, y, p, at):
     if mode != at[L.phase.stance]:
         return J
     gamma, D = p[at[L.param.gamma_E]], p[at[L.param.sign]] * p[at[L.param.D_l]]
-    rd = y[at[L.state.rd]]
-    dE, dl = denergy(mode, y, p), dfoot_momentum(mode, y, p)
-    J[0, : dE.shape[0]] = -gamma * rd * dE
-    J[0, at[L.state.rd]] -= gamma * (energy(mode, y, p) - p[at[L.param.E_des]])
-    J[1, : dl.shape[0]] = D * dl
+    m, K_r, r0, g, J_c, pre, al, ald, r, rd = _stance(y, p, at)
+    dE = stance_denergy(m, K_r, r0, g, J_c, pre, al, ald, r, rd)
+    for i, slot in enumerate((Y.alpha, Y.alphad, Y.r, Y.rd)):
+        J[0, at[slot]] = -gamma * rd * dE[i]
+    J[0, at[Y.rd]] -= gamma * (_energy(y, p, at) - p[at[L.param.E_des]])
+    dl_dalphad, dl_dr = stance_dfoot_momentum(m, J_c, r, ald)
+    J[1, at[Y.alphad]], J[1, at[Y.r]] = D * dl_dalphad, D * dl_dr
     if p[at[L.param.tracking]] != 0.0:
         J[1, at[L.memory.l_int]] -= D
     return J
@@ -99,8 +125,8 @@ def dudp(mode, t, y, p, at):
         return J
     P = L.param
     gamma, D, sign = p[at[P.gamma_E]], p[at[P.D_l]], p[at[P.sign]]
-    rd, e = y[at[L.state.rd]], energy(mode, y, p) - p[at[P.E_des]]
-    err = foot_momentum(mode, y, p) - p[at[P.l_f_des]]
+    rd, e = y[at[L.state.rd]], _energy(y, p, at) - p[at[P.E_des]]
+    err = _foot_momentum(y, p, at) - p[at[P.l_f_des]]
     if p[at[P.tracking]] != 0.0:
         err -= y[at[L.memory.l_int]]
     J[0, 0], J[0, 2] = -e * rd, gamma * rd
@@ -165,11 +191,13 @@ class EnergyMomentumController(Controller):
         td = stride.events_of("touchdown")
         if not td:
             raise ParameterError("the nominal stride has no touchdown to read l_f from")
-        p = plant.pack()
-        set_points = {
-            "E_des": float(energy(0, stride.y[0], p)) if stride.y.size else float("nan"),
-            "l_f_des": float(foot_momentum(plant.system.phase_index("stance"), td[0].y_after, p)),
-        }
+        flight, stance = (plant.system.phase_index(ph) for ph in ("flight", "stance"))
+        E_des = float("nan")
+        if stride.y.size:  # the flight formula; the parts summed in the order of E
+            start = plant.observables(stride.y[:1], np.array([flight]))
+            E_des = float(sum(start[k][0] for k in ENERGY_PARTS))
+        after = plant.observables(td[0].y_after[None, :], np.array([stance]))
+        set_points = {"E_des": E_des, "l_f_des": float(after["l_f"][0])}
         return cls(**{**set_points, **gains})
 
     def validate(self) -> None:

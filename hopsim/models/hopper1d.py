@@ -138,19 +138,34 @@ SINK_DEPTH = 1e-9  # m: a foot this far below the ground in flight cannot take o
 MIN_LEG_FRACTION = 0.01  # stance fall rule: r below 1 % of r0
 
 
+# A function ``name_of`` takes named values (a controller passes them from its
+# declared layout, :mod:`hopsim.control.layout`); ``name(y, p)`` reads them
+# from this model's state and parameter arrays.
+
+
+@njit(cache=True, inline="always")
+def leg_length_of(m0, m1, m2, link, q):
+    """r = z_c − z_f from eq. (6)–(7): J_rq q + 2l − (l m1/2 + 3 l m2/2)/m."""
+    m = m0 + m1 + m2
+    return (m0 + m1) / m * q + 2.0 * link - (0.5 * link * m1 + 1.5 * link * m2) / m
+
+
 @njit(cache=True, inline="always")
 def leg_length(y, p):
-    """r = z_c − z_f from eq. (6)–(7): J_rq q + 2l − (l m1/2 + 3 l m2/2)/m."""
-    m0, m1, m2, link = p[P_M0], p[P_M1], p[P_M2], p[P_L]
-    m = m0 + m1 + m2
-    return (m0 + m1) / m * y[Q] + 2.0 * link - (0.5 * link * m1 + 1.5 * link * m2) / m
+    """:func:`leg_length_of` this state."""
+    return leg_length_of(p[P_M0], p[P_M1], p[P_M2], p[P_L], y[Q])
+
+
+@njit(cache=True, inline="always")
+def com_height_of(m0, m1, m2, link, z_b, q):
+    """z_c, eq. (6)."""
+    return z_b - (0.5 * link * m1 + (1.5 * link + q) * m2) / (m0 + m1 + m2)
 
 
 @njit(cache=True, inline="always")
 def com_height(y, p):
-    """z_c, eq. (6)."""
-    m0, m1, m2, link = p[P_M0], p[P_M1], p[P_M2], p[P_L]
-    return y[ZB] - (0.5 * link * m1 + (1.5 * link + y[Q]) * m2) / (m0 + m1 + m2)
+    """:func:`com_height_of` this state."""
+    return com_height_of(p[P_M0], p[P_M1], p[P_M2], p[P_L], y[ZB], y[Q])
 
 
 @njit(cache=True, inline="always")
@@ -160,10 +175,15 @@ def foot_height(y, p):
 
 
 @njit(cache=True, inline="always")
-def spring_force(y, p):
+def spring_force_of(m0, m1, m2, K_r, r0, link, q):
     """F_el = J_rq K_r (r − r0), the spring force along q (eq. (5), (8))."""
-    m0, m1, m2 = p[P_M0], p[P_M1], p[P_M2]
-    return (m0 + m1) / (m0 + m1 + m2) * p[P_KR] * (leg_length(y, p) - p[P_R0])
+    return (m0 + m1) / (m0 + m1 + m2) * K_r * (leg_length_of(m0, m1, m2, link, q) - r0)
+
+
+@njit(cache=True, inline="always")
+def spring_force(y, p):
+    """:func:`spring_force_of` this state."""
+    return spring_force_of(p[P_M0], p[P_M1], p[P_M2], p[P_KR], p[P_R0], p[P_L], y[Q])
 
 
 @njit(cache=True, inline="always")
@@ -250,16 +270,29 @@ SYSTEM = HybridSystem(
 
 
 @njit(cache=True, inline="always")
-def energy_parts(y, p):
+def energy_parts_of(m0, m1, m2, K_r, r0, link, g, z_b, zd_b, q, qd):
     """(kinetic, gravitational, spring) energy: ½(m0 + m1) ż_b² + ½ m2 (ż_b − q̇)²,
     m g z_c (eq. (6)) and ½ K_r (r − r0)². One formula for both phases (in
     stance ż_b = q̇ and the shank is at rest)."""
-    m0, m1, m2 = p[P_M0], p[P_M1], p[P_M2]
-    vs = y[DZB] - y[DQ]
-    kin = 0.5 * (m0 + m1) * y[DZB] * y[DZB] + 0.5 * m2 * vs * vs
-    grav = (m0 + m1 + m2) * p[P_G] * com_height(y, p)
-    dr = leg_length(y, p) - p[P_R0]
-    return kin, grav, 0.5 * p[P_KR] * dr * dr
+    vs = zd_b - qd
+    kin = 0.5 * (m0 + m1) * zd_b * zd_b + 0.5 * m2 * vs * vs
+    grav = (m0 + m1 + m2) * g * com_height_of(m0, m1, m2, link, z_b, q)
+    dr = leg_length_of(m0, m1, m2, link, q) - r0
+    return kin, grav, 0.5 * K_r * dr * dr
+
+
+@njit(cache=True, inline="always")
+def energy_of(m0, m1, m2, K_r, r0, link, g, z_b, zd_b, q, qd):
+    """Total energy E (the sum of :func:`energy_parts_of`)."""
+    a, b, c = energy_parts_of(m0, m1, m2, K_r, r0, link, g, z_b, zd_b, q, qd)
+    return a + b + c
+
+
+@njit(cache=True, inline="always")
+def energy_parts(y, p):
+    """:func:`energy_parts_of` this state."""
+    return energy_parts_of(p[P_M0], p[P_M1], p[P_M2], p[P_KR], p[P_R0], p[P_L], p[P_G],
+                           y[ZB], y[DZB], y[Q], y[DQ])  # fmt: skip
 
 
 @njit(cache=True, inline="always")

@@ -456,19 +456,41 @@ def energy_parts(mode, y, p, dK_h=0.0):
     """(translational kinetic, rotational kinetic, gravitational, leg spring,
     hip spring) energy; the leg spring with its preload, ½ K_r (r − r0 − m g/K_r)²,
     the hip spring ½ (K_h + ΔK_h) (φ − α)²."""
-    m, K_r, r0, g = p[P_M], p[P_KR], p[P_R0], p[P_G]
+    m, K_r, r0, g, J_l, J_b, K_h = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JL], p[P_JB], p[P_KH]
+    al, dal, ph, dph, r = y[AL], y[DAL], y[PH], y[DPH], y[R]
     if mode == STANCE:
-        r = y[R]
-        trans = 0.5 * m * (y[DR] * y[DR] + r * r * y[DAL] * y[DAL])
-        height = r * math.cos(y[AL])
-    else:
-        trans = 0.5 * m * (y[DXC] * y[DXC] + y[DZC] * y[DZC])
-        height = y[ZC]
-    rot = 0.5 * (p[P_JL] * y[DAL] * y[DAL] + p[P_JB] * y[DPH] * y[DPH])
-    deflection = y[R] - r0 - m * g / K_r
-    hip = y[PH] - y[AL]
-    hip_energy = 0.5 * (p[P_KH] + dK_h) * hip * hip
-    return trans, rot, m * g * height, 0.5 * K_r * deflection**2, hip_energy
+        return stance_energy_parts(m, K_r, r0, g, J_l, J_b, K_h, dK_h, al, dal, ph, dph, r, y[DR])
+    trans = 0.5 * m * (y[DXC] * y[DXC] + y[DZC] * y[DZC])
+    rot, leg, hip = _joint_parts(m, K_r, r0, g, J_l, J_b, K_h, dK_h, al, dal, ph, dph, r)
+    return trans, rot, m * g * y[ZC], leg, hip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _joint_parts(m, K_r, r0, g, J_l, J_b, K_h, dK_h, alpha, alphad, phi, phid, r):
+    """(rotational kinetic, leg spring, hip spring) energy, one formula in both
+    phases."""
+    rot = 0.5 * (J_l * alphad * alphad + J_b * phid * phid)
+    deflection = r - r0 - m * g / K_r
+    hip = phi - alpha
+    return rot, 0.5 * K_r * deflection**2, 0.5 * (K_h + dK_h) * hip * hip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_energy_parts(m, K_r, r0, g, J_l, J_b, K_h, dK_h, alpha, alphad, phi, phid, r, rd):
+    """:func:`energy_parts` in stance from named values (a controller passes
+    them from its declared layout, :mod:`hopsim.control.layout`)."""
+    trans = 0.5 * m * (rd * rd + r * r * alphad * alphad)
+    rot, leg, hip = _joint_parts(m, K_r, r0, g, J_l, J_b, K_h, dK_h, alpha, alphad, phi, phid, r)
+    return trans, rot, m * g * (r * math.cos(alpha)), leg, hip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_energy(m, K_r, r0, g, J_l, J_b, K_h, dK_h, alpha, alphad, phi, phid, r, rd):
+    """Total energy E in stance (the sum of :func:`stance_energy_parts`)."""
+    a, b, c, d, e = stance_energy_parts(
+        m, K_r, r0, g, J_l, J_b, K_h, dK_h, alpha, alphad, phi, phid, r, rd
+    )
+    return a + b + c + d + e
 
 
 @njit(cache=True, inline="always", error_model="numpy")

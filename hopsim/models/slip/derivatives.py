@@ -289,20 +289,37 @@ def dgdu(k, t, y, p, u):
     return np.zeros(2)
 
 
+@njit(cache=True, inline="always")
+def stance_denergy(m, K_r, r0, g, J_c, preload, alpha, alphad, r, rd):
+    """∂E/∂(α, α̇, r, ṙ) of ``slip.stance_energy`` from named values (E in
+    stance reads no other coordinate)."""
+    spring = K_r * (r - r0 - preload * m * g / K_r)
+    return (
+        -m * g * r * math.sin(alpha),
+        J_c * alphad + m * r * r * alphad,
+        spring + (m * r * alphad * alphad + m * g * math.cos(alpha)),
+        m * rd,
+    )
+
+
+@njit(cache=True, inline="always")
+def stance_dfoot_momentum(m, J_c, r, alphad):
+    """∂l_f/∂(α̇, r) of ``slip.stance_foot_momentum`` (S eq. (39))."""
+    return J_c + m * r * r, 2.0 * m * r * alphad
+
+
 @njit(cache=True)
 def denergy(mode, y, p):
     """∂E/∂y of ``slip.energy`` (S eq. (37) with J_c and the preload)."""
     m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
     G = np.zeros(N)
-    G[DAL] = J_c * y[DAL]
-    G[R] = K_r * (y[R] - r0 - pre * m * g / K_r)
     if mode == STANCE:
-        r, s, c = y[R], math.sin(y[AL]), math.cos(y[AL])
-        G[DR] = m * y[DR]
-        G[DAL] += m * r * r * y[DAL]
-        G[R] += m * r * y[DAL] * y[DAL] + m * g * c
-        G[AL] = -m * g * r * s
+        G[AL], G[DAL], G[R], G[DR] = stance_denergy(
+            m, K_r, r0, g, J_c, pre, y[AL], y[DAL], y[R], y[DR]
+        )
     else:
+        G[DAL] = J_c * y[DAL]
+        G[R] = K_r * (y[R] - r0 - pre * m * g / K_r)
         G[DXC], G[DZC], G[ZC] = m * y[DXC], m * y[DZC], m * g
     return G
 
@@ -313,8 +330,7 @@ def dfoot_momentum(mode, y, p):
     m, r0, J_c = p[P_M], p[P_R0], p[P_JC]
     G = np.zeros(N)
     if mode == STANCE:
-        G[DAL] = J_c + m * y[R] * y[R]
-        G[R] = 2.0 * m * y[R] * y[DAL]
+        G[DAL], G[R] = stance_dfoot_momentum(m, J_c, y[R], y[DAL])
         return G
     s, c = math.sin(y[AL]), math.cos(y[AL])
     G[DAL] = J_c

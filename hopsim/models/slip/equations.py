@@ -268,15 +268,36 @@ SYSTEM = HybridSystem(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def stance_energy_parts(m, K_r, r0, g, J_c, preload, alpha, alphad, r, rd):
+    """:func:`energy_parts` in stance from named values (a controller passes
+    them from its declared layout, :mod:`hopsim.control.layout`)."""
+    trans = 0.5 * m * (rd * rd + r * r * alphad * alphad)
+    height = r * math.cos(alpha)
+    deflection = r - r0 - preload * m * g / K_r
+    return trans, 0.5 * J_c * alphad * alphad, m * g * height, 0.5 * K_r * deflection**2
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_energy(m, K_r, r0, g, J_c, preload, alpha, alphad, r, rd):
+    """Total energy E in stance (the sum of :func:`stance_energy_parts`)."""
+    a, b, c, d = stance_energy_parts(m, K_r, r0, g, J_c, preload, alpha, alphad, r, rd)
+    return a + b + c + d
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_foot_momentum(m, J_c, r, alphad):
+    """l_f = (J_c + m r²) α̇ in stance (S eq. (39), with J_c), from named values."""
+    return (J_c + m * r * r) * alphad
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def energy_parts(mode, y, p):
     """(translational kinetic, rotational kinetic, gravitational, spring) energy:
     S eq. (37) (with ½ m r² α̇², CONVENTIONS.md erratum), the leg inertia J_c of
     the body-SLIP and its spring preload, ½ K_r (r − r0 − m g/K_r)² (§4.3.1)."""
     m, K_r, r0, g, J_c, pre = p[P_M], p[P_KR], p[P_R0], p[P_G], p[P_JC], p[P_PRELOAD]
     if mode == STANCE:
-        r = y[R]
-        trans = 0.5 * m * (y[DR] * y[DR] + r * r * y[DAL] * y[DAL])
-        height = r * math.cos(y[AL])
+        return stance_energy_parts(m, K_r, r0, g, J_c, pre, y[AL], y[DAL], y[R], y[DR])
     else:
         trans = 0.5 * m * (y[DXC] * y[DXC] + y[DZC] * y[DZC])
         height = y[ZC]
@@ -298,7 +319,7 @@ def foot_momentum(mode, y, p):
     land, J_c α̇ − m r0 (sin α ż_c + cos α ẋ_c), which touchdown conserves."""
     m, r0, J_c = p[P_M], p[P_R0], p[P_JC]
     if mode == STANCE:
-        return (J_c + m * y[R] * y[R]) * y[DAL]
+        return stance_foot_momentum(m, J_c, y[R], y[DAL])
     s, c = math.sin(y[AL]), math.cos(y[AL])
     return J_c * y[DAL] - m * r0 * (s * y[DZC] + c * y[DXC])
 
