@@ -276,6 +276,25 @@ def test_a_chunk_failing_here_names_its_chunk():
     assert "(in sweep chunk 1; finished chunks are kept)" in err.value.__notes__
 
 
+def test_a_basin_worker_imports_only_what_it_runs():
+    """A sweep worker imports the task's module and the worker side of the
+    sweep: not pyarrow (the sweep's own process makes the tables), not
+    scipy.integrate (exact Jacobians), not the other models; hopsim.models
+    still lists every model when asked."""
+    code = (
+        "import sys, hopsim.studies.slip_basin, hopsim.analysis.sweep_task\n"
+        "heavy = ('pyarrow', 'scipy.integrate', 'scipy.optimize', 'hopsim.analysis.sweep',\n"
+        "         'hopsim.models.thumper', 'hopsim.models.aslip', 'hopsim.models.monopod')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+        "from hopsim.models import MODELS\n"
+        "print({'slip', 'aslip', 'thumper'} <= set(MODELS), 'hopsim.models.aslip' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded, models = out.stdout.splitlines()
+    assert loaded == "[]"
+    assert models == "True True"
+
+
 def _imported(module: str) -> bool:
     return module in sys.modules
 

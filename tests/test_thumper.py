@@ -85,6 +85,25 @@ def test_stance_ground_reaction_is_corrected_5_57(model, p):
     np.testing.assert_allclose(eqs.toe_acceleration(q, qd, qdd, p), 0.0, atol=1e-10)
 
 
+@pytest.mark.parametrize("mode", [dyn.FLIGHT, dyn.STANCE])
+def test_the_multiplier_system_equals_the_whole_block_solve(model, p, mode):
+    """kkt_solve (Cholesky of M and the k × k Schur complement) gives the
+    solution of the whole (6 + k)-system [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇)."""
+    q, qd = random_state(model, p)
+    u = np.array([3.0, -5.0])
+    qdd, lam = dyn.constrained(mode, q, qd, p, tuple(u))
+    if mode == dyn.FLIGHT:
+        E, e_rhs = dyn.flight_constraint(p), np.zeros(1)
+    else:
+        E, e_rhs = eqs.toe_jacobian(q, p), -eqs.toe_bias(q, qd, p)
+    k = E.shape[0]
+    A = np.block([[eqs.mass_matrix(q, p), -E.T], [E, np.zeros((k, k))]])
+    b = np.concatenate([eqs.input_matrix(q, p) @ u - eqs.bias(q, qd, p), e_rhs])
+    x = np.linalg.solve(A, b)
+    np.testing.assert_allclose(qdd, x[:N], rtol=1e-10, atol=1e-10 * np.abs(x[:N]).max())
+    np.testing.assert_allclose(lam, x[N:], rtol=1e-10, atol=1e-10 * np.abs(x[N:]).max())
+
+
 def test_touchdown_impact_5_62_5_76(model, p):
     """Toe at rest after touchdown, impulse m (v_cm⁺ − v_cm⁻) (5.73), q̇_mLS
     unchanged (the spring isolates the motor shaft, P_NOTES G6), and the
