@@ -3,14 +3,23 @@ compiled vs scipy, one run.
 
 The passive Thumper (stand-in parameters) from apex states at 1.2–1.8 m/s
 (torso upright, leg at 90 % of its reach, toe 5 cm above the ground) to its
-hard-stop impact (5.77), rtol = 1e-11, atol = 1e-12 on both paths: the
-compiled event loop (generated 6-DOF equations, constraints by multipliers)
-and scipy's solve_ivp through the reference engine, both through
-:func:`hopsim.simulate` with no samples. The table gives the median time per
-stride and the ratio; the results go to bench/results/thumper_stride.json.
-The compiled time includes simulate()'s per-call set-up; the passive Thumper
-has no periodic stride, so the compiled ReturnMap of issue 12's "50×" target
-waits for the controlled stride (the controller's part).
+hard-stop impact (5.77), rtol = 1e-11, atol = 1e-12 on all paths: the
+compiled stride map (the jitted section map to the hard stop, no event log,
+as a ReturnMap calls it), the same through :func:`hopsim.simulate` (its
+Python set-up and event log included), and scipy's solve_ivp through the
+reference engine. The three are called in turn on every start (a slow spell
+of a shared machine hits all alike); the table gives the median time per
+stride and the ratios; the results go to bench/results/thumper_stride.json.
+
+Why the ratio is far below the SLIP's (~170×): the stride takes only ~17
+DOP853 steps (3 in the smooth flight), so scipy's cost is its per-step
+overhead (~180 µs a step, its Python), while the compiled cost is 12
+evaluations a step of the 6-DOF constrained vector field (the generated M(q)
+and h(q, q̇), ~0.25 µs each, the toe Jacobian and Ė q̇, the multiplier
+solve: ~0.8 µs) plus the guards that solve for multipliers (stop, contact,
+friction). The reference calls the same compiled vector field, so its
+per-evaluation cost is the compiled cost plus scipy's (~12 µs); their ratio
+cannot exceed ~15 unless that evaluation gets cheaper.
 
     python bench/bench_thumper_stride.py [--strides 20]
 """
@@ -19,13 +28,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from bench_return_map import ATOL, RTOL, machine, time_each
+from bench_return_map import ATOL, RTOL, interleaved_medians, machine
 
 from hopsim import simulate
+from hopsim.hybrid.compiled import build_section_map
 from hopsim.models.thumper import Thumper
 
 
@@ -35,6 +46,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     args = ap.parse_args()
 
+    load_before = os.getloadavg()
     model = Thumper()
     starts = np.tile(model.state(), (args.strides, 1))
     starts[:, model.state_names.index("x_cmd")] = np.linspace(1.2, 1.8, args.strides)
@@ -49,23 +61,43 @@ def main() -> None:
 
         return run
 
-    stride("compiled")(starts[0])  # compile outside the timing
-    t_c, y_c = time_each(stride("compiled"), starts)
-    t_r, y_r = time_each(stride("reference"), starts)
-    diff = float(np.max(np.abs(np.array(y_c) - np.array(y_r))))
+    section_map = build_section_map(model.system, "stopper")
+    flight, p = model.system.phase_index("flight"), model.pack()
+
+    def stride_map(y):
+        status, _, _, y_after = section_map(y, flight, p, 5.0, RTOL, ATOL)
+        assert status == 0, status
+        return y_after
+
+    paths = {
+        "compiled stride map (section map, no log)": stride_map,
+        "compiled via simulate() (event log, set-up)": stride("compiled"),
+        "reference: scipy solve_ivp DOP853 + events": stride("reference"),
+    }
+    for fn in paths.values():  # compile outside the timing
+        fn(starts[0])
+    medians = dict(zip(paths, interleaved_medians(list(paths.values()), starts), strict=True))
+    ends = {name: np.array([fn(y) for y in starts]) for name, fn in paths.items()}
+    t_map, t_sim, t_ref = medians.values()
+    y_map, y_sim, y_ref = ends.values()
+    diff = float(np.max(np.abs(y_sim - y_ref)))
+    assert np.array_equal(y_map, y_sim), "the stride map and simulate() must agree bit for bit"
     print(f"thumper passive stride to the hard stop, {args.strides} strides each")
-    print(f"compiled                {t_c * 1e6:10.1f} µs")
-    print(f"reference (scipy)       {t_r * 1e6:10.1f} µs   {t_r / t_c:.0f}× slower")
+    for name, t in medians.items():
+        print(f"{name:<45} {t * 1e6:10.1f} µs   {t_ref / t:5.1f}× faster than scipy")
     print(f"max |Δ state at the hard stop| compiled vs scipy {diff:.2e}")
     result = {
         "benchmark": "thumper passive stride to the hard stop",
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
+        "load_average_before": load_before,
+        "load_average_after": os.getloadavg(),
         "strides": args.strides,
         "rtol": RTOL,
         "atol": ATOL,
-        "median_us": {"compiled": t_c * 1e6, "reference": t_r * 1e6},
-        "ratio_reference_over_compiled": t_r / t_c,
+        "median_us": {name: t * 1e6 for name, t in medians.items()},
+        "ratio_reference_over_stride_map": t_ref / t_map,
+        "ratio_reference_over_simulate": t_ref / t_sim,
         "max_state_difference": diff,
     }
     args.out.mkdir(parents=True, exist_ok=True)
