@@ -15,6 +15,12 @@ each process's CPU time (what a machine with a free core per process would
 give). Results go to bench/results/cold_start.json with the date, the machine
 and its load average before and after.
 
+Every process writes and reads Python bytecode in a folder of the run
+(``PYTHONPYCACHEPREFIX``, ``PYTHONDONTWRITEBYTECODE`` unset), as an installed
+package has it: the first run of a command compiles hopsim's modules, the
+others load them (with bytecode switched off every process would compile
+them again, ~45 ms of CPU here).
+
     python bench/bench_cold_start.py [--scenario slip-stable ...] [--no-runs] [--no-sweep]
 """
 
@@ -39,10 +45,21 @@ SIMULATING = ("simulating", "closed loop")  # how the simulation stage starts
 STAGE = re.compile(r"^\[\s*([0-9.]+) s\] (.*)$")
 
 
+def child_env(cache: Path) -> dict[str, str]:
+    """The environment of a measured process: the kernel cache ``cache`` and
+    bytecode in ``pycache`` beside it (one folder for all the runs)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return {
+        **env,
+        "HOPSIM_CACHE_DIR": str(cache),
+        "PYTHONPYCACHEPREFIX": str(cache.parent / "pycache"),
+    }
+
+
 def run_once(scenario: str, cache: Path, out: Path) -> dict:
     """Wall time of ``hopsim run scenario``, of its simulation stage and of
     every stage it prints (s)."""
-    env = {**os.environ, "HOPSIM_CACHE_DIR": str(cache)}
+    env = child_env(cache)
     cmd = [sys.executable, "-m", "hopsim.cli", "run", scenario, "--out", str(out)]
     t = time.perf_counter()
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
@@ -75,7 +92,7 @@ sys.exit(main(sys.argv[1:]))
 def sweep_once(workers: int, cache: Path, out: Path) -> dict:
     """Wall time of the default ``hopsim sweep basin`` on ``workers`` processes,
     and the CPU time of the sweep's own process and of its workers (s)."""
-    env = {**os.environ, "HOPSIM_CACHE_DIR": str(cache)}
+    env = child_env(cache)
     cmd = [sys.executable, "-c", CPU_REPORT, "sweep", "basin", "--workers", str(workers)]
     t = time.perf_counter()
     proc = subprocess.run(
