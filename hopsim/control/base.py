@@ -17,7 +17,15 @@ resolved on the plant (:func:`~.layout.resolve`):
     controller's continuous states in ``y`` and its discrete states in ``p``;
 ``memory_rates(mode, t, y, p, u, dy, at)``
     time derivatives of the controller's continuous states (set-point
-    integrals ...); :func:`no_memory` for a controller without any.
+    integrals ...); :func:`no_memory` for a controller without any;
+``guard(j, t, y, p, at) -> float``
+    the value of the controller's own guard ``j`` (:attr:`Controller.guards`:
+    phase events of the closed loop only, such as the stance subphases of
+    Poulakakis (2009) (6.32)); :func:`no_guard` for a controller without any.
+
+A controller's own guards follow the plant's in the closed loop; their jump
+on the plant state is the identity (P (6.33)), and the controller's update
+at them writes its discrete states (the subphase, coefficients).
 
 A controller's continuous states (``layout.memory``) are appended to the model
 state and integrated with it. Its discrete states (``layout.discrete``) are
@@ -36,6 +44,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
+from ..hybrid.system import Guard
 from ..params import ParameterError
 from .layout import Layout
 
@@ -44,6 +53,12 @@ from .layout import Layout
 def no_memory(mode, t, y, p, u, dy, at):  # pragma: no cover - trivial
     """Memory rates of a controller without continuous states."""
     return None
+
+
+@njit(cache=True)
+def no_guard(j, t, y, p, at):  # pragma: no cover - never called
+    """Guard values of a controller without guards of its own."""
+    return 1.0
 
 
 @dataclass(frozen=True)
@@ -59,12 +74,14 @@ class ControlFunctions:
     of the update's action on the state (an update that writes discrete
     states read by the law is not differentiated) and ``dudp(mode, t, y, p,
     at) -> (n_u, number of params)`` of the law in the controller's named
-    parameters (for event inputs that set them)."""
+    parameters (for event inputs that set them). ``guard``: the values of the
+    controller's own guards (module docstring)."""
 
     law: Callable
     update: Callable
     memory_rates: Callable = no_memory
     acts_in_flight: bool = False
+    guard: Callable = no_guard
     dudy: Callable | None = None
     drates: Callable | None = None
     dupdate: Callable | None = None
@@ -79,6 +96,7 @@ class Controller:
     name: str = "controller"
     input_names: tuple[str, ...] = ()
     layout: ClassVar[Layout] = Layout()
+    guards: ClassVar[tuple[Guard, ...]] = ()  # phase events of its own (module docstring)
     state_names: ClassVar[tuple[str, ...]] = ()
     param_names: ClassVar[tuple[str, ...]] = ()
     discrete_names: ClassVar[tuple[str, ...]] = ()

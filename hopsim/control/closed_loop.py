@@ -19,7 +19,7 @@ import numpy as np
 
 from ..hybrid import kernel_cache
 from ..hybrid.sections import Section
-from ..hybrid.system import HybridSystem
+from ..hybrid.system import Guard, HybridSystem
 from ..hybrid.validation import check_state
 from ..models.base import Model
 from ..params import ParameterError
@@ -29,20 +29,30 @@ from .closed_loop_derivatives import closed_loop_derivatives
 from .layout import resolve
 
 
+def _guards(plant: Model, ctrl: Controller) -> tuple[Guard, ...]:
+    """The plant's guards, then the controller's own (their targets must be
+    the plant's phases)."""
+    return (*plant.system.guards, *ctrl.guards)
+
+
 def _closed_module(plant: Model, ctrl: Controller, at: tuple[int, ...]):
     """The rendered closed loop of ``plant`` under ``ctrl``'s functions on
     the layout ``at``."""
     fns = ctrl.functions
+    phase = {ph.name: i for i, ph in enumerate(plant.system.phases)}
     return kernel_cache.load(
         closed_loop_template,
         {
             "DYN": plant.dynamics,
             "ACT_GUARD": plant.actuated_guard,
+            "RESET": plant.system.reset,
             "LAW": fns.law,
             "RATES": fns.memory_rates,
             "UPDATE": fns.update,
+            "CTRL_GUARD": fns.guard,
             "AT": at,
-            "GUARD_MODE": plant.system.tables()["g_phase"],
+            "GUARD_MODE": np.array([phase[g.phase] for g in _guards(plant, ctrl)], np.int64),
+            "N_G": len(plant.system.guards),
             "N_U": len(ctrl.input_names),
             "N_Z": len(ctrl.discrete_names),
         },
@@ -61,10 +71,10 @@ def _closed_system(plant: Model, ctrl: Controller, module) -> HybridSystem:
         name=f"{sysm.name}+{ctrl.name}",
         state_names=sysm.state_names + ctrl.state_names,
         phases=phases,
-        guards=sysm.guards,
+        guards=_guards(plant, ctrl),
         vector_field=module.vector_field,
         guard=module.guard,
-        reset=sysm.reset,  # copies every slot, then jumps the model's
+        reset=module.reset,  # copies every slot, then jumps the model's
         on_event=module.on_event,
         flow=None if acts_in_flight else sysm.flow,
         event_time=None if acts_in_flight else sysm.event_time,
@@ -78,7 +88,10 @@ class ClosedLoop(Model):
 
     def __init__(self, plant: Model, controller: Controller) -> None:
         # the controller's names on this plant (an unknown one raises)
-        self.layout = resolve(controller.layout, plant, len(controller.pack()), controller.name)
+        self.layout = resolve(
+            controller.layout, plant, len(controller.pack()), controller.name,
+            tuple(g.name for g in controller.guards),
+        )  # fmt: skip
         if tuple(controller.input_names) != tuple(plant.input_names):
             raise ParameterError(
                 f"{controller.name} drives inputs {controller.input_names}, but {plant.name} "

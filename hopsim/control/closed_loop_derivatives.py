@@ -40,6 +40,8 @@ def closed_loop_derivatives(loop: ClosedLoop) -> Derivatives | None:
     fns = loop.controller.functions
     if not isinstance(plant_der, ActuatedDerivatives) or None in (fns.dudy, fns.dupdate):
         return None
+    if loop.controller.guards:  # no derivatives of a controller's own guards
+        return None
     if loop.controller.state_names and fns.drates is None:
         return None
     n_p, n = len(loop.plant.state_names), loop.system.n

@@ -2,22 +2,23 @@
 controller's law (see :mod:`hopsim.hybrid.kernel_cache`).
 
 Rendered by :class:`hopsim.control.closed_loop.ClosedLoop`. Bound names: the
-plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``) and ``ACT_GUARD``
-(``actuated_guard(k, t, y, p, u)``), the controller's ``LAW``, ``RATES`` and
-``UPDATE`` (:mod:`hopsim.control.base`), ``AT`` (its layout resolved on the plant,
-:mod:`hopsim.control.layout`),
-``GUARD_MODE`` (the phase each guard watches), ``N_U`` (inputs), ``N_Z``
-(discrete states, the last entries of ``p`` in a run) and ``CACHE``.
+plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``), ``ACT_GUARD``
+(``actuated_guard(k, t, y, p, u)``) and ``RESET``, the controller's ``LAW``,
+``RATES``, ``UPDATE`` and ``CTRL_GUARD`` (:mod:`hopsim.control.base`), ``AT``
+(its layout resolved on the plant, :mod:`hopsim.control.layout`),
+``GUARD_MODE`` (the phase each guard watches), ``N_G`` (the plant's guards;
+the controller's own follow them), ``N_U`` (inputs), ``N_Z`` (discrete
+states, the last entries of ``p`` in a run) and ``CACHE``.
 """
 
 import numpy as np
 from numba import njit
 
 # --- bindings (placeholders; rendering replaces this block)
-DYN = ACT_GUARD = LAW = RATES = UPDATE = None
+DYN = ACT_GUARD = RESET = LAW = RATES = UPDATE = CTRL_GUARD = None
 AT = (0,)
 GUARD_MODE = None
-N_U = N_Z = 0
+N_G = N_U = N_Z = 0
 CACHE = False
 # --- end of bindings
 
@@ -32,9 +33,20 @@ def vector_field(mode, t, y, p, dy):
 
 @njit(cache=CACHE)
 def guard(k, t, y, p):
-    """Guard ``k`` with the inputs of the phase it watches (the ground force
-    depends on them)."""
+    """Guard ``k``: a plant's with the inputs of the phase it watches (the
+    ground force depends on them), else the controller's own."""
+    if k >= N_G:
+        return CTRL_GUARD(k - N_G, t, y, p, AT)
     return ACT_GUARD(k, t, y, p, LAW(GUARD_MODE[k], t, y, p, AT))
+
+
+@njit(cache=CACHE)
+def reset(k, t, y, p, out):
+    """The plant's jump at its guards; the identity at the controller's own."""
+    if k >= N_G:
+        out[:] = y
+    else:
+        RESET(k, t, y, p, out)
 
 
 @njit(cache=CACHE)

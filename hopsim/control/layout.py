@@ -23,7 +23,8 @@ Where each kind points (:mod:`.closed_loop`): ``state`` and ``memory`` into the
 closed-loop state y (plant state, then the controller's continuous states);
 ``plant``, ``param`` and ``discrete`` into the closed-loop parameter array p
 (plant parameters, the controller's packed array, then its discrete state);
-``phase`` and ``guard`` are the plant's phase and guard indices; ``tail`` is
+``phase`` and ``guard`` are the plant's phase and guard indices (a
+controller's own guards after the plant's); ``tail`` is
 the first entry of p after the controller's named parameters (where a
 controller packs tables of variable length).
 """
@@ -89,10 +90,13 @@ def _offsets(kind: str, wanted: tuple[str, ...], known: tuple[str, ...], owner: 
     return [known.index(n) for n in wanted]
 
 
-def resolve(layout: Layout, plant: Any, n_packed: int, controller: str) -> tuple[int, ...]:
+def resolve(
+    layout: Layout, plant: Any, n_packed: int, controller: str, own_guards: tuple[str, ...] = ()
+) -> tuple[int, ...]:
     """The layout of ``layout`` on ``plant`` (a :class:`~hopsim.models.base.Model`)
     for a controller named ``controller`` whose packed parameter array has
-    ``n_packed`` entries: plant slots by name, the controller's own slots after
+    ``n_packed`` entries and whose own guards (``own_guards``, after the
+    plant's) are named: plant slots by name, the controller's own slots after
     the plant's (:mod:`.closed_loop`)."""
     sysm = plant.system
     owner = f"{controller} on {plant.name}"
@@ -102,7 +106,7 @@ def resolve(layout: Layout, plant: Any, n_packed: int, controller: str) -> tuple
         *_offsets("state coordinate(s)", layout.reads, sysm.state_names, owner),
         *_offsets("plant parameter(s)", layout.plant_params, p_names, owner),
         *_offsets("phase(s)", layout.phases, tuple(ph.name for ph in sysm.phases), owner),
-        *_offsets("guard(s)", layout.guards, tuple(g.name for g in sysm.guards), owner),
+        *_offsets("guard(s)", layout.guards, (*(g.name for g in sysm.guards), *own_guards), owner),
         *(n_y + i for i in range(len(layout.memory))),
         *(n_p + i for i in range(len(layout.params))),
         *(n_p + n_packed + i for i in range(len(layout.discrete))),

@@ -1,0 +1,213 @@
+"""The virtual constraints of the compliant HZD controller and their
+input–output linearisation, Poulakakis (2009) §6.2–6.3.
+
+Every output is y = q_c − h^d(σ(q)) with σ a scalar phase variable, so with
+q̈ of the plant's constrained dynamics (:func:`hopsim.models.thumper.dynamics.constrained`,
+affine in u: q̈ = f0 + G u, evaluated at u = 0, e1, e2)
+
+    ÿ = W q̈ + c,   W = ∂q_c/∂q − h^d' ∂σ/∂q,   c = (J̇ q̇ of q_c) − h^d'' σ̇²,
+
+and (6.28)–(6.29) give u from (W G) u = v − c − W f0 with
+v = −K_P/ε² y − K_V/ε ẏ: the output error obeys ÿ = v exactly.
+
+Stance (6.2)–(6.12): q_c = (q_Tor, q_mLS), θ = −3π/2 + q_LA + q_Tor (6.3).
+
+* torso (6.4): the Bézier polynomial of (α_s,(0,1), α_s,(1,1), α_s,(2,1),
+  α_s,(3,1), β_s,Tor, β_s,Tor, β_s,Tor) (the tie (6.10)) in
+  s_Tor = (θ − θ_Tor^min)/(β_s,set − θ_Tor^min) (6.6), β_s,Tor beyond s_Tor = 1;
+* motor (6.7): in compression (κ = sc) the held ᾱ_s,(−1,2) plus the
+  correction polynomial (6.51)–(6.54), Σ α_corr,k s_corr^k with
+  s_corr = (θ − θ̄^min)/(θ̄_mLS^min − θ̄^min), until the angle where it
+  reaches zero with its first two derivatives (6.63), then 0 (THUMPER.md
+  §4: implied by Remark 6.9); afterwards the Bézier polynomial of
+  (ᾱ, ᾱ, ᾱ, α_s,(3,2), β_s,mLS, β_s,mLS, β_s,mLS) (the ties (6.9)–(6.10)) in
+  s_mLS = (θ − θ_mLS^min)/(β_s,set − θ_mLS^min) (6.8), ᾱ below 0 and
+  β_s,mLS beyond 1.
+
+Flight (6.14)–(6.17): q_c = (p_toe^h − x_cm, q_LS), σ = s_f = ℓ/ℓ^max with
+ℓ = x_cm − x_cm^f+ (6.15); Bézier polynomials of (α_f,(0,1) … α_f,(5,1), β_f)
+and (α_f,(0,2) … α_f,(6,2)) (6.16). Beyond s_f = 1 (a late touchdown, on
+which P says nothing, Remark 6.11) the polynomials are extrapolated.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ...models.generated import thumper_eqs as eqs
+from ...models.thumper import dynamics as tdyn
+from ..bezier import bezier
+from .slots import CORRECTION, M_ORDER, PH, SC, Q, S, Z
+
+I_LA, I_LS, I_MLS, I_TOR, I_X = 0, 1, 2, 3, 4  # positions in q_e (the generated order)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def configuration(y, at):
+    """(q, q̇) of Thumper, q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm, y_cm), read by name."""
+    q = np.empty(6)
+    qd = np.empty(6)
+    q[0], q[1], q[2] = y[at[S.q_LA]], y[at[S.q_LS]], y[at[S.q_mLS]]
+    q[3], q[4], q[5] = y[at[S.q_Tor]], y[at[S.x_cm]], y[at[S.y_cm]]
+    qd[0], qd[1], qd[2] = y[at[S.q_LAd]], y[at[S.q_LSd]], y[at[S.q_mLSd]]
+    qd[3], qd[4], qd[5] = y[at[S.q_Tord]], y[at[S.x_cmd]], y[at[S.y_cmd]]
+    return q, qd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def leg_angle(q):
+    """(6.3): θ = −3π/2 + q_LA + q_Tor."""
+    return -1.5 * math.pi + q[I_LA] + q[I_TOR]
+
+
+@njit(cache=True, error_model="numpy")
+def polynomial(a, s):
+    """(h, h', h'') of the power series Σ a_k s^k (the correction (6.53))."""
+    h = d1 = d2 = 0.0
+    for k in range(a.shape[0] - 1, -1, -1):
+        d2 = d2 * s + 2.0 * d1
+        d1 = d1 * s + h
+        h = h * s + a[k]
+    return h, d1, d2
+
+
+@njit(cache=True, error_model="numpy")
+def torso_constraint(theta, p, at):
+    """(h, dh/dθ, d²h/dθ²) of the torso constraint (6.4), (6.6), (6.10)."""
+    c = np.empty(M_ORDER + 1)
+    c[0], c[1] = p[at[Z.alpha_Tor0]], p[at[Z.alpha_Tor1]]
+    c[2], c[3] = p[at[Q.alpha_Tor2]], p[at[Q.alpha_Tor3]]
+    c[4:] = p[at[Q.beta_Tor]]
+    lo = p[at[Z.theta_Tor_min]]
+    span = p[at[Z.beta_set]] - lo
+    s = (theta - lo) / span
+    if s > 1.0:
+        return c[M_ORDER], 0.0, 0.0
+    b, b1, b2 = bezier(c, s)
+    return b, b1 / span, b2 / (span * span)
+
+
+@njit(cache=True, error_model="numpy")
+def motor_constraint(theta, p, at):
+    """(h, dh/dθ, d²h/dθ²) of the motor constraint: (6.51)–(6.54) in
+    compression, (6.7)–(6.10) afterwards (module docstring)."""
+    hold = p[at[Q.alpha_mLS_hold]]
+    if p[at[Z.kappa]] == SC:
+        if theta >= p[at[Z.theta_corr_end]]:
+            return hold, 0.0, 0.0
+        lo = p[at[Q.theta_min_bar]]
+        span = p[at[Q.theta_mLS_min_bar]] - lo
+        a = np.empty(len(CORRECTION))
+        a[0], a[1], a[2] = p[at[Z.corr0]], p[at[Z.corr1]], p[at[Z.corr2]]
+        a[3], a[4] = p[at[Z.corr3]], p[at[Z.corr4]]
+        h, h1, h2 = polynomial(a, (theta - lo) / span)
+        return hold + h, h1 / span, h2 / (span * span)
+    lo = p[at[Z.theta_mLS_min]]
+    span = p[at[Z.beta_set]] - lo
+    s = (theta - lo) / span
+    if s < 0.0:
+        return hold, 0.0, 0.0
+    beta = p[at[Q.beta_mLS]]
+    if s > 1.0:
+        return beta, 0.0, 0.0
+    c = np.empty(M_ORDER + 1)
+    c[0] = c[1] = c[2] = hold
+    c[3] = p[at[Q.alpha_mLS3]]
+    c[4:] = beta
+    b, b1, b2 = bezier(c, s)
+    return b, b1 / span, b2 / (span * span)
+
+
+@njit(cache=True, error_model="numpy")
+def stance_outputs(q, qd, p, at):
+    """(y, ẏ, W, c) of the stance outputs (6.2) (6.51 in compression)."""
+    theta = leg_angle(q)
+    thetad = qd[I_LA] + qd[I_TOR]
+    out = np.empty(2)
+    rate = np.empty(2)
+    W = np.zeros((2, 6))
+    c = np.empty(2)
+    for i in range(2):
+        slot = I_TOR if i == 0 else I_MLS
+        h, h1, h2 = torso_constraint(theta, p, at) if i == 0 else motor_constraint(theta, p, at)
+        out[i] = q[slot] - h
+        rate[i] = qd[slot] - h1 * thetad
+        W[i, slot] = 1.0
+        W[i, I_LA] -= h1
+        W[i, I_TOR] -= h1
+        c[i] = -h2 * thetad * thetad
+    return out, rate, W, c
+
+
+@njit(cache=True, error_model="numpy")
+def flight_coefficients(p, at):
+    """The Bézier coefficients of the flight constraints (6.16)."""
+    toe = np.empty(M_ORDER + 1)
+    shape = np.empty(M_ORDER + 1)
+    toe[0], toe[1] = p[at[Z.alpha_f01]], p[at[Z.alpha_f11]]
+    toe[2], toe[3] = p[at[Q.alpha_f21]], p[at[Q.alpha_f31]]
+    toe[4], toe[5] = p[at[Q.alpha_f41]], p[at[Q.alpha_f51]]
+    toe[6] = p[at[Q.beta_f]]
+    shape[0], shape[1] = p[at[Z.alpha_f02]], p[at[Z.alpha_f12]]
+    shape[2], shape[3] = p[at[Q.alpha_f22]], p[at[Q.alpha_f32]]
+    shape[4], shape[5] = p[at[Q.alpha_f42]], p[at[Q.alpha_f52]]
+    shape[6] = p[at[Q.alpha_f62]]
+    return toe, shape
+
+
+@njit(cache=True, error_model="numpy")
+def flight_outputs(q, qd, p, at):
+    """(y, ẏ, W, c) of the flight outputs (6.14)–(6.17)."""
+    l_max = p[at[Q.l_max]]
+    s = (q[I_X] - p[at[Z.x_cm_f]]) / l_max
+    sd = qd[I_X] / l_max
+    toe_c, shape_c = flight_coefficients(p, at)
+    toe = eqs.toe_position(q, p)
+    J = eqs.toe_jacobian(q, p)
+    jb = eqs.toe_bias(q, qd, p)
+    b, b1, b2 = bezier(toe_c, s)
+    out = np.empty(2)
+    rate = np.empty(2)
+    W = np.zeros((2, 6))
+    c = np.empty(2)
+    out[0] = toe[0] - q[I_X] - b
+    rate[0] = J[0] @ qd - qd[I_X] - b1 * sd
+    W[0] = J[0]
+    W[0, I_X] -= 1.0 + b1 / l_max
+    c[0] = jb[0] - b2 * sd * sd
+    b, b1, b2 = bezier(shape_c, s)
+    out[1] = q[I_LS] - b
+    rate[1] = qd[I_LS] - b1 * sd
+    W[1, I_LS] = 1.0
+    W[1, I_X] = -b1 / l_max
+    c[1] = -b2 * sd * sd
+    return out, rate, W, c
+
+
+@njit(cache=True, error_model="numpy")
+def outputs(mode, q, qd, p, at):
+    """(y, ẏ, W, c) of the phase ``mode``'s outputs."""
+    if mode == at[PH.stance]:
+        return stance_outputs(q, qd, p, at)
+    return flight_outputs(q, qd, p, at)
+
+
+@njit(cache=True, error_model="numpy")
+def law(mode, t, y, p, at):
+    """(u_LA, u_LS) of (6.28)–(6.29) (module docstring)."""
+    q, qd = configuration(y, at)
+    m = tdyn.STANCE if mode == at[PH.stance] else tdyn.FLIGHT
+    out, rate, W, c = outputs(mode, q, qd, p, at)
+    f0, _ = tdyn.constrained(m, q, qd, p, (0.0, 0.0))
+    g1, _ = tdyn.constrained(m, q, qd, p, (1.0, 0.0))
+    g2, _ = tdyn.constrained(m, q, qd, p, (0.0, 1.0))
+    eps = p[at[Q.eps]]
+    kp, kv = p[at[Q.K_P]] / (eps * eps), p[at[Q.K_V]] / eps
+    r = -kp * out - kv * rate - c - W @ f0
+    a1 = W @ (g1 - f0)
+    a2 = W @ (g2 - f0)
+    det = a1[0] * a2[1] - a2[0] * a1[1]
+    return ((a2[1] * r[0] - a2[0] * r[1]) / det, (a1[0] * r[1] - a1[1] * r[0]) / det)

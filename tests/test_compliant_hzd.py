@@ -1,0 +1,158 @@
+"""The compliant HZD controller on Thumper (Poulakakis (2009) §6.2–6.5,
+hopsim.control.compliant_hzd): one stride of a hand-set design through all
+four phases f → sc → si → sd → f → sc; the outputs and their rates vanish
+at every phase entry (the inner loop, (6.59)–(6.70)) and stay zero (the
+input–output linearisation (6.28) makes ÿ = v exactly), the impacts keep
+their invariants in closed loop, the motor is held in compression, and the
+compiled and reference paths agree."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import max_event_difference
+
+from hopsim import simulate
+from hopsim.control import close_loop
+from hopsim.control.compliant_hzd import CompliantHZD, updates
+from hopsim.control.compliant_hzd import outputs as out
+from hopsim.hybrid.outcomes import Status
+from hopsim.models.thumper import Thumper
+from hopsim.models.thumper import dynamics as dyn
+
+PLANT = Thumper()
+Q_LS = PLANT.leg_shape(0.9)
+HOLD = PLANT.mu * Q_LS  # the motor at the leg's touchdown shape with the spring on its stop
+THETA_TD = -1.5 * math.pi - 0.3
+
+
+def design(**changes: float) -> dict[str, float]:
+    """A hand-set design (not a periodic orbit): upright torso, 0.5 rad of
+    motor travel injected, the toe brought 0.27 m ahead of the COM in flight."""
+    values = dict(
+        alpha_Tor2=0.0, alpha_Tor3=0.0, beta_Tor=0.0,
+        alpha_mLS_hold=HOLD, alpha_mLS3=HOLD + 0.5, beta_mLS=HOLD + 0.5,
+        theta_min_bar=THETA_TD, theta_mLS_min_bar=THETA_TD + 0.2, set_range=0.25,
+        alpha_f21=-0.2, alpha_f31=0.0, alpha_f41=0.27, alpha_f51=0.27, beta_f=0.27,
+        alpha_f22=Q_LS, alpha_f32=Q_LS, alpha_f42=Q_LS, alpha_f52=Q_LS, alpha_f62=Q_LS,
+        l_max=0.35, K_P=100.0, K_V=20.0, eps=1.0,
+    )  # fmt: skip
+    return {**values, **changes}
+
+
+LOOP = close_loop(PLANT, CompliantHZD(**design()))
+KAPPA = LOOP.discrete_names.index("kappa")
+N = len(PLANT.state_names)
+
+
+def _run(backend: str = "compiled", loop=LOOP):
+    y0 = loop.state(**PLANT.default_state())
+    return simulate(loop, y0, t_end=2.0, stop_at="touchdown", stop_count=2, backend=backend,
+                    dt_sample=1e-3, rtol=1e-10, atol=1e-11)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def stride():
+    return _run()
+
+
+def _outputs(loop, y, z, phase: str):
+    p = np.concatenate([loop.pack(), z])
+    o, r, _, _ = out.outputs(loop.system.phase_index(phase), y[:6], y[6:12], p, loop.layout)
+    return o, r
+
+
+def test_the_stride_runs_through_the_four_phases(stride):
+    assert stride.outcome.status == Status.COMPLETED, stride.outcome.reason
+    guards = [e.guard for e in stride.events]
+    assert guards == ["touchdown", "max_compression", "injection_end", "stopper", "touchdown"]
+    # κ of (6.19) after each event: sc, si, sd, f, sc
+    assert [e.z_after[KAPPA] for e in stride.events] == [0, 1, 2, 3, 0]
+
+
+def test_outputs_and_rates_vanish_at_every_phase_entry(stride):
+    """H5: y = ẏ = 0 (≤ 1e-8) just after each event's update, including the
+    touchdown with q̇_mLS ≠ 0 that needs the correction polynomial with the
+    (6.61) fix (its second entry divided by ṡ_corr)."""
+    for e in stride.events:
+        o, r = _outputs(LOOP, e.y_after, e.z_after, e.phase_after)
+        assert np.max(np.abs(o)) <= 1e-8 and np.max(np.abs(r)) <= 1e-8, (e.guard, o, r)
+    td = stride.events[-1]  # after a flight that changed the leg shape
+    assert abs(td.y_after[dyn.Q_MLS] - HOLD) > 1e-2
+    assert abs(td.y_after[dyn.N_Q + dyn.Q_MLS]) > 1e-2  # q̇_mLS⁺ ≠ 0
+    corr = [LOOP.discrete_names.index(f"corr{k}") for k in range(5)]
+    assert np.max(np.abs(td.z_after[corr])) > 1e-3
+
+
+def test_outputs_stay_zero_in_every_phase(stride):
+    """ÿ = v exactly (6.28): from y = ẏ = 0 the outputs stay at zero up to
+    the integration error."""
+    worst = 0.0
+    for y, z, m in zip(stride.y, stride.z, stride.mode, strict=True):
+        o, _ = _outputs(LOOP, y, z, LOOP.system.phases[m].name)
+        worst = max(worst, float(np.max(np.abs(o))))
+    assert worst < 1e-7
+
+
+def test_motor_held_in_compression_after_the_correction(stride):
+    """§6.2.1, Remark 6.9: in sc, once the correction has run out, q_mLS =
+    ᾱ_s,(−1,2), so the spring stores energy passively; at si⁺ q̇_mLS = 0."""
+    end = LOOP.discrete_names.index("theta_corr_end")
+    held = [
+        y[dyn.Q_MLS] - HOLD
+        for y, z, m in zip(stride.y, stride.z, stride.mode, strict=True)
+        if m == dyn.STANCE and z[KAPPA] == 0 and y[0] + y[3] - 1.5 * math.pi > z[end]
+    ]
+    assert len(held) > 20 and np.max(np.abs(held)) < 1e-8
+    si = stride.events[1]
+    assert abs(si.y_after[dyn.N_Q + dyn.Q_MLS]) < 1e-8
+
+
+def test_impacts_in_closed_loop(stride):
+    """Toe at rest after touchdown (5.62); across the hard stop v_cm unchanged
+    (5.87) and θ̇_B⁺ = 0; kinetic energy never increases at an impact."""
+    p = PLANT.pack()
+    for e in stride.events:
+        qa, qda = e.y_after[: dyn.N_Q], e.y_after[dyn.N_Q : 2 * dyn.N_Q]
+        qdb = e.y_before[dyn.N_Q : 2 * dyn.N_Q]
+        if e.guard == "touchdown":
+            assert np.max(np.abs(dyn.eqs.toe_velocity(qa, qda, p))) < 1e-12
+        if e.guard == "stopper":
+            np.testing.assert_allclose(qda[4:], qdb[4:], atol=1e-12)
+            assert abs(dyn.spring_deflection(qda, p)) < 1e-12
+        kin_b = dyn.eqs.kinetic_energy(qa, qdb, p)
+        kin_a = dyn.eqs.kinetic_energy(qa, qda, p)
+        assert kin_a <= kin_b + 1e-9, e.guard
+        if e.guard in ("max_compression", "injection_end"):  # identity resets (6.33)
+            np.testing.assert_array_equal(e.y_after, e.y_before)
+
+
+def test_compiled_and_reference_paths_agree_on_a_closed_loop_stride(stride):
+    ref = _run("reference")
+    assert [e.guard for e in ref.events] == [e.guard for e in stride.events]
+    dt, dy = max_event_difference(stride, ref)
+    assert dt < 1e-7 and dy < 1e-5
+
+
+def test_correction_polynomial_meets_its_five_conditions():
+    """(6.61)–(6.62): h_corr and h_corr' at s_in, and h_corr, h_corr',
+    h_corr'' = 0 at s_fin."""
+    s_in, s_fin = 0.13, 0.63
+    e = np.array([0.4, -1.7, 0.0, 0.0, 0.0])
+    a = np.linalg.solve(updates.correction_matrix(s_in, s_fin), e)
+    h_in = out.polynomial(a, s_in)
+    h_fin = out.polynomial(a, s_fin)
+    np.testing.assert_allclose(h_in[:2], e[:2], atol=1e-12)
+    np.testing.assert_allclose(h_fin, 0.0, atol=1e-12)
+    np.testing.assert_allclose(out.polynomial(np.array([1.0, 2.0, 3.0]), 2.0), (17, 14, 6))
+
+
+def test_maximum_compression_after_the_settling_angle_is_an_outcome():
+    """A β_s,set before the spring's maximum compression leaves no injection
+    subphase: the run ends at the start of si with a reason naming the fix."""
+    loop = close_loop(PLANT, CompliantHZD(**design(set_range=0.05)))
+    tr = _run(loop=loop)
+    assert tr.outcome.status == Status.FELL
+    assert "beta_s,set (6.32)" in tr.outcome.reason and "raise set_range" in tr.outcome.reason
