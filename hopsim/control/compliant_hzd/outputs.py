@@ -27,7 +27,8 @@ Stance (6.2)–(6.12): q_c = (q_Tor, q_mLS), θ = −3π/2 + q_LA + q_Tor (6.3).
 Flight (6.14)–(6.17): q_c = (p_toe^h − x_cm, q_LS), σ = s_f = ℓ/ℓ^max with
 ℓ = x_cm − x_cm^f+ (6.15); Bézier polynomials of (α_f,(0,1) … α_f,(5,1), β_f)
 and (α_f,(0,2) … α_f,(6,2)) (6.16). Beyond s_f = 1 (a late touchdown, on
-which P says nothing, Remark 6.11) the polynomials are extrapolated.
+which P says nothing, Remark 6.11) the constraints hold their values at
+s_f = 1 (our choice: an extrapolated polynomial flings the leg).
 """
 
 from __future__ import annotations
@@ -164,6 +165,8 @@ def flight_outputs(q, qd, p, at):
     l_max = p[at[Q.l_max]]
     s = (q[I_X] - p[at[Z.x_cm_f]]) / l_max
     sd = qd[I_X] / l_max
+    if s > 1.0:  # a late touchdown: the constraints hold their end values
+        s, sd = 1.0, 0.0
     toe_c, shape_c = flight_coefficients(p, at)
     toe = eqs.toe_position(q, p)
     J = eqs.toe_jacobian(q, p)
