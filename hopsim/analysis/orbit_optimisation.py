@@ -78,6 +78,7 @@ from ..hybrid.outcomes import Status
 from ..hybrid.simulate import simulate
 from ..hybrid.system import no_update
 from ..params import ParameterError
+from .return_map import observing_guards
 
 if TYPE_CHECKING:
     from ..hybrid.sections import Section
@@ -113,8 +114,8 @@ class Stride:
     """One stride from the section point ``x`` of a model built with the
     decision ``values``: the next point ``x_next`` (P(x)), the period ``T``,
     the duration ``T_s`` of the sampled phase and, at its ``n_samples``
-    instants ``t`` (from its start), the state coordinates and observables
-    ``samples`` by name. ``ok`` is False (with ``reason``) if the stride did
+    instants ``t`` (from its start), the state coordinates, discrete states
+    and observables ``samples`` by name. ``ok`` is False (with ``reason``) if the stride did
     not return to the section."""
 
     values: dict[str, float]
@@ -179,7 +180,11 @@ class OrbitProblem:
     the smooth part of the cost; ``peak``: a sampled quantity (by name, or a
     function of the stride giving its samples) whose max² is added through an
     epigraph variable (or None); ``phase``: the phase whose
-    duration is sampled; ``constraints``: further equalities and inequalities.
+    duration is sampled (``None``: the whole stride, from the section point
+    to its return; the samples then carry the phase index ``mode``);
+    ``disable``: guards the strides ignore (a terminal check replaced by a
+    constraint, so that the solver sees how far it is violated);
+    ``constraints``: further equalities and inequalities.
     """
 
     build: Callable[[dict[str, float]], Model]
@@ -188,10 +193,11 @@ class OrbitProblem:
     coords: Sequence[Variable]
     cost: Callable[[Stride], float]
     peak: str | Callable[[Stride], np.ndarray] | None = None
-    phase: str = "stance"
+    phase: str | None = "stance"
     constraints: Sequence[Constraint] = ()
     held: dict[str, float] = field(default_factory=dict)
     n_samples: int = 41
+    disable: tuple[str, ...] = ()
     rtol: float = 1e-12
     atol: float = 1e-13
     t_max: float = 20.0
@@ -231,7 +237,7 @@ class OrbitProblem:
         named = {**self.held, **{v.name: values[v.name] for v in self.coords}}
         x = np.array([named[c] for c in sec.coords])
         return run_stride(model, sec, x, values, self.phase, self.n_samples, self.rtol,
-                          self.atol, self.t_max)  # fmt: skip
+                          self.atol, self.t_max, self.disable)  # fmt: skip
 
     def _stride_w(self, w: np.ndarray) -> Stride:
         key = np.asarray(w[: len(self.variables)], dtype=float).tobytes()
@@ -354,23 +360,23 @@ def run_stride(
     sec: Section,
     x: np.ndarray,
     values: dict[str, float],
-    phase: str,
+    phase: str | None,
     n_samples: int,
     rtol: float,
     atol: float,
     t_max: float,
+    disable: tuple[str, ...] = (),
 ) -> Stride:
     """:class:`Stride` of ``model`` from the point ``x`` of ``sec`` (module
     docstring): lift, the section event's update (as a return map does), run
     to the next section event, then the phase ``phase`` again on a grid of
-    ``n_samples`` fractions of its duration."""
+    ``n_samples`` fractions of its duration (``None``: the whole stride),
+    with the guards ``disable`` ignored."""
     system = model.system
     names = model.state_names
     y0, z0 = lift_at_event(model, sec, x)
-    observing = tuple(g.name for g in system.guards if g.target == g.phase != sec.phase or
-                      (g.target == g.phase and g.name != sec.guard))  # fmt: skip
     opts = {"rtol": rtol, "atol": atol, "t_end": t_max, "check_start": False,
-            "disable": observing}  # fmt: skip
+            "disable": (*observing_guards(model, sec), *disable)}  # fmt: skip
     first = simulate(model, y0, z0=z0, phase=sec.phase, stop_at=sec.guard, dt_sample=0.0, **opts)
 
     def failed(reason: str) -> Stride:
@@ -384,31 +390,49 @@ def run_stride(
         return failed(f"the stride ended at {end.guard}, not at {sec.guard}")
     y_end = end.y_after if sec.after else end.y_before
     x_next = sec.reduce(names, y_end, reference=x)
-    starts = [e for e in first.events if e.phase_after == phase and e.phase_before != phase]
-    if not starts:
-        return failed(f"the stride has no {phase} phase")
-    e0 = starts[0]
-    leaving = [e for e in first.events if e.t > e0.t and e.phase_before == phase != e.phase_after]
-    if not leaving:
-        return failed(f"the {phase} phase does not end within the stride")
-    T_s = leaving[0].t - e0.t
+    if phase is None:  # the whole stride, from the section point to its return
+        t_s, y_s, z_s, stop, T_s = 0.0, y0, z0, end, float(end.t)
+        start_phase = sec.phase
+    else:
+        starts = [e for e in first.events if e.phase_after == phase and e.phase_before != phase]
+        if not starts:
+            return failed(f"the stride has no {phase} phase")
+        e0 = starts[0]
+        leaving = [
+            e for e in first.events if e.t > e0.t and e.phase_before == phase != e.phase_after
+        ]
+        if not leaving:
+            return failed(f"the {phase} phase does not end within the stride")
+        t_s, y_s, z_s, stop = e0.t, e0.y_after, e0.z_after, leaving[0]
+        T_s, start_phase = stop.t - e0.t, phase
+    what = "the stride" if phase is None else f"the {phase} phase"
     dt = T_s / (n_samples - 1)
-    run = simulate(model, e0.y_after, z0=e0.z_after, phase=phase, t0=0.0, dt_sample=dt,
-                   stop_at=leaving[0].guard, **opts)  # fmt: skip
+    run = simulate(model, y_s, z0=z_s, phase=start_phase, t0=0.0, dt_sample=dt,
+                   stop_at=stop.guard, stop_count=_count(first, stop, t_s), **opts)  # fmt: skip
     lo = run.events[-1] if run.events else None
-    if lo is None or lo.guard != leaving[0].guard or abs(lo.t - T_s) > 1e-9 * (1.0 + T_s):
-        return failed(f"the {phase} phase did not end as in the stride on the sampling run")
-    mode = system.phase_index(phase)
-    grid = (run.mode == mode) & (run.t < T_s - 0.5 * dt)
+    if lo is None or lo.guard != stop.guard or abs(lo.t - T_s) > 1e-9 * (1.0 + T_s):
+        return failed(f"{what} did not end as in the stride on the sampling run")
+    # the grid samples (not those at events inside: a controller's subphase switches)
+    on_grid = np.abs(run.t / dt - np.round(run.t / dt)) < 1e-6
+    in_phase = np.ones(len(run.t), bool) if phase is None else run.mode == system.phase_index(phase)
+    grid = in_phase & on_grid & (run.t < T_s - 0.5 * dt)
+    grid &= np.append(True, np.diff(run.t) > 0.0)  # an event on the grid is sampled twice
     if int(grid.sum()) != n_samples - 1:
-        return failed(f"sampling {phase}: {int(grid.sum())} grid samples, not {n_samples - 1}")
+        return failed(f"sampling {what}: {int(grid.sum())} grid samples, not {n_samples - 1}")
     t = np.append(run.t[grid], lo.t)
     Y = np.vstack([run.y[grid], lo.y_before])
     Z = np.vstack([run.z[grid], lo.z_before])
-    modes = np.full(n_samples, mode)
+    modes = np.append(run.mode[grid], system.phase_index(lo.phase_before))
     obs = model.observables(Y, modes, t, Z) if _takes_time(model) else model.observables(Y, modes)
-    samples = {**{c: Y[:, i] for i, c in enumerate(names)}, **obs}
+    held = {c: Z[:, i] for i, c in enumerate(system.discrete_names)}
+    samples = {**{c: Y[:, i] for i, c in enumerate(names)}, **held, **obs,
+               "mode": modes.astype(float)}  # fmt: skip
     return Stride(values, x, np.asarray(x_next, dtype=float), float(end.t), float(T_s), t, samples)
+
+
+def _count(first, stop, t_start: float) -> int:
+    """How many events of ``stop``'s guard a run from ``t_start`` meets up to ``stop``."""
+    return sum(1 for e in first.events if e.guard == stop.guard and t_start < e.t <= stop.t)
 
 
 def _takes_time(model: Model) -> bool:

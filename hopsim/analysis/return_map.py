@@ -63,6 +63,19 @@ def parameter_index(model: Model, name: str) -> int:
     )
 
 
+def observing_guards(model: Model, sec: Section) -> tuple[str, ...]:
+    """The guards a map from ``sec`` disables: those that only observe (a
+    phase to itself, such as the apex), except the section's own and a
+    closed loop's controller guards (they switch its law: the stance
+    subphases of :mod:`hopsim.control.compliant_hzd`)."""
+    own = {g.name for g in getattr(getattr(model, "controller", None), "guards", ())}
+    return tuple(
+        g.name
+        for g in model.system.guards
+        if g.target == g.phase and g.name != sec.guard and g.name not in own
+    )
+
+
 def stride_outcome(status: int, t: float, section: str) -> Outcome:
     """The outcome of a stride that ended with ``status`` at time ``t``."""
     if status == Status.COMPLETED:
@@ -144,9 +157,7 @@ class ReturnMap:
         self.section = sec = model.sections()[section] if isinstance(section, str) else section
         system = model.system
         self.mode0 = system.phase_index(sec.phase)
-        observing = tuple(
-            g.name for g in system.guards if g.target == g.phase and g.name != sec.guard
-        )
+        observing = observing_guards(model, sec)
         self.disable = (*observing, *(g for g in disable if g not in observing))
         self._map = build_section_map(system, sec.guard, self.disable)
         self.rtol, self.atol, self.t_max = float(rtol), float(atol), float(t_max)

@@ -1,0 +1,244 @@
+"""The nominal orbit of Thumper under the compliant HZD controller,
+Poulakakis (2009) §6.6, eq. (6.77)–(6.78), with the stand-in parameters
+(THUMPER.md §5): designed by :mod:`hopsim.analysis.orbit_optimisation`.
+
+P's problem, on the Poincaré section just after touchdown (the plant's
+``touchdown`` section, TD⁺: (q_LA, q_LS, q_Tor) and the stance rates; P
+takes x_f⁻ just before, the same orbit):
+
+    minimise  (1/(x_cm^f− − x_cm^f+)) ∫_0^T (u_LA² + u_LS²) dt      (6.77)
+
+(the integral over the whole stride, normalised by the flight distance,
+P_NOTES E19) over the controller's free coefficients (:mod:`hopsim.control.compliant_hzd.slots`)
+and the section point, subject to periodicity (6.78) and, at every sample
+of the stride, F^N ≥ 0, |F^T| ≤ 0.7 F^N, |u_LA| ≤ 32.781 N m,
+|u_LS| ≤ 62.130 N m (P §6.6); the toe at least 4 cm above the ground at
+its highest in flight (P does not say where: our reading), the mean speed
+≥ 1.25 m/s (P: > 1.2 m/s), the torso pitch range at most 0.1 rad (P:
+"small"). The friction cone is required inside stance, not at its first
+and last samples (P's own nominal orbit leaves the cone there, Fig. 6.15).
+The nominal values the controller also reads are tied to the orbit by
+equalities: ᾱ_s,(−1,2) = μ q_LS at touchdown (the motor held where the
+spring leaves flight) and θ̄^min = θ at touchdown. θ̄_mLS^min (the scale of
+the correction polynomial, (6.54)) and set_range are decision variables, not
+tied to the orbit's maximum compression and 70 % of its θ range
+(6.71): the record reports both (our simplification; any values keep the
+inner loop exact).
+
+Run ``python -m hopsim.studies.thumper_orbit`` to design it again; it writes
+``hopsim/studies/data/thumper-nominal.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from ..analysis.orbit_optimisation import Constraint, OrbitProblem, Variable, optimise
+from ..control import close_loop
+from ..control.compliant_hzd import CompliantHZD
+from ..models.thumper import Thumper
+from ..models.thumper import dynamics as dyn
+from .nominal_orbits import DATA
+
+NAME = "thumper-nominal"
+SPEED = 1.25  # m/s: P's "> 1.2 m/s" with a margin
+CLEARANCE = 0.04  # m, P §6.6
+PITCH_RANGE = 0.1  # rad: P's "small torso pitch range" (our number)
+FRICTION = 0.7  # P §6.6
+GAINS = {"K_P": 100.0, "K_V": 20.0, "eps": 1.0}  # THUMPER.md §5 (SI)
+SECTION = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")
+SET_FRACTION = 0.7  # (6.71)
+
+
+def controller_values(values: dict[str, float]) -> dict[str, float]:
+    """The controller's parameters among the decision ``values`` (and the gains)."""
+    names = CompliantHZD.param_names
+    return {**GAINS, **{k: v for k, v in values.items() if k in names}}
+
+
+def model(values: dict[str, float]):
+    """Thumper (stand-in) under the compliant HZD controller of ``values``."""
+    return close_loop(Thumper(), CompliantHZD(**controller_values(values)))
+
+
+def theta(stride, i: int) -> float:
+    """θ (6.3) at sample ``i`` of a stride."""
+    s = stride.samples
+    return -1.5 * math.pi + float(s["q_LA"][i] + s["q_Tor"][i])
+
+
+def flight_distance(stride) -> float:
+    """x_cm^f− − x_cm^f+ (the flight's length, P_NOTES E19)."""
+    s = stride.samples
+    return float(s["x_cm"][-1] - s["x_cm_f"][-1])
+
+
+def cost(stride) -> float:
+    """(6.77)."""
+    s = stride.samples
+    integral = np.trapezoid(s["u_LA"] ** 2 + s["u_LS"] ** 2, stride.t)
+    return float(integral / flight_distance(stride))
+
+
+def stop_torque(stride) -> np.ndarray:
+    """The hard stop's torque on the motor shaft at the flight samples (the
+    multiplier of the locked spring, (5.16); 0 in stance): it must push."""
+    s = stride.samples
+    p = Thumper().pack()
+    out = np.zeros(len(stride.t))
+    q = np.column_stack([s[n] for n in dyn.STATE_NAMES[: 2 * dyn.N_Q]])
+    for i in np.flatnonzero(s["mode"] == dyn.FLIGHT):
+        u = (float(s["u_LA"][i]), float(s["u_LS"][i]))
+        _, lam = dyn.constrained(dyn.FLIGHT, q[i, : dyn.N_Q], q[i, dyn.N_Q :], p, u)
+        out[i] = lam[0]
+    return out
+
+
+def _constraints(mu: float) -> tuple[Constraint, ...]:
+    """The ties and bounds of the module docstring, each scaled to order one
+    (the weight of mg ≈ 294 N for forces, the motor limits for torques)."""
+    weight = 294.0
+
+    def ties(st) -> np.ndarray:
+        v = st.values
+        return np.array([
+            v["alpha_mLS_hold"] - mu * v["q_LS"],
+            v["theta_min_bar"] - (-1.5 * math.pi + v["q_LA"] + v["q_Tor"]),
+        ])  # fmt: skip
+
+    def friction(st) -> np.ndarray:
+        s = st.samples
+        inner = np.flatnonzero(s["mode"] == dyn.STANCE)[1:-1]
+        return (FRICTION * s["F_N"][inner] - np.abs(s["F_T"][inner])) / weight
+
+    def gait(st) -> np.ndarray:
+        s = st.samples
+        flight = s["mode"] == dyn.FLIGHT
+        speed = (s["x_cm"][-1] - s["x_cm"][0]) / st.T
+        return np.array([
+            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED,
+            10.0 * (PITCH_RANGE - (np.max(s["q_Tor"]) - np.min(s["q_Tor"]))),
+        ])  # fmt: skip
+
+    return (
+        Constraint("ties", "eq", ties),
+        Constraint("F_N >= 0", "ineq", lambda st: st.samples["F_N"] / weight),
+        Constraint("friction cone", "ineq", friction),
+        Constraint("u_LA limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LA"]) / 32.781),
+        Constraint("u_LS limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LS"]) / 62.130),
+        Constraint("stop pushes", "ineq", stop_torque),
+        Constraint("gait", "ineq", gait),
+    )
+
+
+# the start: a hand-set design and touchdown point (not periodic)
+START = {
+    "alpha_Tor2": 0.0, "alpha_Tor3": 0.0, "beta_Tor": 0.0,
+    "alpha_mLS_hold": -14.2394, "alpha_mLS3": -12.2394, "beta_mLS": -12.2394,
+    "theta_min_bar": -1.5 * math.pi - 0.3, "theta_mLS_min_bar": -1.5 * math.pi, "set_range": 0.25,
+    "alpha_f21": -0.2, "alpha_f31": 0.0, "alpha_f41": 0.27, "alpha_f51": 0.27, "beta_f": 0.27,
+    "alpha_f22": -0.388, "alpha_f32": -0.388, "alpha_f42": -0.388, "alpha_f52": -0.388,
+    "alpha_f62": -0.451, "l_max": 0.3,
+    "q_LA": -0.3, "q_LS": -0.451, "q_Tor": 0.0,
+    "q_LAd": 1.5, "q_LSd": -1.0, "q_mLSd": 0.0, "q_Tord": 0.0,
+}  # fmt: skip
+SCALES = {"alpha_mLS_hold": 0.5, "alpha_mLS3": 0.5, "beta_mLS": 0.5, "l_max": 0.05}
+MOTOR = ("alpha_mLS_hold", "alpha_mLS3", "beta_mLS")
+BOUNDS = {  # a box that keeps the line searches among legs that can run
+    "set_range": (0.1, 1.0), "l_max": (0.1, 1.0), "q_LA": (-0.8, 0.3), "q_LS": (-0.9, -0.2),
+    "q_Tor": (-0.3, 0.3), "q_mLSd": (-40.0, 40.0),
+}  # fmt: skip
+COST_SCALE = 0.01  # the optimiser sees (6.77) in hundreds of N² m s
+
+
+def _bounds(name: str, value: float) -> tuple[float, float]:
+    if name in BOUNDS:
+        return BOUNDS[name]
+    if name in MOTOR:
+        return value - 4.0, value + 4.0
+    if name.startswith("alpha_f") and name.endswith("2"):
+        return -0.9, -0.1
+    if name.endswith("d"):
+        return -10.0, 10.0
+    return value - 0.6, value + 0.6
+
+
+def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> OrbitProblem:
+    """(6.77)–(6.78) for the compliant HZD controller (module docstring)."""
+    s = {**START, **(start or {})}
+    ctrl = [n for n in CompliantHZD.param_names if n not in GAINS]
+    params = [Variable(n, s[n], SCALES.get(n, 0.05), *_bounds(n, START[n])) for n in ctrl]
+    coords = [
+        Variable(n, s[n], 0.05 if not n.endswith("d") else 0.2, *_bounds(n, START[n]))
+        for n in SECTION
+    ]
+    return OrbitProblem(
+        build=model,
+        section=lambda loop: loop.sections()["touchdown"],
+        params=params,
+        coords=coords,
+        cost=lambda stride: COST_SCALE * cost(stride),
+        phase=None,
+        constraints=_constraints(Thumper().mu),
+        n_samples=n_samples,
+        disable=("stop_releases", "contact_lost", "friction_cone"),  # constraints here
+        t_max=3.0,
+        rtol=1e-10,
+        atol=1e-11,
+    )
+
+
+def record(result: Any, command: str) -> dict[str, Any]:
+    """The JSON record of an optimised orbit."""
+    st = result.stride
+    s = st.samples
+    return {
+        "name": NAME,
+        "source": "Poulakakis (2009) §6.6, eq. (6.77)-(6.78)",
+        "method": result.method,
+        "values": result.values,
+        "cost": result.cost,
+        "T": st.T,
+        "flight_distance": flight_distance(st),
+        "speed": float((s["x_cm"][-1] - s["x_cm"][0]) / st.T),
+        "max_abs_u_LA": float(np.max(np.abs(s["u_LA"]))),
+        "max_abs_u_LS": float(np.max(np.abs(s["u_LS"]))),
+        "min_F_N": float(np.min(s["F_N"][s["mode"] == 1.0])),
+        "pitch_range": float(np.max(s["q_Tor"]) - np.min(s["q_Tor"])),
+        "periodicity": float(np.max(np.abs(st.x_next - st.x))),
+        "n_samples": len(st.t),
+        "violation": result.violation,
+        "iterations": result.iterations,
+        "seconds": result.seconds,
+        "message": result.message,
+        "command": command,
+        "hopsim_version": __version__,
+        "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d"),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m hopsim.studies.thumper_orbit")
+    ap.add_argument("--max-iter", type=int, default=300)
+    ap.add_argument("--tol", type=float, default=1e-9)
+    ap.add_argument("--start", help="a JSON record whose values start the search")
+    args = ap.parse_args(argv)
+    start = json.loads(Path(args.start).read_text())["values"] if args.start else None
+    result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
+    rec = record(result, "python -m hopsim.studies.thumper_orbit")
+    DATA.mkdir(exist_ok=True)
+    (DATA / f"{NAME}.json").write_text(json.dumps(rec, indent=2) + "\n")
+    print(json.dumps({k: v for k, v in rec.items() if k != "values"}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

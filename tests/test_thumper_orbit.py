@@ -1,0 +1,66 @@
+"""The nominal-orbit problem of Thumper under the compliant HZD controller
+(P (6.77)–(6.78), hopsim.studies.thumper_orbit) and the pieces of the
+shooting framework it needs: a stride sampled whole (phase=None), the
+controller's discrete states among the samples, a controller's own
+subphase guards kept on by return maps and strides, terminal checks
+replaced by constraints (``disable``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hopsim.analysis.return_map import observing_guards
+from hopsim.models.thumper import dynamics as dyn
+from hopsim.studies import thumper_orbit as orbit
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return orbit.problem(n_samples=61)
+
+
+@pytest.fixture(scope="module")
+def start(problem):
+    s = problem.stride(problem.values(np.zeros(len(problem.variables))))
+    assert s.ok, s.reason
+    return s
+
+
+def test_subphase_guards_stay_on_in_maps(problem):
+    loop = orbit.model(orbit.START)
+    sec = loop.sections()["touchdown"]
+    off = observing_guards(loop, sec)
+    assert "max_compression" not in off and "injection_end" not in off
+
+
+def test_a_whole_stride_is_sampled_on_fractions_of_its_period(start):
+    """phase=None: n_samples instants from the section point (t = 0) to its
+    return (t = T), both phases, and the κ of every subphase (6.19)."""
+    assert len(start.t) == 61
+    assert start.t[0] == 0.0 and start.t[-1] == pytest.approx(start.T, abs=1e-12)
+    np.testing.assert_allclose(np.diff(start.t[:-1]), start.T / 60, rtol=1e-9)
+    modes = set(start.samples["mode"].tolist())
+    assert modes == {float(dyn.FLIGHT), float(dyn.STANCE)}
+    assert set(start.samples["kappa"].tolist()) == {0.0, 1.0, 2.0, 3.0}
+
+
+def test_problem_parts_are_finite_and_sized(problem, start):
+    J, eq, ineq = problem.parts(np.zeros(len(problem.variables)))
+    assert math.isfinite(J) and np.all(np.isfinite(eq)) and np.all(np.isfinite(ineq))
+    assert len(eq) == len(orbit.SECTION) + 2  # periodicity (6.78) and the two ties
+    # (6.77): the integral of u² normalised by the flight distance
+    s = start.samples
+    flight = s["x_cm"][-1] - s["x_cm_f"][-1]
+    assert 0.0 < flight < s["x_cm"][-1] - s["x_cm"][0]
+    manual = np.trapezoid(s["u_LA"] ** 2 + s["u_LS"] ** 2, start.t) / flight
+    assert pytest.approx(orbit.COST_SCALE * manual, rel=1e-12) == J
+
+
+def test_stop_torque_is_the_flight_multiplier(start):
+    """The hard stop's torque (5.16) at the flight samples, 0 in stance."""
+    lam = orbit.stop_torque(start)
+    stance = start.samples["mode"] == dyn.STANCE
+    assert np.all(lam[stance] == 0.0) and np.any(lam[~stance] != 0.0)
