@@ -156,3 +156,31 @@ def test_maximum_compression_after_the_settling_angle_is_an_outcome():
     tr = _run(loop=loop)
     assert tr.outcome.status == Status.FELL
     assert "beta_s,set (6.32)" in tr.outcome.reason and "raise set_range" in tr.outcome.reason
+
+
+def test_stride_map_has_rank_three(stride):
+    """P_NOTES H7: the inner loop is deadbeat, so the lift-off state lies on
+    Z_sd ∩ {θ_B = 0}, where only three numbers are free, and the stride map
+    from the touchdown section (TD⁺, seven coordinates) has rank ≤ 3 at any
+    point with lift-off in sd: at least four multipliers are exactly zero
+    (with P's eight-dimensional x_f⁻, at least five). Central differences on
+    the compiled stride, h = 1e-5 (noise about 1e-6)."""
+    sec = LOOP.sections()["touchdown"]
+    x0 = sec.reduce(LOOP.state_names, stride.events[0].y_after)
+
+    def step(x):
+        y0 = sec.lift(LOOP.state_names, x)
+        run = simulate(LOOP, y0, phase="stance", stop_at="touchdown", t_end=2.0, dt_sample=0.0,
+                       rtol=1e-12, atol=1e-13, check_start=False)  # fmt: skip
+        assert run.outcome.status == Status.COMPLETED, run.outcome.reason
+        assert [e.guard for e in run.events][-2:] == ["stopper", "touchdown"]
+        assert "injection_end" in [e.guard for e in run.events]
+        return sec.reduce(LOOP.state_names, run.events[-1].y_after, reference=x)
+
+    h = 1e-5
+    J = np.column_stack([(step(x0 + h * e) - step(x0 - h * e)) / (2 * h) for e in np.eye(len(x0))])
+    sv = np.linalg.svd(J, compute_uv=False)
+    assert sv[2] > 1e-2 * sv[0]  # three directions matter
+    assert np.all(sv[3:] < 1e-4 * sv[0]), sv
+    eig = np.sort(np.abs(np.linalg.eigvals(J)))
+    assert np.all(eig[:4] < 1e-3), eig

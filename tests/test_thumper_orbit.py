@@ -51,6 +51,10 @@ def test_problem_parts_are_finite_and_sized(problem, start):
     J, eq, ineq = problem.parts(np.zeros(len(problem.variables)))
     assert math.isfinite(J) and np.all(np.isfinite(eq)) and np.all(np.isfinite(ineq))
     assert len(eq) == len(orbit.SECTION) + 2  # periodicity (6.78) and the two ties
+    # a fixed number of constraints wherever the stride's phases fall (SLSQP needs it)
+    w = np.zeros(len(problem.variables))
+    w[[v.name for v in problem.variables].index("set_range")] = 0.5
+    assert [len(a) for a in problem.parts(w)[1:]] == [len(eq), len(ineq)]
     # (6.77): the integral of u² normalised by the flight distance
     s = start.samples
     flight = s["x_cm"][-1] - s["x_cm_f"][-1]

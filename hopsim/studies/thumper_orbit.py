@@ -115,9 +115,13 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
         ])  # fmt: skip
 
     def friction(st) -> np.ndarray:
+        """At every sample (a fixed number of constraints), met outside
+        stance's interior."""
         s = st.samples
         inner = np.flatnonzero(s["mode"] == dyn.STANCE)[1:-1]
-        return (FRICTION * s["F_N"][inner] - np.abs(s["F_T"][inner])) / weight
+        out = np.ones(len(st.t))
+        out[inner] = (FRICTION * s["F_N"][inner] - np.abs(s["F_T"][inner])) / weight
+        return out
 
     def gait(st) -> np.ndarray:
         s = st.samples
