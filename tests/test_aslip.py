@@ -22,7 +22,7 @@ import sympy as sp
 from checks import assert_close, is_zero
 from scipy.optimize import brentq
 
-from hopsim import Status, simulate
+from hopsim import ParameterError, Status, simulate
 from hopsim.analysis.return_map import ReturnMap
 from hopsim.mechanics.generate import derive
 from hopsim.mechanics.specs import aslip as aslip_spec
@@ -268,3 +268,16 @@ def test_kernel_key_covers_the_generated_module():
     from hopsim.hybrid.kernel_cache import source_files
 
     assert "hopsim.models.generated.aslip_eqs" in source_files({"hopsim.models.aslip"})
+
+
+@pytest.mark.parametrize("leg", [0.0, 1e-300, 1e-3])
+def test_flight_start_refuses_a_leg_of_no_length(leg):
+    """The fuzz suite's reproducer: a flight held at l = 0 ran into the
+    touchdown map (3.14), which divides by l, and logged a non-finite event.
+    A flight start needs the leg at least as long as the stance fall rule's
+    1 % of l_nat."""
+    model = ASLIP()
+    y = model.state()
+    y[a.LEG] = leg
+    with pytest.raises(ParameterError, match="l_nat"):
+        simulate(model, y, t_end=1.0)

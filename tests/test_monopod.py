@@ -27,6 +27,7 @@ from scipy.optimize import minimize_scalar
 from sympy.physics.mechanics import dynamicsymbols
 
 from hopsim import ParameterError, Status, simulate
+from hopsim.analysis.return_map import ReturnMap
 from hopsim.mechanics import contact_jacobian, euler_lagrange, impact_map, lambdify_expr
 from hopsim.models import MODELS
 from hopsim.models import monopod as mp
@@ -639,6 +640,36 @@ def test_closed_form_flight_is_the_flow(changes):
         sol = solve_ivp(f, (0.0, 0.3), y0, method="DOP853", rtol=1e-13, atol=1e-14)
         mp.flow(mp.FLIGHT, 0.3, y0, p, out)
         assert_close(out, sol.y[:, -1], rtol=1e-9)
+
+
+@pytest.mark.parametrize("c", [12.0, 1e2, 1e5, 1e8])  # all over-damped: c > 2 w
+def test_hip_oscillator_heavily_damped_is_finite_and_exact(c):
+    """Over-damped, e^{−cτ/2} cosh βτ overflows into inf · 0 for a large damping
+    c (the fuzz suite found NaN with C_h = 1e6); the closed form written with
+    the slow root stays exact: against cosh/sinh at 50 digits (mpmath)."""
+    import mpmath
+
+    mpmath.mp.dps = 50
+    w2, psi0, dpsi0 = 25.0, 0.3, -2.0
+    for tau in (1e-6, 1e-3, 0.05, 0.3):
+        b = mpmath.sqrt(mpmath.mpf(c) ** 2 / 4 - w2)
+        e = mpmath.exp(-mpmath.mpf(c) * tau / 2)
+        C, S = mpmath.cosh(b * tau), mpmath.sinh(b * tau) / b
+        psi = e * (psi0 * C + (dpsi0 + c / 2 * psi0) * S)
+        dpsi = e * (dpsi0 * C - (w2 * psi0 + c / 2 * dpsi0) * S)
+        got = mp._hip_oscillator(tau, psi0, dpsi0, c, w2)
+        assert np.all(np.isfinite(got))
+        assert got[0] == pytest.approx(float(psi), rel=1e-12, abs=1e-300)
+        assert got[1] == pytest.approx(float(dpsi), rel=1e-12, abs=1e-13 * abs(dpsi0))
+
+
+def test_heavily_damped_apex_map_is_finite():
+    """The fuzz suite's reproducer: C_h = 1e6 N m s/rad, an apex at rest. The
+    overflow made the flight NaN and the run "fall"; it hops in place and
+    returns to the apex, as it does undamped."""
+    res = ReturnMap(Monopod(C_h=1e6), "apex")(np.array([0.0, 0.277488, 0.0, 0.0, 0.0, 0.0]))
+    assert res.outcome.status == Status.COMPLETED
+    assert np.all(np.isfinite(res.x)) and np.all(np.isfinite(res.y))
 
 
 def test_closed_form_touchdown_is_the_earliest_root():

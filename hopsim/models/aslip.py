@@ -724,6 +724,12 @@ class ASLIP(Model):
                 )
             if y[DLEG] != 0.0 or y[DPHI] != 0.0:
                 raise ParameterError("in flight the leg is held (3.16): ld and phid must be 0")
+            if not y[LEG] >= MIN_LEG_FRACTION * pr.l_nat:
+                raise ParameterError(
+                    f"in flight the leg is held at l = {y[LEG]:.4g} m, shorter than "
+                    f"{MIN_LEG_FRACTION:g} l_nat = {MIN_LEG_FRACTION * pr.l_nat:.4g} m: the "
+                    "touchdown map (3.14) divides by l; hold it near l_nat"
+                )
             return
         if not y[LEG] > 0.0:
             raise ParameterError(f"stance needs l > 0, got l = {y[LEG]}")

@@ -310,19 +310,24 @@ def _hip_oscillator(tau, psi0, dpsi0, c, w2):
     """(ψ, ψ̇)(τ) of ψ̈ + c ψ̇ + w² ψ = 0 (ψ = α − φ in passive flight, S eq. (93)
     with the damper: c = κ C_h, w² = κ K_h, κ = 1/J_l + 1/J_b); under-, critically
     and over-damped alike through C = cos βτ, S = sin βτ/β with β² = w² − c²/4
-    (cosh, sinh for β² < 0; 1, τ for β = 0)."""
+    (cosh, sinh for β² < 0; 1, τ for β = 0), each times e^{−cτ/2}; over-damped,
+    e^{−cτ/2} cosh βτ = ½ e^{(β − c/2)τ} (1 + e^{−2βτ}) with β − c/2 = −w²/(β + c/2),
+    so a large damping c does not overflow cosh into inf · 0."""
     b2 = w2 - 0.25 * c * c
-    if b2 > 0.0:
-        b = math.sqrt(b2)
-        C, S = math.cos(b * tau), math.sin(b * tau) / b
-    elif b2 < 0.0:
+    if b2 < 0.0:  # over-damped: e cosh βτ and e sinh βτ / β without overflow
         b = math.sqrt(-b2)
-        C, S = math.cosh(b * tau), math.sinh(b * tau) / b
+        e1 = math.exp(-w2 / (b + 0.5 * c) * tau)  # e^{(β − c/2) τ}, the slow root
+        eC = 0.5 * e1 * (1.0 + math.exp(-2.0 * b * tau))
+        eS = -0.5 * e1 * math.expm1(-2.0 * b * tau) / b
     else:
-        C, S = 1.0, tau
-    e = math.exp(-0.5 * c * tau)
-    psi = e * (psi0 * C + (dpsi0 + 0.5 * c * psi0) * S)
-    dpsi = e * (dpsi0 * C - (w2 * psi0 + 0.5 * c * dpsi0) * S)
+        e = math.exp(-0.5 * c * tau)
+        if b2 > 0.0:
+            b = math.sqrt(b2)
+            eC, eS = e * math.cos(b * tau), e * math.sin(b * tau) / b
+        else:
+            eC, eS = e, e * tau
+    psi = psi0 * eC + (dpsi0 + 0.5 * c * psi0) * eS
+    dpsi = dpsi0 * eC - (w2 * psi0 + 0.5 * c * dpsi0) * eS
     return psi, dpsi
 
 
