@@ -162,6 +162,22 @@ def test_engines_end_on_a_non_finite_state_past_validation(engine):
     assert run.status == Status.NON_FINITE
 
 
+@pytest.mark.parametrize("backend", ["compiled", "reference"])
+def test_dense_output_gone_non_finite_ends_the_run_finite(backend):
+    """The long fuzz run's reproducer: with rtol = atol = 0.5 a step lands the
+    dense output where the body-SLIP's field is NaN although the step's end is
+    finite; the kernel logged an event at a NaN state and scipy's event search
+    raised a bare ValueError. Both now end as non-finite with every returned
+    number finite."""
+    m = BodySLIP(m=0.8679573313313609, J_c=0.001)
+    y0 = np.array([0.0, 0.0, -0.18500703359904147, 0.0, 3.7849853996055565, 0.0, 0.23124, 0.0])
+    run = simulate(m, y0, phase="stance", t_end=1.0, rtol=0.5, atol=0.5, backend=backend)
+    assert run.outcome.status in (Status.NON_FINITE, Status.STEP_FAILED)
+    assert np.all(np.isfinite(run.y)) and np.all(np.isfinite(run.t))
+    for e in run.events:
+        assert np.all(np.isfinite(e.y_before)) and np.all(np.isfinite(e.y_after))
+
+
 def test_kernel_ends_on_a_huge_state_past_validation():
     m = SLIP()
     y0 = m.state(z_c=0.26)

@@ -301,12 +301,17 @@ def kernel(
                             return _BUFFER_FULL, -1, n_s, n_e, t, mode
                         ts = t0 + j_sample * dt_sample
                         rk.dense_eval(F, t, h, y, ts, buf)
+                        if not all_finite(buf):  # a dense output gone non-finite
+                            status = _NON_FINITE
+                            break
                         s_t[n_s] = ts
                         s_y[n_s, :] = buf
                         s_mode[n_s] = mode
                         s_z[n_s, :] = z
                         n_s += 1
                         j_sample += 1
+                    if status != _COMPLETED:
+                        break
                 if k_hit >= 0:
                     rk.dense_eval(F, t, h, y, t_hit, y_ev)
                     break
@@ -327,6 +332,9 @@ def kernel(
                 status = PH_OVERRUN[mode]
             break
         # --- the event: log, reset, update, checks
+        if not all_finite(y_ev):  # located on a dense output (or a flow) gone non-finite
+            status = _NON_FINITE
+            break
         if n_e >= cap_e - 1 or (sampling and n_s >= cap_s - 2):
             return _BUFFER_FULL, -1, n_s, n_e, t, mode
         t = t_hit

@@ -95,17 +95,22 @@ def run_reference(
             for k in ks
         ]
         max_step = np.inf if system.max_step is None else system.max_step(mode, y, p)
-        sol = solve_ivp(
-            fun,
-            (t, t_phase_end),
-            y,
-            method="DOP853",
-            rtol=o.rtol,
-            atol=o.atol,
-            events=events,
-            dense_output=True,
-            max_step=max_step,
-        )
+        try:
+            sol = solve_ivp(
+                fun,
+                (t, t_phase_end),
+                y,
+                method="DOP853",
+                rtol=o.rtol,
+                atol=o.atol,
+                events=events,
+                dense_output=True,
+                max_step=max_step,
+            )
+        except ValueError as err:  # brentq on a guard of a dense output gone NaN
+            if "NaN" not in str(err):
+                raise
+            return run.finish(Status.NON_FINITE, -1, t, y, mode)
         if sol.status == -1:
             return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
         fired = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
@@ -113,14 +118,20 @@ def run_reference(
         if dt_sample > 0.0:
             while t0 + j_sample * dt_sample < t_stop:
                 ts = t0 + j_sample * dt_sample
-                run.sample(ts, sol.sol(ts), mode)
+                y_s = sol.sol(ts)
+                if not np.all(np.isfinite(y_s)):  # as the kernel: a dense output gone non-finite
+                    return run.finish(Status.NON_FINITE, -1, t, y, mode)
+                run.sample(ts, y_s, mode)
                 j_sample += 1
         if not fired:
             t, y = float(sol.t[-1]), sol.y[:, -1].copy()
             status = Status.COMPLETED if t >= t_end else phase.overrun
             return run.finish(status, -1, t, y, mode)
         t_ev, i = min(fired)
-        k, t, y_ev = _tie_winner(system, p, ks, i, events, sol, float(t_ev))
+        k, t_hit, y_ev = _tie_winner(system, p, ks, i, events, sol, float(t_ev))
+        if not np.all(np.isfinite(y_ev)):  # as the kernel
+            return run.finish(Status.NON_FINITE, -1, t, y, mode)
+        t = t_hit
         g = system.guards[k]
         z_before = z.copy()
         if g.target is None:
