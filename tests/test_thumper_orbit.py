@@ -68,3 +68,36 @@ def test_stop_torque_is_the_flight_multiplier(start):
     lam = orbit.stop_torque(start)
     stance = start.samples["mode"] == dyn.STANCE
     assert np.all(lam[stance] == 0.0) and np.any(lam[~stance] != 0.0)
+
+
+def _constraint(problem, name):
+    return next(c for c in problem.constraints if c.name == name)
+
+
+def test_lift_off_must_come_in_sd(problem, start):
+    """P's phase order sc → si → sd → f (6.19): the gait constraint's last
+    entry is 10 (max θ in stance − β_s,set), ≥ 0 on the start stride (all four
+    subphases) and < 0 when β_s,set lies beyond the stance (set_range 0.6:
+    the leg lifts off during the injection si, which never ends)."""
+    gait = _constraint(problem, "gait")
+    assert set(start.samples["kappa"].tolist()) == {0.0, 1.0, 2.0, 3.0}
+    assert gait.fun(start)[-1] > 0.0
+    late = problem.stride({**orbit.START, "set_range": 0.6})
+    assert late.ok, late.reason
+    assert 2.0 not in set(late.samples["kappa"].tolist())
+    stance = late.samples["mode"] == dyn.STANCE
+    short = late.samples["beta_set"][stance][-1] - max(
+        orbit.theta(late, i) for i in np.flatnonzero(stance)
+    )
+    assert short > 0.0
+    assert gait.fun(late)[-1] == pytest.approx(-10.0 * short, rel=1e-12)
+
+
+def test_pitch_constraint_is_sample_by_sample(problem, start):
+    """|q_Tor − mean| ≤ PITCH_RANGE/2 at every sample (a smooth bound that
+    implies peak to peak ≤ PITCH_RANGE), scaled by 10."""
+    pitch = _constraint(problem, "pitch range")
+    g = pitch.fun(start)
+    q = start.samples["q_Tor"]
+    assert len(g) == len(start.t)
+    np.testing.assert_allclose(g, 10.0 * (0.5 * orbit.PITCH_RANGE - np.abs(q - q.mean())))

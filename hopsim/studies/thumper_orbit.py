@@ -14,12 +14,19 @@ and the section point, subject to periodicity (6.78) and, at every sample
 of the stride, F^N ≥ 0, |F^T| ≤ 0.7 F^N, |u_LA| ≤ 32.781 N m,
 |u_LS| ≤ 62.130 N m (P §6.6); the toe at least 4 cm above the ground at
 its highest in flight (P does not say where: our reading), the mean speed
-≥ 1.25 m/s (P: > 1.2 m/s), the torso pitch range at most 0.1 rad (P:
-"small"). The friction cone is required inside stance, not at its first
-and last samples (P's own nominal orbit leaves the cone there, Fig. 6.15).
-The nominal values the controller also reads are tied to the orbit by
-equalities: ᾱ_s,(−1,2) = μ q_LS at touchdown (the motor held where the
-spring leaves flight) and θ̄^min = θ at touchdown. θ̄_mLS^min (the scale of
+≥ 1.25 m/s (P: > 1.2 m/s), the torso pitch range at most 0.175 rad (P:
+"small"; its gait after a perturbation shows about 10 deg peak to peak,
+Fig. 6.14), imposed sample by sample as |q_Tor − mean| ≤ 0.0875 rad (smooth
+for SLSQP, and it implies the range), and lift-off in sd, after θ has
+reached β_s,set (P's phase order sc → si → sd → f, (6.19): a stride that
+lifts off during the injection si never ends it; the first exactly periodic
+point found, T = 0.329 s, does so, 0.16 rad short of β_s,set; measured on
+θ's largest stance sample, so within one sample). The friction cone is
+required inside stance, not at its first and last samples (P's own
+nominal orbit leaves the cone there, Fig. 6.15). The nominal values the
+controller also reads are tied to the orbit by equalities:
+ᾱ_s,(−1,2) = μ q_LS at touchdown (the motor held where the spring leaves
+flight) and θ̄^min = θ at touchdown. θ̄_mLS^min (the scale of
 the correction polynomial, (6.54)) and set_range are decision variables, not
 tied to the orbit's maximum compression and 70 % of its θ range
 (6.71): the record reports both (our simplification; any values keep the
@@ -51,7 +58,7 @@ from .nominal_orbits import DATA
 NAME = "thumper-nominal"
 SPEED = 1.25  # m/s: P's "> 1.2 m/s" with a margin
 CLEARANCE = 0.04  # m, P §6.6
-PITCH_RANGE = 0.1  # rad: P's "small torso pitch range" (our number)
+PITCH_RANGE = 0.175  # rad: P's "small" (§6.6); its gait shows ~10 deg peak to peak (Fig. 6.14)
 FRICTION = 0.7  # P §6.6
 GAINS = {"K_P": 100.0, "K_V": 20.0, "eps": 1.0}  # THUMPER.md §5 (SI)
 SECTION = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")
@@ -126,11 +133,18 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
     def gait(st) -> np.ndarray:
         s = st.samples
         flight = s["mode"] == dyn.FLIGHT
+        stance = np.flatnonzero(s["mode"] == dyn.STANCE)
         speed = (s["x_cm"][-1] - s["x_cm"][0]) / st.T
+        passed_set = max(theta(st, i) for i in stance) - float(s["beta_set"][stance[-1]])
         return np.array([
-            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED,
-            10.0 * (PITCH_RANGE - (np.max(s["q_Tor"]) - np.min(s["q_Tor"]))),
+            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED, 10.0 * passed_set,
         ])  # fmt: skip
+
+    def pitch(st) -> np.ndarray:
+        """Every sample within PITCH_RANGE/2 of the stride's mean pitch (a
+        smooth form of the range ≤ PITCH_RANGE; it implies it)."""
+        q = st.samples["q_Tor"]
+        return 10.0 * (0.5 * PITCH_RANGE - np.abs(q - np.mean(q)))
 
     return (
         Constraint("ties", "eq", ties),
@@ -140,6 +154,7 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
         Constraint("u_LS limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LS"]) / 62.130),
         Constraint("stop pushes", "ineq", stop_torque),
         Constraint("gait", "ineq", gait),
+        Constraint("pitch range", "ineq", pitch),
     )
 
 
