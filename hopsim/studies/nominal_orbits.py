@@ -296,13 +296,7 @@ def record(name: str, result: OrbitResult, values: dict[str, float], command: st
         "T": s.T,
         "T_s": s.T_s,
         "n_samples": len(s.t),
-        "violation": result.violation,
-        "iterations": result.iterations,
-        "seconds": result.seconds,
-        "message": result.message,
-        "command": command,
-        "hopsim_version": __version__,
-        "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d"),
+        **provenance(result, command),
     }
 
 
@@ -368,3 +362,17 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def provenance(result: OrbitResult, command: str) -> dict[str, Any]:
+    """How a stored orbit was found: the solver's violation, iterations, time
+    and message, the command that reruns it, hopsim's version and the date."""
+    return {
+        "violation": result.violation,
+        "iterations": result.iterations,
+        "seconds": result.seconds,
+        "message": result.message,
+        "command": command,
+        "hopsim_version": __version__,
+        "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d"),
+    }

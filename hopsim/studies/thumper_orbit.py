@@ -39,7 +39,6 @@ Run ``python -m hopsim.studies.thumper_orbit`` to design it again; it writes
 from __future__ import annotations
 
 import argparse
-import datetime as _dt
 import json
 import math
 from pathlib import Path
@@ -47,13 +46,12 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from ..analysis.orbit_optimisation import Constraint, OrbitProblem, Variable, optimise
 from ..control import close_loop
 from ..control.compliant_hzd import CompliantHZD
 from ..models.thumper import Thumper
 from ..models.thumper import dynamics as dyn
-from .nominal_orbits import DATA
+from .nominal_orbits import DATA, provenance
 
 NAME = "thumper-nominal"
 SPEED = 1.25  # m/s: P's "> 1.2 m/s" with a margin
@@ -234,13 +232,7 @@ def record(result: Any, command: str) -> dict[str, Any]:
         "pitch_range": float(np.max(s["q_Tor"]) - np.min(s["q_Tor"])),
         "periodicity": float(np.max(np.abs(st.x_next - st.x))),
         "n_samples": len(st.t),
-        "violation": result.violation,
-        "iterations": result.iterations,
-        "seconds": result.seconds,
-        "message": result.message,
-        "command": command,
-        "hopsim_version": __version__,
-        "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d"),
+        **provenance(result, command),
     }
 
 
