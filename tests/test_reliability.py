@@ -515,3 +515,17 @@ def test_a_run_that_blows_up_returns_only_finite_samples():
     tr = simulate(m, y0, phase="stance", t_end=1.0, rtol=0.5, atol=0.5)
     assert tr.outcome.status == Status.NON_FINITE
     assert np.all(np.isfinite(tr.y)) and np.all(np.isfinite(tr.t)) and len(tr.t) == len(tr.y)
+
+
+@pytest.mark.parametrize("backend", ["compiled", "reference"])
+def test_step_budget_ends_a_phase_on_both_backends(backend):
+    """``max_steps`` bounds a phase on the scipy path too (it had no budget: a
+    stiff body-SLIP start in the long fuzz run kept scipy busy for minutes); a
+    tight tolerance spends a budget of 3 steps in the first stance of the
+    slip-stable gait."""
+    sc = scenarios.load("slip-stable")
+    m = SLIP(**sc.params)
+    run = simulate(m, m.state(**sc.initial), t_end=1.0, rtol=1e-13, atol=1e-13,
+                   max_steps=3, backend=backend)  # fmt: skip
+    assert run.outcome.status == Status.STEP_LIMIT
+    assert np.all(np.isfinite(run.y))

@@ -56,11 +56,20 @@ def _tie_winner(system, p, ks, i, events, sol, t_ev):
     return ks[i], t_ev, sol.y_events[i][0].copy()
 
 
+EVALUATIONS_PER_STEP = 12  # DOP853's stages of one step
+
+
+class _StepBudgetSpent(Exception):
+    """Raised by the field when a phase has spent its step budget."""
+
+
 def run_reference(
     system: HybridSystem, y0: np.ndarray, mode0: int, p: np.ndarray, o: RunOptions
 ) -> RawRun:
     """Same contract as the compiled kernel, returned as a :class:`RawRun`
-    (``o.max_steps`` is left to scipy)."""
+    (``o.max_steps`` bounds each phase as in the kernel, counted as
+    :data:`EVALUATIONS_PER_STEP` evaluations of the field per step: scipy has no
+    step budget of its own, and a stiff start could run it for hours)."""
     t0, t_end, dt_sample, enabled = o.t0, o.t_end, o.dt_sample, o.enabled
     z = p[len(p) - system.n_discrete :]  # the discrete state, updated in place
     run = RawRun.start(t0, y0, mode0, sampling=dt_sample > 0.0, z=z)
@@ -79,7 +88,12 @@ def run_reference(
         phase = system.phases[mode]
         t_phase_end = min(t_end, t + phase.max_duration)
 
-        def fun(tt: float, yy: np.ndarray, mode: int = mode) -> np.ndarray:
+        evaluations = [0]
+
+        def fun(tt: float, yy: np.ndarray, mode: int = mode, evaluations=evaluations) -> np.ndarray:
+            evaluations[0] += 1
+            if evaluations[0] > EVALUATIONS_PER_STEP * o.max_steps:
+                raise _StepBudgetSpent
             dy = np.empty_like(yy)
             system.vector_field(mode, tt, yy, p, dy)
             return dy
@@ -111,6 +125,8 @@ def run_reference(
             if "NaN" not in str(err):
                 raise
             return run.finish(Status.NON_FINITE, -1, t, y, mode)
+        except _StepBudgetSpent:  # as the kernel; the run ends at the phase start
+            return run.finish(Status.STEP_LIMIT, -1, t, y, mode)
         if sol.status == -1:
             return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
         fired = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
