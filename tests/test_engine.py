@@ -386,6 +386,66 @@ def test_dop853_tableau_is_scipys(name):
     assert mine.tobytes() == theirs.tobytes()
 
 
+def test_dop853_step_matches_the_tableau():
+    """The stepper's written-out stages (:func:`hopsim.hybrid.dop853._stepper_source`)
+    against one DOP853 step done with scipy's tableau in numpy, as scipy's
+    ``rk_step``, ``_estimate_error_norm`` and ``_dense_output_impl`` do it, on a
+    nonlinear field: stages, 8th-order solution, error norm and dense-output
+    coefficients to rounding."""
+    from numba import njit
+    from scipy.integrate._ivp import dop853_coefficients as tab
+
+    from hopsim.hybrid import dop853 as rk
+
+    @njit
+    def field(mode, t, y, p, dy):
+        for i in range(y.shape[0]):
+            dy[i] = math.sin(p[0] * y[(i + 1) % y.shape[0]]) - 0.3 * t * y[i]
+
+    @njit
+    def one_step(t, y, h, p, rtol, atol):
+        n = y.shape[0]
+        K = np.zeros((rk.N_STAGES_EXTENDED, n))
+        F = np.empty((rk.INTERPOLATOR_POWER, n))
+        f0, y_new, work = np.empty(n), np.empty(n), np.empty(2 * n)
+        field(0, t, y, p, f0)
+        rk.rk_step(field, 0, t, y, f0, h, p, K, y_new, work)
+        err = rk.error_norm(K, h, y, y_new, rtol, atol)
+        rk.dense_coefficients(field, 0, t, h, y, y_new, K[rk.N_STAGES], p, K, F, work)
+        return K, y_new, err, F
+
+    def f(t, y):
+        return np.sin(p[0] * np.roll(y, -1)) - 0.3 * t * y
+
+    p, t, h, rtol, atol = np.array([1.7]), 0.4, 0.05, 1e-9, 1e-10
+    y = np.array([0.3, -1.2, 0.8, 2.1, -0.4, 0.05, 1.1])
+    K, y_new, err, F = one_step(t, y, h, p, rtol, atol)
+    n_s = tab.N_STAGES
+    Kr = np.zeros((tab.N_STAGES_EXTENDED, len(y)))
+    Kr[0] = f(t, y)
+    for s in range(1, n_s):
+        Kr[s] = f(t + tab.C[s] * h, y + h * (tab.A[s, :s] @ Kr[:s]))
+    y_ref = y + h * (tab.B @ Kr[:n_s])
+    Kr[n_s] = f(t + h, y_ref)
+    scale = atol + np.maximum(np.abs(y), np.abs(y_ref)) * rtol
+    e5, e3 = (Kr[: n_s + 1].T @ tab.E5) / scale, (Kr[: n_s + 1].T @ tab.E3) / scale
+    den = np.sum(e5**2) + 0.01 * np.sum(e3**2)
+    err_ref = abs(h) * np.sum(e5**2) / np.sqrt(den * len(y))
+    for s in range(n_s + 1, tab.N_STAGES_EXTENDED):
+        Kr[s] = f(t + tab.C[s] * h, y + h * (tab.A[s, :s] @ Kr[:s]))
+    delta = y_ref - y
+    F_ref = np.vstack(
+        [delta, h * Kr[0] - delta, 2 * delta - h * (Kr[n_s] + Kr[0]), h * (tab.D @ Kr)]
+    )
+    np.testing.assert_allclose(K, Kr, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(y_new, y_ref, rtol=1e-15, atol=1e-15)
+    # the estimate Σ E5_j K_j cancels O(1) stages down to ~1e-13 here, so the
+    # two summation orders agree to ~1e-16 / 1e-13 relative, not to rounding
+    assert err == pytest.approx(err_ref, rel=1e-3)
+    # rows 3.. (h D K) cancel too: rounding relative to the stages' size h |K|
+    np.testing.assert_allclose(F, F_ref, rtol=1e-12, atol=1e-12 * h * np.abs(Kr).max())
+
+
 def test_very_unstable_gait_to_the_fall():
     """Table 14 start until it falls (8 strides): same events and outcome; the
     engine difference grows with the gait's instability but stays below 1e-7."""

@@ -34,50 +34,36 @@ C_EXTRA = np.ascontiguousarray(_c.C[N_STAGES + 1 :])
 D = np.ascontiguousarray(_c.D)
 
 
-def _sparse_rows(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """CSR form (row start, column, value) of a tableau: DOP853's coefficient
-    matrices are a quarter zeros, and skipping them is what the stage loops
-    spend their time on."""
-    start, col, val = [0], [], []
-    for row in M:
-        nz = np.flatnonzero(row)
-        col.extend(nz)
-        val.extend(row[nz])
-        start.append(len(col))
-    return np.array(start, np.int64), np.array(col, np.int64), np.array(val)
-
-
-A_START, A_COL, A_VAL = _sparse_rows(A)
-X_START, X_COL, X_VAL = _sparse_rows(A_EXTRA)
-B_COL = np.flatnonzero(B)
-B_VAL = B[B_COL]
-
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
 
-@njit(cache=True, error_model="numpy")
-def _rms(v: np.ndarray) -> float:
-    return np.sqrt(np.mean(v * v))
-
-
 @njit(inline="always", error_model="numpy")
 def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     """Starting step size of Hairer, Nørsett & Wanner §II.4 (as scipy's
-    ``select_initial_step``); called after every reset so that step-size
-    control restarts at each event."""
+    ``select_initial_step``, its norms as root-mean-square sums in order);
+    called after every reset so that step-size control restarts at each event."""
     interval = abs(t_bound - t0)
     if interval == 0.0:
         return 0.0
-    scale = atol + np.abs(y0) * rtol
-    d0 = _rms(y0 / scale)
-    d1 = _rms(f0 / scale)
+    n = y0.shape[0]
+    s0 = s1 = 0.0
+    for i in range(n):
+        scale = atol + abs(y0[i]) * rtol
+        s0 += (y0[i] / scale) ** 2
+        s1 += (f0[i] / scale) ** 2
+    d0, d1 = np.sqrt(s0 / n), np.sqrt(s1 / n)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, interval)
-    y1 = y0 + h0 * f0
+    y1 = np.empty(n)
+    for i in range(n):
+        y1[i] = y0[i] + h0 * f0[i]
     f(mode, t0 + h0, y1, p, work)
-    d2 = _rms((work - f0) / scale) / h0
+    s2 = 0.0
+    for i in range(n):
+        s2 += ((work[i] - f0[i]) / (atol + abs(y0[i]) * rtol)) ** 2
+    d2 = np.sqrt(s2 / n) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
@@ -85,86 +71,92 @@ def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     return min(100.0 * h0, h1, interval, h_max)
 
 
-@njit(inline="always", error_model="numpy")
-def _combine(start, col, val, row, K, y, h, out):
-    """out = y + h Σ_j M[row, j] K[j] over the nonzero coefficients of row."""
-    n = y.shape[0]
-    for i in range(n):
-        out[i] = 0.0
-    for jj in range(start[row], start[row + 1]):
-        a = val[jj]
-        j = col[jj]
-        for i in range(n):
-            out[i] += a * K[j, i]
-    for i in range(n):
-        out[i] = y[i] + h * out[i]
+def _weighted(coefficients: np.ndarray, stages: str = "K") -> str:
+    """Python source of Σ_j c_j K[j, i] over the nonzero c_j, the numbers
+    written out (0.0 for an all-zero row)."""
+    terms = [f"{float(c)!r} * {stages}[{j}, i]" for j, c in enumerate(coefficients) if c != 0.0]
+    return " + ".join(terms) or "0.0"
 
 
-@njit(inline="always", error_model="numpy")
-def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):
-    """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the
-    last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;
-    ``dy`` is work space of length 2n."""
-    n = y.shape[0]
-    y_s = dy[:n]  # stage state
-    k_s = dy[n:]  # stage derivative, copied into K: no array views inside the loop
-    for i in range(n):
-        K[0, i] = f_old[i]
+def _stepper_source() -> str:
+    """Source of :func:`rk_step`, :func:`error_norm` and
+    :func:`dense_coefficients` with the tableau's
+    nonzero coefficients written out as numbers: each stage state is then one
+    loop over the state's entries, y + h (a_s0 K_0 + ...), which the compiler
+    vectorises; looping over a coefficient table instead costs about twice as
+    much per step. The sums run in the table's order, so the results are the
+    same bit for bit."""
+    lines = [
+        "def rk_step(f, mode, t, y, f_old, h, p, K, y_new, dy):",
+        '    """One DOP853 step of size ``h`` from (t, y): the stages into ``K`` (the',
+        "    last row holds f(t + h, y_new)) and the 8th-order solution into ``y_new``;",
+        '    ``dy`` is work space of length 2n."""',
+        "    n = y.shape[0]",
+        "    y_s = dy[:n]  # stage state",
+        "    k_s = dy[n:]  # stage derivative, copied into K: no array views inside the loop",
+        "    for i in range(n):",
+        "        K[0, i] = f_old[i]",
+    ]
     for s in range(1, N_STAGES):
-        _combine(A_START, A_COL, A_VAL, s, K, y, h, y_s)
-        f(mode, t + C[s] * h, y_s, p, k_s)
-        for i in range(n):
-            K[s, i] = k_s[i]
-    for i in range(n):
-        acc = 0.0
-        for jj in range(B_COL.shape[0]):
-            acc += B_VAL[jj] * K[B_COL[jj], i]
-        y_new[i] = y[i] + h * acc
-    f(mode, t + h, y_new, p, k_s)
-    for i in range(n):
-        K[N_STAGES, i] = k_s[i]
-
-
-@njit(error_model="numpy")
-def error_norm(K, h, y, y_new, rtol, atol):
-    """Scaled error norm of the DOP853 embedded estimate (scipy's
-    ``_estimate_error_norm``)."""
-    n = y.shape[0]
-    e5 = 0.0
-    e3 = 0.0
-    for i in range(n):
-        sc = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-        a5 = 0.0
-        a3 = 0.0
-        for j in range(N_STAGES + 1):
-            a5 += E5[j] * K[j, i]
-            a3 += E3[j] * K[j, i]
-        e5 += (a5 / sc) ** 2
-        e3 += (a3 / sc) ** 2
-    if e5 == 0.0 and e3 == 0.0:
-        return 0.0
-    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
-
-
-@njit(inline="always", error_model="numpy")
-def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):
-    """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of
-    the step just taken (three extra stages, as scipy's ``_dense_output_impl``);
-    ``dy`` is work space."""
-    n = y_old.shape[0]
+        lines += [
+            "    for i in range(n):",
+            f"        y_s[i] = y[i] + h * ({_weighted(A[s])})",
+            f"    f(mode, t + {float(C[s])!r} * h, y_s, p, k_s)",
+            "    for i in range(n):",
+            f"        K[{s}, i] = k_s[i]",
+        ]
+    lines += [
+        "    for i in range(n):",
+        f"        y_new[i] = y[i] + h * ({_weighted(B)})",
+        "    f(mode, t + h, y_new, p, k_s)",
+        "    for i in range(n):",
+        f"        K[{N_STAGES}, i] = k_s[i]",
+        "",
+        "",
+        "def error_norm(K, h, y, y_new, rtol, atol):",
+        '    """Scaled error norm of the DOP853 embedded estimate (scipy\'s',
+        '    ``_estimate_error_norm``)."""',
+        "    n = y.shape[0]",
+        "    e5 = 0.0",
+        "    e3 = 0.0",
+        "    for i in range(n):",
+        "        sc = atol + max(abs(y[i]), abs(y_new[i])) * rtol",
+        f"        e5 += (({_weighted(E5)}) / sc) ** 2",
+        f"        e3 += (({_weighted(E3)}) / sc) ** 2",
+        "    if e5 == 0.0 and e3 == 0.0:",
+        "        return 0.0",
+        "    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)",
+        "",
+        "",
+        "def dense_coefficients(f, mode, t_old, h, y_old, y_new, f_new, p, K, F, dy):",
+        '    """Fill ``F`` (INTERPOLATOR_POWER × n) with the dense-output coefficients of',
+        "    the step just taken (three extra stages, as scipy's ``_dense_output_impl``);",
+        '    ``dy`` is work space of length ≥ n."""',
+        "    n = y_old.shape[0]",
+        "    y_s = dy[:n]",
+    ]
     for e in range(A_EXTRA.shape[0]):
-        _combine(X_START, X_COL, X_VAL, e, K, y_old, h, dy)
-        f(mode, t_old + C_EXTRA[e] * h, dy, p, K[N_STAGES + 1 + e])
-    for i in range(n):
-        delta = y_new[i] - y_old[i]
-        F[0, i] = delta
-        F[1, i] = h * K[0, i] - delta
-        F[2, i] = 2.0 * delta - h * (f_new[i] + K[0, i])
-        for r in range(INTERPOLATOR_POWER - 3):
-            acc = 0.0
-            for j in range(N_STAGES_EXTENDED):
-                acc += D[r, j] * K[j, i]
-            F[3 + r, i] = h * acc
+        lines += [
+            "    for i in range(n):",
+            f"        y_s[i] = y_old[i] + h * ({_weighted(A_EXTRA[e])})",
+            f"    f(mode, t_old + {float(C_EXTRA[e])!r} * h, y_s, p, K[{N_STAGES + 1 + e}])",
+        ]
+    lines += [
+        "    for i in range(n):",
+        "        delta = y_new[i] - y_old[i]",
+        "        F[0, i] = delta",
+        "        F[1, i] = h * K[0, i] - delta",
+        "        F[2, i] = 2.0 * delta - h * (f_new[i] + K[0, i])",
+    ]
+    lines += [f"        F[{3 + r}, i] = h * ({_weighted(D[r])})" for r in range(len(D))]
+    return "\n".join(lines) + "\n"
+
+
+_stepper: dict[str, object] = {"np": np}
+exec(compile(_stepper_source(), f"<{__name__} stepper>", "exec"), _stepper)
+rk_step = njit(inline="always", error_model="numpy")(_stepper["rk_step"])
+error_norm = njit(error_model="numpy")(_stepper["error_norm"])
+dense_coefficients = njit(inline="always", error_model="numpy")(_stepper["dense_coefficients"])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
