@@ -270,3 +270,56 @@ def test_acceleration_jacobians_match_central_differences():
         for exact, fd in ((dq, fd_q), (dqd, fd_qd), (du, fd_u)):
             scale = max(1.0, np.abs(fd).max())
             np.testing.assert_allclose(exact, fd, atol=1e-6 * scale)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 6])
+def test_ldl_solve_with_structural_zeros(n):
+    """The unrolled L D Lᵀ solve the generator emits, with the entries of M
+    known to be zero left out (and their fill-in kept), against numpy's solve
+    on random positive-definite matrices of that sparsity."""
+    from hopsim.mechanics.generate import _ldl_solve
+
+    rng = np.random.default_rng(n)
+    for _ in range(20):
+        zero = frozenset(
+            (i, j) for i in range(n) for j in range(i) if rng.random() < 0.5
+        )  # fmt: skip
+        M = rng.standard_normal((n, n))
+        M = M + M.T
+        for i, j in zero:
+            M[i, j] = M[j, i] = 0.0
+        M += np.diag(np.abs(M).sum(axis=1) + 0.1)  # diagonally dominant: positive definite
+        r = rng.standard_normal(n)
+        env = {f"e{k}": v for k, v in enumerate([*M[np.tril_indices(n)], *r])}
+        exec("\n".join(_ldl_solve(n, zero)), env)
+        a = np.array([env[f"a{i}"] for i in range(n)])
+        np.testing.assert_allclose(a, np.linalg.solve(M, r), rtol=1e-12, atol=1e-12)
+
+
+def test_fused_point_motion_equals_its_parts():
+    """``com_motion`` (q̈, J q̇ and J q̈ + J̇ q̇ of the ASLIP's COM from one
+    common-subexpression pass) equals ``accelerations``, ``com_velocity`` and
+    ``com_acceleration`` evaluated apart."""
+    from hopsim.models import ASLIP
+    from hopsim.models.generated import aslip_eqs as eqs
+
+    p = ASLIP().pack()
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q = (rng.uniform(0.6, 0.9), rng.uniform(-0.5, 0.5), rng.uniform(-0.3, 0.3))
+        qd = tuple(rng.standard_normal(3))
+        u = (rng.uniform(-500.0, 2000.0), rng.uniform(-50.0, 50.0))
+        qdd = eqs.accelerations(q, qd, p, u)
+        parts = (*qdd, *eqs.com_velocity(q, qd, p), *eqs.com_acceleration(q, qd, qdd, p))
+        np.testing.assert_allclose(eqs.com_motion(q, qd, p, u), parts, rtol=1e-13, atol=1e-12)
+
+
+def test_motion_points_must_be_declared():
+    from hopsim.mechanics.lagrange import LagrangianSpec
+
+    x = sp.Symbol("x", real=True)
+    with pytest.raises(ValueError, match="motion_points must be declared points"):
+        LagrangianSpec(
+            name="bad", source="test", spec="test", q=(x,), qd=(sp.Symbol("xd"),),
+            params=(m,), T=sp.S.Zero, V=sp.S.Zero, points={"a": (x, x)}, motion_points=("b",),
+        )  # fmt: skip

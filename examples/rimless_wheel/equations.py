@@ -296,7 +296,7 @@ def energy_grav(q, qd, p):
 @njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then
-    M factored (Cholesky, M positive definite) and solved numerically."""
+    M factored (L D Lᵀ, M positive definite) and solved numerically."""
     m = p[0]
     J = p[1]
     g = p[3]
@@ -312,18 +312,15 @@ def accelerations(q, qd, p, u):
     e6 = x0*math.sin(gamma)
     e7 = -x0*math.cos(gamma)
     e8 = u
-    c00 = math.sqrt(e0)
-    c10 = (e1) / c00
-    c11 = math.sqrt(e2 - c10 * c10)
-    c20 = (e3) / c00
-    c21 = (e4 - c20 * c10) / c11
-    c22 = math.sqrt(e5 - c20 * c20 - c21 * c21)
-    z0 = (e6) / c00
-    z1 = (e7 - c10 * z0) / c11
-    z2 = (e8 - c20 * z0 - c21 * z1) / c22
-    a2 = (z2) / c22
-    a1 = (z1 - c21 * a2) / c11
-    a0 = (z0 - c10 * a1 - c20 * a2) / c00
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    v2 = 1.0 / (e5)
+    z0 = e6
+    z1 = e7
+    z2 = e8
+    a2 = z2 * v2
+    a1 = z1 * v1
+    a0 = z0 * v0
     return (a0, a1, a2,)
 
 

@@ -17,7 +17,7 @@ and :func:`emit` writes them, after common-subexpression elimination
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
-(unrolled Cholesky) at run time, with no symbolic inverse and no allocation.
+(unrolled L D Lᵀ) at run time, with no symbolic inverse and no allocation.
 With ``variational=True`` the partials the variational equations need come
 with them: the forcing's
 Jacobians with the accelerations held (∂(B u − h)/∂q − (∂M/∂q) q̈ and
@@ -144,10 +144,15 @@ def _function(
     return "\n".join(lines)
 
 
-def _cholesky_solve(n: int) -> list[str]:
-    """Unrolled M a = r for symmetric positive-definite M by its Cholesky factor
-    M = C Cᵀ, computed numerically: the lower triangle of M is e0 ... (row by
-    row), then r. Returns the tuple a."""
+def _ldl_solve(n: int, zero: frozenset[tuple[int, int]] = frozenset()) -> list[str]:
+    """Unrolled M a = r for symmetric positive-definite M by M = L D Lᵀ (L unit
+    lower triangular), computed numerically with one reciprocal per pivot (no
+    square roots, n divisions: the short dependency chain keeps a stance
+    right-hand side cheap). ``zero``: entries (i, j), i > j, of M that are
+    identically zero; L's entries that stay zero through the factorisation
+    are left out, so no term waits on a pivot it does not need. The lower
+    triangle of M is e0 ... (row by row), then r. The lines end with a0 ...
+    a(n−1) bound, without a return."""
     m = {}
     k = 0
     for i in range(n):
@@ -155,22 +160,42 @@ def _cholesky_solve(n: int) -> list[str]:
             m[i, j] = f"e{k}"
             k += 1
     r = [f"e{k + i}" for i in range(n)]
+    nz: set[tuple[int, int]] = set()  # structurally nonzero entries of L below the diagonal
     out = []
-    for i in range(n):
-        for j in range(i + 1):
-            acc = " - ".join([m[i, j]] + [f"c{i}{t} * c{j}{t}" for t in range(j)])
-            if i == j:
-                out.append(f"c{i}{i} = math.sqrt({acc})")
-            else:
-                out.append(f"c{i}{j} = ({acc}) / c{j}{j}")
-    for i in range(n):  # C z = r
-        acc = " - ".join([r[i]] + [f"c{i}{t} * z{t}" for t in range(i)])
-        out.append(f"z{i} = ({acc}) / c{i}{i}")
-    for i in reversed(range(n)):  # Cᵀ a = z
-        acc = " - ".join([f"z{i}"] + [f"c{t}{i} * a{t}" for t in range(i + 1, n)])
-        out.append(f"a{i} = ({acc}) / c{i}{i}")
-    out.append(f"return ({', '.join(f'a{i}' for i in range(n))},)")
+    for i in range(n):  # w_ij = L_ij d_j, c_ij = L_ij, v_i = 1 / d_i
+        for j in range(i):
+            fill = [t for t in range(j) if (i, t) in nz and (j, t) in nz]
+            if (i, j) in zero and not fill:
+                continue
+            nz.add((i, j))
+            out.append(f"w{i}{j} = " + " - ".join([m[i, j]] + [f"w{i}{t} * c{j}{t}" for t in fill]))
+            out.append(f"c{i}{j} = w{i}{j} * v{j}")
+        acc = " - ".join([m[i, i]] + [f"w{i}{t} * c{i}{t}" for t in range(i) if (i, t) in nz])
+        out.append(f"v{i} = 1.0 / ({acc})")
+    for i in range(n):  # L z = r
+        acc = " - ".join([r[i]] + [f"c{i}{t} * z{t}" for t in range(i) if (i, t) in nz])
+        out.append(f"z{i} = {acc}")
+    for i in reversed(range(n)):  # D Lᵀ a = z
+        back = [f"c{t}{i} * a{t}" for t in range(i + 1, n) if (t, i) in nz]
+        out.append(f"a{i} = " + " - ".join([f"z{i} * v{i}", *back]))
     return out
+
+
+def _accelerations_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
+    """:func:`_ldl_solve` returning the tuple q̈."""
+    return [*_ldl_solve(n, zero), f"return ({', '.join(f'a{i}' for i in range(n))},)"]
+
+
+def _motion_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
+    """:func:`_ldl_solve`, then a point's J q̈ + J̇ q̇ from the next
+    expressions (J q̇, J row by row, J̇ q̇), returning (q̈, J q̇, J q̈ + J̇ q̇)."""
+    e = n * (n + 1) // 2 + n  # past M's lower triangle and the right-hand side
+    acc = [
+        " + ".join([f"e{e + 2 + 2 * n + r}"] + [f"e{e + 2 + r * n + j} * a{j}" for j in range(n)])
+        for r in range(2)
+    ]
+    qdd = ", ".join(f"a{i}" for i in range(n))
+    return [*_ldl_solve(n, zero), f"return ({qdd}, e{e}, e{e + 1}, {acc[0]}, {acc[1]},)"]
 
 
 def _acceleration_derivatives(
@@ -373,19 +398,35 @@ POINTS = {tuple(spec.points)!r}
     for name, e in spec.energies.items():
         funcs.append(_function(spec, f"energy_{name}", f"Energy part {name}.", [e], (), (Q, QD, P)))
     lower = [d.M[i, j] for i in range(n) for j in range(i + 1)]
+    zero = frozenset((i, j) for i in range(n) for j in range(i) if d.M[i, j] == 0)
     rhs = list(d.B * sp.Matrix(list(spec.inputs)) - d.h) if k else list(-d.h)
     funcs.append(
         _function(
             spec,
             "accelerations",
             "q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then\n"
-            "    M factored (Cholesky, M positive definite) and solved numerically.",
+            "    M factored (L D Lᵀ, M positive definite) and solved numerically.",
             lower + rhs,
             "tuple",
             (Q, QD, P, U),
-            tail=_cholesky_solve(n),
+            tail=_accelerations_tail(n, zero),
         )
     )
+    for name in spec.motion_points:
+        _, J, dJqd = d.points[name]
+        funcs.append(
+            _function(
+                spec,
+                f"{name}_motion",
+                f"(q̈, J q̇, J q̈ + J̇ q̇) of {name}, a tuple: :func:`accelerations`\n"
+                f"    and {name}'s velocity and acceleration from one common-subexpression pass\n"
+                "    (a right-hand side that needs all three evaluates each term once).",
+                lower + rhs + list(J * sp.Matrix(spec.qd)) + list(J) + list(dJqd),
+                "tuple",
+                (Q, QD, P, U),
+                tail=_motion_tail(n, zero),
+            )
+        )
     if spec.variational:
         funcs += _acceleration_derivatives(spec, d, rhs, qdd)
     for name, held in spec.contacts.items():

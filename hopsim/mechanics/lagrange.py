@@ -176,8 +176,17 @@ class LagrangianSpec:
     regenerate: str = ""
     # also emit the partials the variational equations need (acceleration_jacobians)
     variational: bool = False
+    # points whose velocity and acceleration are also emitted fused with the
+    # accelerations, as <name>_motion(q, qd, p, u) (a stance right-hand side)
+    motion_points: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        unknown = [pt for pt in self.motion_points if pt not in self.points]
+        if unknown:
+            raise ValueError(
+                f"{self.name}: motion_points must be declared points; "
+                f"unknown: {unknown}, declared: {', '.join(self.points)}"
+            )
         for name, held in self.contacts.items():
             unknown = [pt for pt in held if pt not in self.points]
             if unknown or not held:

@@ -49,6 +49,7 @@ def aslip() -> LagrangianSpec:
         points={"com": (x_cm, y_cm), "hip": (-leg * sp.sin(psi), leg * sp.cos(psi))},
         module="hopsim.models.generated.aslip_eqs",
         variational=True,
+        motion_points=("com",),
     )
 
 

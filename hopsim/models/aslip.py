@@ -224,20 +224,21 @@ def dynamics(mode, t, y, p, u, dy):
     """Flight: (3.3), ballistic COM, θ̈ = 0, the leg held (α̇_f = 0, (3.16)).
     Stance: (3.7)–(3.8) with u = (u1ᵃ, u2), and the COM slots from the
     kinematics (3.6): v = J q̇, a = J q̈ + J̇ q̇."""
-    dy[:] = 0.0
     dy[X] = y[DX]
     dy[Y] = y[DY]
     dy[TH] = y[DTH]
     if mode == FLIGHT:
+        dy[DX] = dy[DTH] = 0.0
         dy[DY] = -p[P_G]
+        dy[LEG] = dy[DLEG] = dy[PHI] = dy[DPHI] = 0.0
         return
     q, qd = stance_q(y)
-    qdd = stance_accelerations(y, p, u[0], u[1])
-    dy[X], dy[Y] = eqs.com_velocity(q, qd, p)
-    dy[DX], dy[DY] = eqs.com_acceleration(q, qd, qdd, p)
-    dy[DTH] = qdd[2]
-    dy[LEG], dy[DLEG] = qd[0], qdd[0]
-    dy[PHI], dy[DPHI] = qd[1], qdd[1]
+    ldd, phidd, thdd, dy[X], dy[Y], dy[DX], dy[DY] = eqs.com_motion(
+        q, qd, p, (leg_force(y, p, u[0]), u[1])
+    )
+    dy[DTH] = thdd
+    dy[LEG], dy[DLEG] = qd[0], ldd
+    dy[PHI], dy[DPHI] = qd[1], phidd
 
 
 @njit(cache=True, error_model="numpy")

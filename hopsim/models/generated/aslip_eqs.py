@@ -372,7 +372,7 @@ def hip_acceleration(q, qd, qdd, p):
 @njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then
-    M factored (Cholesky, M positive definite) and solved numerically."""
+    M factored (L D Lᵀ, M positive definite) and solved numerically."""
     l = q[0]
     phi = q[1]
     theta = q[2]
@@ -440,19 +440,119 @@ def accelerations(q, qd, p, u):
     e6 = (1/2)*m*(x29*(-2*x18 - 2*x19) + x37*(-2*x22 - 2*x23)) + u1 - x17*x3 - x26*(x20*x21 - x24*x25) - x34*(-x25*x33 - x30) - x42*(-x25*x39 + 2*x3*x38 - x41)
     e7 = u2 + x12*x17 - x26*(-x13*x20 - x24*x9 - x41) - x34*(-x33*x9 - x43) - x42*(2*l*x1*x37 - x13*x38 - x39*x9 - x43) + x5*(x29*(-thetad*x9 - x44) + x37*(thetad*x13 + x45))
     e8 = (1/2)*m*(x29*(2*thetad*x16 - x44) + x37*(2*x31 + x45)) - x15*x17 - x26*(x10*x24 + x14*x20 - x30 - x40) - x34*(x10*x29 + x10*x33) - x42*(x10*x39 + x13*x37 + x14*x38 - x43)
-    c00 = math.sqrt(e0)
-    c10 = (e1) / c00
-    c11 = math.sqrt(e2 - c10 * c10)
-    c20 = (e3) / c00
-    c21 = (e4 - c20 * c10) / c11
-    c22 = math.sqrt(e5 - c20 * c20 - c21 * c21)
-    z0 = (e6) / c00
-    z1 = (e7 - c10 * z0) / c11
-    z2 = (e8 - c20 * z0 - c21 * z1) / c22
-    a2 = (z2) / c22
-    a1 = (z1 - c21 * a2) / c11
-    a0 = (z0 - c10 * a1 - c20 * a2) / c00
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    w20 = e3
+    c20 = w20 * v0
+    w21 = e4
+    c21 = w21 * v1
+    v2 = 1.0 / (e5 - w20 * c20 - w21 * c21)
+    z0 = e6
+    z1 = e7
+    z2 = e8 - c20 * z0 - c21 * z1
+    a2 = z2 * v2
+    a1 = z1 * v1 - c21 * a2
+    a0 = z0 * v0 - c20 * a2
     return (a0, a1, a2,)
+
+
+@njit(cache=True, error_model="numpy")
+def com_motion(q, qd, p, u):
+    """(q̈, J q̇, J q̈ + J̇ q̇) of com, a tuple: :func:`accelerations`
+    and com's velocity and acceleration from one common-subexpression pass
+    (a right-hand side that needs all three evaluates each term once)."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    m = p[0]
+    J = p[1]
+    L = p[2]
+    g = p[3]
+    u1 = u[0]
+    u2 = u[1]
+    x0 = phi + theta
+    x1 = math.sin(x0)
+    x2 = 2*x1**2
+    x3 = math.cos(x0)
+    x4 = 2*x3**2
+    x5 = (1/2)*m
+    x6 = l**2
+    x7 = L*math.sin(theta)
+    x8 = l*x3
+    x9 = 2*x8
+    x10 = -2*x7 - x9
+    x11 = L*math.cos(theta)
+    x12 = l*x1
+    x13 = 2*x12
+    x14 = 2*x11 - x13
+    x15 = -x12
+    x16 = x11 + x15
+    x17 = -x7 - x8
+    x18 = g*m
+    x19 = phid*x1
+    x20 = thetad*x1
+    x21 = -x19 - x20
+    x22 = 2*x3
+    x23 = phid*x3
+    x24 = thetad*x3
+    x25 = -x23 - x24
+    x26 = 2*x1
+    x27 = ld*x5
+    x28 = ld*x3
+    x29 = phid*x12
+    x30 = thetad*x16 + x28 - x29
+    x31 = x26*x30
+    x32 = -thetad*x16
+    x33 = -x28 + x29
+    x34 = x32 + x33
+    x35 = thetad*x5
+    x36 = ld*x1
+    x37 = phid*x8 + x36
+    x38 = thetad*x17 - x37
+    x39 = -thetad*x8 - x37
+    x40 = thetad*x12 + x33
+    x41 = x22*x38
+    x42 = x31 + x41
+    x43 = phid*x5
+    x44 = x30*x9
+    x45 = phid*x9 + 2*x36
+    x46 = phid*x13 - 2*x28
+    e0 = x5*(x2 + x4)
+    e1 = 0
+    e2 = x5*(x2*x6 + x4*x6)
+    e3 = x5*(-x1*x10 + x14*x3)
+    e4 = x5*(-x10*x8 - x12*x14)
+    e5 = J + x5*(x10*x17 + x14*x16)
+    e6 = (1/2)*m*(x30*(-2*x19 - 2*x20) + x38*(-2*x23 - 2*x24)) + u1 - x18*x3 - x27*(x21*x22 - x25*x26) - x35*(-x26*x34 - x31) - x43*(-x26*x40 + 2*x3*x39 - x42)
+    e7 = u2 + x12*x18 - x27*(-x13*x21 - x25*x9 - x42) - x35*(-x34*x9 - x44) - x43*(2*l*x1*x38 - x13*x39 - x40*x9 - x44) + x5*(x30*(-thetad*x9 - x45) + x38*(thetad*x13 + x46))
+    e8 = (1/2)*m*(x30*(2*thetad*x17 - x45) + x38*(2*x32 + x46)) - x16*x18 - x27*(x10*x25 + x14*x21 - x31 - x41) - x35*(x10*x30 + x10*x34) - x43*(x10*x40 + x13*x38 + x14*x39 - x44)
+    e9 = x38
+    e10 = x30
+    e11 = -x1
+    e12 = -x8
+    e13 = x17
+    e14 = x3
+    e15 = x15
+    e16 = x16
+    e17 = ld*x25 + phid*x40 + thetad*x34
+    e18 = ld*x21 + phid*x39 + thetad*x38
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    w20 = e3
+    c20 = w20 * v0
+    w21 = e4
+    c21 = w21 * v1
+    v2 = 1.0 / (e5 - w20 * c20 - w21 * c21)
+    z0 = e6
+    z1 = e7
+    z2 = e8 - c20 * z0 - c21 * z1
+    a2 = z2 * v2
+    a1 = z1 * v1 - c21 * a2
+    a0 = z0 * v0 - c20 * a2
+    return (a0, a1, a2, e9, e10, e17 + e11 * a0 + e12 * a1 + e13 * a2, e18 + e14 * a0 + e15 * a1 + e16 * a2,)
 
 
 @njit(cache=True, error_model="numpy")

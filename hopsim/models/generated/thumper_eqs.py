@@ -1431,7 +1431,7 @@ def energy_gravity(q, qd, p):
 @njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then
-    M factored (Cholesky, M positive definite) and solved numerically."""
+    M factored (L D Lᵀ, M positive definite) and solved numerically."""
     q_LA = q[0]
     q_LS = q[1]
     q_mLS = q[2]
@@ -1684,39 +1684,44 @@ def accelerations(q, qd, p, u):
     e24 = -q_LAd*(x35*(x145*x67 + x146*x72 + x147) + x42*(x139*x74 + x141*x73 + x143) + x44*(x134*x75 + x135*x77 - x136 - x137)) - q_LSd*(x35*(x166*x67 + x170*x72 + x171) + x42*(x157*x74 + x161*x73 + x162) + x44*(x148*x75 + x149*x77 - x151 - x152)) - q_Tord*(x35*(x127*x72 + x128*(x195 + x32) + x132*x67 + x180*x67) + x42*(x110*x74 + x111*(x195 + x39) + x115*x73 + x178*x73) + x44*(x174*x75 + x175*x77 + x75*x97 + x94*(-x194 - x76))) + x35*(x128*x192 + x132*x193) + x42*(x111*x190 + x115*x191) + x44*(x188*x94 + x189*x97)
     e25 = -q_LAd*(x114*x42 + x131*x35 + x44*x96) - q_LSd*(x183*x44 + x185*x42 + x187*x35) - q_Tord*(x189*x44 + x191*x42 + x193*x35)
     e26 = -g*x0 - q_LAd*(x105*x42 + x122*x35 + x44*x91) - q_LSd*(x182*x44 + x184*x42 + x186*x35) - q_Tord*(x188*x44 + x190*x42 + x192*x35)
-    c00 = math.sqrt(e0)
-    c10 = (e1) / c00
-    c11 = math.sqrt(e2 - c10 * c10)
-    c20 = (e3) / c00
-    c21 = (e4 - c20 * c10) / c11
-    c22 = math.sqrt(e5 - c20 * c20 - c21 * c21)
-    c30 = (e6) / c00
-    c31 = (e7 - c30 * c10) / c11
-    c32 = (e8 - c30 * c20 - c31 * c21) / c22
-    c33 = math.sqrt(e9 - c30 * c30 - c31 * c31 - c32 * c32)
-    c40 = (e10) / c00
-    c41 = (e11 - c40 * c10) / c11
-    c42 = (e12 - c40 * c20 - c41 * c21) / c22
-    c43 = (e13 - c40 * c30 - c41 * c31 - c42 * c32) / c33
-    c44 = math.sqrt(e14 - c40 * c40 - c41 * c41 - c42 * c42 - c43 * c43)
-    c50 = (e15) / c00
-    c51 = (e16 - c50 * c10) / c11
-    c52 = (e17 - c50 * c20 - c51 * c21) / c22
-    c53 = (e18 - c50 * c30 - c51 * c31 - c52 * c32) / c33
-    c54 = (e19 - c50 * c40 - c51 * c41 - c52 * c42 - c53 * c43) / c44
-    c55 = math.sqrt(e20 - c50 * c50 - c51 * c51 - c52 * c52 - c53 * c53 - c54 * c54)
-    z0 = (e21) / c00
-    z1 = (e22 - c10 * z0) / c11
-    z2 = (e23 - c20 * z0 - c21 * z1) / c22
-    z3 = (e24 - c30 * z0 - c31 * z1 - c32 * z2) / c33
-    z4 = (e25 - c40 * z0 - c41 * z1 - c42 * z2 - c43 * z3) / c44
-    z5 = (e26 - c50 * z0 - c51 * z1 - c52 * z2 - c53 * z3 - c54 * z4) / c55
-    a5 = (z5) / c55
-    a4 = (z4 - c54 * a5) / c44
-    a3 = (z3 - c43 * a4 - c53 * a5) / c33
-    a2 = (z2 - c32 * a3 - c42 * a4 - c52 * a5) / c22
-    a1 = (z1 - c21 * a2 - c31 * a3 - c41 * a4 - c51 * a5) / c11
-    a0 = (z0 - c10 * a1 - c20 * a2 - c30 * a3 - c40 * a4 - c50 * a5) / c00
+    v0 = 1.0 / (e0)
+    w10 = e1
+    c10 = w10 * v0
+    v1 = 1.0 / (e2 - w10 * c10)
+    v2 = 1.0 / (e5)
+    w30 = e6
+    c30 = w30 * v0
+    w31 = e7 - w30 * c10
+    c31 = w31 * v1
+    v3 = 1.0 / (e9 - w30 * c30 - w31 * c31)
+    w40 = e10
+    c40 = w40 * v0
+    w41 = e11 - w40 * c10
+    c41 = w41 * v1
+    w43 = e13 - w40 * c30 - w41 * c31
+    c43 = w43 * v3
+    v4 = 1.0 / (e14 - w40 * c40 - w41 * c41 - w43 * c43)
+    w50 = e15
+    c50 = w50 * v0
+    w51 = e16 - w50 * c10
+    c51 = w51 * v1
+    w53 = e18 - w50 * c30 - w51 * c31
+    c53 = w53 * v3
+    w54 = e19 - w50 * c40 - w51 * c41 - w53 * c43
+    c54 = w54 * v4
+    v5 = 1.0 / (e20 - w50 * c50 - w51 * c51 - w53 * c53 - w54 * c54)
+    z0 = e21
+    z1 = e22 - c10 * z0
+    z2 = e23
+    z3 = e24 - c30 * z0 - c31 * z1
+    z4 = e25 - c40 * z0 - c41 * z1 - c43 * z3
+    z5 = e26 - c50 * z0 - c51 * z1 - c53 * z3 - c54 * z4
+    a5 = z5 * v5
+    a4 = z4 * v4 - c54 * a5
+    a3 = z3 * v3 - c43 * a4 - c53 * a5
+    a2 = z2 * v2
+    a1 = z1 * v1 - c31 * a3 - c41 * a4 - c51 * a5
+    a0 = z0 * v0 - c10 * a1 - c30 * a3 - c40 * a4 - c50 * a5
     return (a0, a1, a2, a3, a4, a5,)
 
 
