@@ -29,7 +29,7 @@ parameters of the map; by default the controller's starting values).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -46,6 +46,7 @@ if TYPE_CHECKING:
     from ..models.base import Model
 
 RETURNED = Outcome(Status.COMPLETED, "returned to the section")
+_COMPLETED = int(Status.COMPLETED)
 
 
 def parameter_index(model: Model, name: str) -> int:
@@ -78,16 +79,16 @@ def observing_guards(model: Model, sec: Section) -> tuple[str, ...]:
 
 def stride_outcome(status: int, t: float, section: str) -> Outcome:
     """The outcome of a stride that ended with ``status`` at time ``t``."""
-    if status == Status.COMPLETED:
+    if status == _COMPLETED:
         return RETURNED
     status = Status(status)
     reason = f"{status.name.lower()} before returning to {section} (t = {t:.6g} s)"
     return Outcome(status, f"{reason}; {REMEDY[status]}")
 
 
-@dataclass(frozen=True)
-class MapResult:
-    """P(x): the next reduced point, the return time and how the stride ended."""
+class MapResult(NamedTuple):
+    """P(x): the next reduced point, the return time and how the stride ended
+    (a named tuple: cheap to build on every call)."""
 
     x: np.ndarray
     T: float
@@ -165,7 +166,7 @@ class ReturnMap:
         check_positive("t_max", self.t_max)
         names = model.state_names
         self.inputs = tuple(inputs)
-        set_p, set_y = self._resolve_inputs()
+        self._set_p, self._set_y = set_p, set_y = self._resolve_inputs()
         tie_y = [names.index(c) for c in sec.tied]
         tie_p = [parameter_index(model, v) for v in sec.tied.values()]
         self.event_update = system.on_event is not no_update
@@ -196,6 +197,7 @@ class ReturnMap:
                 "AFTER": bool(sec.after),
                 "LIFT": sec.complete is None,
                 "EVENT_UPDATE": self.event_update,
+                "BOUND": STATE_BOUND,
             },
         )
         # the lift of every point of a section without a complete function
@@ -228,10 +230,9 @@ class ReturnMap:
     def input_values(self) -> np.ndarray:
         """β of the map's own parameters and fixed coordinates (the inputs'
         values when none are given)."""
-        set_p, set_y = self._resolve_inputs()
         y = self._y_fixed if self._y_fixed is not None else None
         out = []
-        for name, ip, iy in zip(self.inputs, set_p, set_y, strict=True):
+        for name, ip, iy in zip(self.inputs, self._set_p, self._set_y, strict=True):
             if ip >= 0:
                 out.append(self.p[ip])
             else:
@@ -261,6 +262,8 @@ class ReturnMap:
     def _inputs(self, B: np.ndarray | None, n: int) -> np.ndarray:
         m = len(self.inputs)
         if B is None:
+            if not m:
+                return np.empty((n, 0))
             return np.ascontiguousarray(np.tile(self.input_values(), (n, 1)).reshape(n, m))
         B = np.ascontiguousarray(np.atleast_2d(np.asarray(B, dtype=float)))
         if B.shape != (n, m):
@@ -281,22 +284,29 @@ class ReturnMap:
         X = np.ascontiguousarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != len(self.coords):
             raise self.section.shape_error(X.shape[1:] if X.ndim == 2 else X.shape)
-        bad = ~(np.abs(X) <= STATE_BOUND)  # also NaN
-        if bad.any():
-            i = int(np.flatnonzero(bad.any(axis=1))[0])
-            check_state(X[i], self.coords, f"reduced point on section {self.section.name!r}")
         n = len(X)
         Bn = self._inputs(B, n)
         if self._y_fixed is not None:  # every point lifts to the same fixed values
             Y_lift = self._y_fixed[None, :]
         else:
+            bad = ~(np.abs(X) <= STATE_BOUND)  # also NaN; checked before the lift in Python
+            if bad.any():
+                self._reject(X, int(np.flatnonzero(bad.any(axis=1))[0]))
             rows = [self.lift(x, None if B is None else b) for x, b in zip(X, Bn, strict=True)]
             Y_lift = np.array(rows).reshape(n, self.model.system.n)
         X1, T = np.empty_like(X), np.empty(n)
         ST, Y = np.empty(n, np.int64), np.empty((n, self.model.system.n))
         P = self.p[None, :]
-        self._compiled.batch_map(X, Bn, Y_lift, P, self.t_max, self.rtol, self.atol, X1, T, ST, Y)
+        bad = self._compiled.batch_map(
+            X, Bn, Y_lift, P, self.t_max, self.rtol, self.atol, X1, T, ST, Y
+        )
+        if bad >= 0:  # checked in compiled code before any stride runs
+            self._reject(X, bad)
         return X1, T, ST, Y
+
+    def _reject(self, X: np.ndarray, i: int) -> None:
+        """Raise the error that row ``i`` of ``X`` is out of bounds or not finite."""
+        check_state(X[i], self.coords, f"reduced point on section {self.section.name!r}")
 
     def __call__(self, x: np.ndarray, beta: np.ndarray | None = None) -> MapResult:
         """P(x) (or P(x, β) with the event inputs ``beta``)."""

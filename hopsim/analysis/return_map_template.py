@@ -19,7 +19,8 @@ coordinate it sets; −1 for none), ``TIE_Y`` and ``TIE_P`` (tied coordinates:
 the state slot set from the parameter slot), ``EVENT_UPDATE`` (the model
 updates at events: the lift applies the update of the section event ``STOP``
 — the ``UPDATE`` function — and the stride ends on the state after the
-event's ``RESET`` but before that update), ``N`` (state size), ``CACHE``.
+event's ``RESET`` but before that update), ``N`` (state size), ``BOUND``
+(largest |reduced coordinate|), ``CACHE``.
 """
 
 import math
@@ -34,6 +35,7 @@ SECTION_MAP = UPDATE = RESET = None
 MODE0 = STOP = N = 0
 IDX = IS_ANGLE = SET_P = SET_Y = TIE_Y = TIE_P = None
 AFTER = LIFT = EVENT_UPDATE = False
+BOUND = 0.0
 CACHE = False
 # --- end of bindings
 
@@ -46,8 +48,15 @@ def batch_map(X, B, Y_lift, P, t_max, rtol, atol, X1, T, ST, Y):
     ``Y_lift``: the lift of each point, or one row shared by all (the
     section's fixed values); with ``LIFT`` its reduced coordinates are
     overwritten by the point's. ``P``: the parameter array (one row shared
-    by all, or one per point; the inputs overwrite their slots)."""
+    by all, or one per point; the inputs overwrite their slots).
+
+    Returns −1, or the first row with a coordinate not finite or beyond
+    ±``BOUND`` (then no stride runs)."""
     d, shared, shared_p = IDX.shape[0], Y_lift.shape[0] == 1, P.shape[0] == 1
+    for i in range(X.shape[0]):
+        for j in range(d):
+            if not abs(X[i, j]) <= BOUND:  # also NaN
+                return i
     for i in range(X.shape[0]):
         y0 = Y_lift[0 if shared else i].copy()
         q = P[0 if shared_p else i].copy()
@@ -77,3 +86,4 @@ def batch_map(X, B, Y_lift, P, t_max, rtol, atol, X1, T, ST, Y):
             X1[i, j] = v
         ST[i], T[i] = status, t
         Y[i] = y
+    return -1
