@@ -4,11 +4,12 @@ The passive ASLIP of Poulakakis (2009) Table 4.1 from apex states at 1.8–2.4
 m/s (torso upright, toe 5 cm above the ground), one stride each to the next
 apex, rtol = 1e-11, atol = 1e-12 on both paths: :class:`ReturnMap` (compiled
 event loop, closed-form flight, generated stance equations) and scipy's
-solve_ivp through the reference engine. The table gives the median time per
-map and the ratio; the results go to bench/results/aslip_map.json with the date
-and the machine.
+solve_ivp through the reference engine. Each path maps all points in turn
+(warm, as a fixed-point search or a basin calls it), in three rounds; the
+table gives each path's best median time per map and the ratio; the results
+go to bench/results/aslip_map.json with the date and the machine.
 
-    python bench/bench_aslip_map.py [--maps 50]
+    python bench/bench_aslip_map.py [--maps 50] [--rounds 3]
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from hopsim.models.aslip import ASLIP
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--maps", type=int, default=50, help="maps per path")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds of both paths")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     args = ap.parse_args()
 
@@ -47,8 +49,11 @@ def main() -> None:
         )  # fmt: skip
         return sec.reduce(model.state_names, tr.events[-1].y_after, reference=x)
 
-    t_c, x_c = time_each(lambda x: rm(x).x, points)
-    t_r, x_r = time_each(reference, points)
+    rounds = [
+        (time_each(lambda x: rm(x).x, points), time_each(reference, points))
+        for _ in range(args.rounds)
+    ]
+    (t_c, x_c), (t_r, x_r) = (min((r[k] for r in rounds), key=lambda m: m[0]) for k in (0, 1))
     diff = float(np.max(np.abs(np.array(x_c) - np.array(x_r))))
     print(f"aslip apex -> apex map, {args.maps} maps each, rtol={RTOL}, atol={ATOL}")
     print(f"compiled ReturnMap      {t_c * 1e6:10.1f} µs")
@@ -59,6 +64,7 @@ def main() -> None:
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
         "maps": args.maps,
+        "rounds": args.rounds,
         "rtol": RTOL,
         "atol": ATOL,
         "median_us": {"compiled": t_c * 1e6, "reference": t_r * 1e6},
