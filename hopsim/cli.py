@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import logging
 import os
 import sys
@@ -120,6 +121,16 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+def run() -> None:
+    """The ``hopsim`` console command: :func:`main`, then exit with its code
+    without the interpreter's final garbage collection, which with numba's
+    and pyarrow's objects loaded takes a few tenths of a second after the work
+    is done (every file is closed by then: the objects are left to the OS)."""
+    code = main()
+    gc.freeze()
+    sys.exit(code)
+
+
 def _drop_stdout() -> None:
     """The reader of our output closed it (``hopsim list | head``): point stdout
     at /dev/null so that Python's final flush raises nothing, and exit quietly."""
@@ -128,4 +139,4 @@ def _drop_stdout() -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -11,7 +11,9 @@ the command nothing.
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
+import gc
 import importlib
 import multiprocessing
 import os
@@ -23,9 +25,13 @@ from .params import ParameterError
 _early: dict[tuple[int, str], cf.ProcessPoolExecutor] = {}  # started by start_early
 
 
-def _watch_parent(parent: int) -> None:
+def _worker_init(parent: int) -> None:
     """Worker initializer: exit when the process that started the pool is gone
-    (killed), so that no orphaned worker keeps computing."""
+    (killed), so that no orphaned worker keeps computing; and at exit skip the
+    interpreter's final garbage collection (a few tenths of a second with
+    numba loaded, which the pool's owner would wait for: a worker's results
+    have been sent by then)."""
+    atexit.register(gc.freeze)
 
     def watch() -> None:
         while True:
@@ -40,7 +46,7 @@ def _new_pool(workers: int, context: str) -> cf.ProcessPoolExecutor:
     if context not in ("spawn", "forkserver"):
         raise ParameterError(f"start method must be 'spawn' or 'forkserver', got {context!r}")
     ctx = multiprocessing.get_context(context)
-    init = _watch_parent if context == "spawn" else None
+    init = _worker_init if context == "spawn" else None
     return cf.ProcessPoolExecutor(
         max_workers=workers, mp_context=ctx, initializer=init, initargs=(os.getpid(),)
     )

@@ -184,11 +184,17 @@ def test_malformed_scenario_names_the_key():
 
 
 def test_console_script_exit_code():
+    """The console command (cli.run: main, then an exit without the final
+    garbage collection) exits with main's code and its output flushed."""
     proc = subprocess.run(
         [sys.executable, "-m", "hopsim.cli", "run", "nope"], capture_output=True, text=True
     )
     assert proc.returncode == 2
     assert "unknown scenario 'nope'" in proc.stderr
+    proc = subprocess.run(
+        [sys.executable, "-m", "hopsim.cli", "list"], capture_output=True, text=True
+    )
+    assert proc.returncode == 0 and "slip-stable" in proc.stdout
 
 
 def test_list_imports_no_model_numba_or_scipy():
