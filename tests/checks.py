@@ -1,4 +1,5 @@
-"""Comparisons shared by the tests that hold numerics against sympy derivations."""
+"""Comparisons shared by the tests that hold numerics against sympy derivations
+or against finite differences."""
 
 from __future__ import annotations
 
@@ -17,3 +18,21 @@ def is_zero(expr) -> bool:
     """A sympy expression or matrix that simplifies to zero."""
     e = sp.Matrix([expr]) if not isinstance(expr, sp.MatrixBase) else expr
     return sp.simplify(e) == sp.zeros(*e.shape)
+
+
+def central(fun, x, h: float = 1e-6) -> np.ndarray:
+    """∂fun/∂x by central differences, column by column, the step h scaled by
+    max(1, |x_j|); ``fun`` may return a number, a tuple or an array."""
+    x = np.asarray(x, dtype=float)
+    cols = []
+    for j in range(x.size):
+        e = np.zeros(x.size)
+        e[j] = h * max(1.0, abs(x[j]))
+        cols.append(
+            (
+                np.atleast_1d(np.asarray(fun(x + e), float))
+                - np.atleast_1d(np.asarray(fun(x - e), float))
+            )
+            / (2.0 * e[j])
+        )
+    return np.array(cols).T

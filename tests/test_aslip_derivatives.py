@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 import pytest
+from checks import central
 
 from hopsim.analysis.return_map import ReturnMap
 from hopsim.analysis.stability import jacobian
@@ -17,18 +18,7 @@ from hopsim.analysis.variational import exact_jacobian
 from hopsim.models import aslip as a
 from hopsim.models.aslip import ASLIP
 
-H = 1e-6
 SMOOTH = {"J": 10.0, "L": 0.05, "mu_s": 5.0}  # as tests/test_aslip.py: several strides
-
-
-def central(f, y):
-    """∂f/∂y by central differences, column by column."""
-    cols = []
-    for j in range(y.size):
-        e = np.zeros(y.size)
-        e[j] = H * max(1.0, abs(y[j]))
-        cols.append((np.atleast_1d(f(y + e)) - np.atleast_1d(f(y - e))) / (2 * e[j]))
-    return np.array(cols).T
 
 
 def close(exact, fd):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from checks import central
 
 from hopsim import BodySLIP, PitchingSLIP, simulate
 from hopsim.analysis import ReturnMap, find_fixed_point, jacobian
@@ -29,15 +30,6 @@ GAITS = {
                                      "alphad": -44.1199}),
     "body-slip": (BodySLIP, {"xd_c": 8.6373, "z_c": 0.2303, "alpha": np.pi, "alphad": -28.9829}),
 }  # fmt: skip
-
-
-def central(fun, v, h=1e-6):
-    cols = []
-    for j in range(len(v)):
-        e = np.zeros(len(v))
-        e[j] = h * max(1.0, abs(v[j]))
-        cols.append((np.asarray(fun(v + e)) - np.asarray(fun(v - e))) / (2.0 * e[j]))
-    return np.array(cols).T
 
 
 def stance_state(p):

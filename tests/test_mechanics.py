@@ -8,6 +8,7 @@ import sys
 import numpy as np
 import pytest
 import sympy as sp
+from checks import central, is_zero
 from sympy.physics.mechanics import LagrangesMethod, dynamicsymbols
 
 from hopsim.mechanics import (
@@ -21,10 +22,6 @@ from hopsim.mechanics import (
 )
 
 m, ell, g, k, c, F0, w = sp.symbols("m l g k c F0 omega", positive=True)
-
-
-def is_zero(expr) -> bool:
-    return sp.simplify(sp.Matrix(expr)) == sp.zeros(*sp.Matrix(expr).shape)
 
 
 # ------------------------------------------------------------------ Euler–Lagrange
@@ -238,16 +235,6 @@ def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
     np.testing.assert_allclose(mod.mass_position(qn, p), [1.3 * np.cos(0.4), 1.3 * np.sin(0.4)])
 
 
-def _central(f, x, h):
-    """Central differences of the tuple-valued ``f`` at ``x``, column by column."""
-    cols = []
-    for j in range(len(x)):
-        e = np.zeros(len(x))
-        e[j] = h * max(1.0, abs(x[j]))
-        cols.append((np.array(f(x + e)) - np.array(f(x - e))) / (2 * e[j]))
-    return np.array(cols).T
-
-
 def test_acceleration_jacobians_match_central_differences():
     """∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂u of the ASLIP's generated stance (what the
     variational equations need, solved numerically from the symbolic partials)
@@ -264,9 +251,9 @@ def test_acceleration_jacobians_match_central_differences():
         qd, u = rng.standard_normal(n), tuple(100.0 * rng.standard_normal(k))
         dq, dqd, du = eqs.acceleration_jacobians(q, qd, p, u)
         h = 1e-6
-        fd_q = _central(lambda v, qd=qd, u=u: eqs.accelerations(v, qd, p, u), q, h)
-        fd_qd = _central(lambda v, q=q, u=u: eqs.accelerations(q, v, p, u), qd, h)
-        fd_u = _central(lambda v, q=q, qd=qd: eqs.accelerations(q, qd, p, tuple(v)), np.array(u), h)
+        fd_q = central(lambda v, qd=qd, u=u: eqs.accelerations(v, qd, p, u), q, h)
+        fd_qd = central(lambda v, q=q, u=u: eqs.accelerations(q, v, p, u), qd, h)
+        fd_u = central(lambda v, q=q, qd=qd: eqs.accelerations(q, qd, p, tuple(v)), np.array(u), h)
         for exact, fd in ((dq, fd_q), (dqd, fd_qd), (du, fd_u)):
             scale = max(1.0, np.abs(fd).max())
             np.testing.assert_allclose(exact, fd, atol=1e-6 * scale)
