@@ -13,13 +13,13 @@ stride and the ratios; the results go to bench/results/thumper_stride.json.
 
 Why the ratio is far below the SLIP's (~170×): the stride takes only ~17
 DOP853 steps (3 in the smooth flight), so scipy's cost is its per-step
-overhead (~180 µs a step, its Python), while the compiled cost is 12
-evaluations a step of the 6-DOF constrained vector field (the generated M(q)
-and h(q, q̇), ~0.25 µs each, the toe Jacobian and Ė q̇, the multiplier
-solve: ~0.8 µs) plus the guards that solve for multipliers (stop, contact,
-friction). The reference calls the same compiled vector field, so its
-per-evaluation cost is the compiled cost plus scipy's (~12 µs); their ratio
-cannot exceed ~15 unless that evaluation gets cheaper.
+overhead (~130 µs a step: ~10 µs of its Python per evaluation), while the
+compiled cost is 12 evaluations a step of the phase's generated equations
+(4 or 5 DOF in reduced coordinates, ~0.3 µs each) plus the guards that need
+the phase's multipliers (stop torque, ground reaction: one evaluation each).
+The reference calls the same compiled vector field, so a cheaper evaluation
+speeds both paths; their ratio is bounded by about (12 × 10 µs) / (12 × 0.3
+µs + the guards) ≈ 30.
 
     python bench/bench_thumper_stride.py [--strides 20]
 """

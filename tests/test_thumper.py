@@ -87,8 +87,11 @@ def test_stance_ground_reaction_is_corrected_5_57(model, p):
 
 @pytest.mark.parametrize("mode", [dyn.FLIGHT, dyn.STANCE])
 def test_the_multiplier_system_equals_the_whole_block_solve(model, p, mode):
-    """kkt_solve (Cholesky of M and the k × k Schur complement) gives the
-    solution of the whole (6 + k)-system [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇)."""
+    """The phase's own equations (its Lagrangian with the constraint
+    substituted, generated in reduced coordinates) give the solution of the
+    whole (6 + k)-system [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇) of the full
+    model, solved here by numpy: q̈ and the multipliers (stop torque, ground
+    reaction)."""
     q, qd = random_state(model, p)
     u = np.array([3.0, -5.0])
     qdd, lam = dyn.constrained(mode, q, qd, p, tuple(u))

@@ -53,7 +53,7 @@ def aslip() -> LagrangianSpec:
     )
 
 
-def thumper() -> LagrangianSpec:
+def _thumper_bodies() -> dict:
     """Thumper's unconstrained model, Poulakakis (2009) §5.3.1, (5.6)–(5.15),
     in q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm, y_cm) with the conventions of
     THUMPER.md §1: angles clockwise-positive from the vertical, u(a) =
@@ -70,7 +70,10 @@ def thumper() -> LagrangianSpec:
     (5.4), (5.10)–(5.11); the spring is unilateral (θ_B ≤ 0), which the model's
     phases enforce (stopper impact at θ_B = 0), not the Lagrangian. Inputs
     (5.14): u_LA through the rigid leg-angle path, n_LA u_LA on q_LA; u_LS on the
-    motor shaft q_mLS."""
+    motor shaft q_mLS.
+
+    Returns the symbols, the energy parts and the points, for the full model
+    and the two phase models built from it."""
     qla, qls, qmls, qtor, xcm, ycm = q = sp.symbols("q_LA q_LS q_mLS q_Tor x_cm y_cm", real=True)
     qd = sp.symbols("q_LAd q_LSd q_mLSd q_Tord x_cmd y_cmd", real=True)
     qlad, qlsd, qmlsd, qtord, _xcmd, _ycmd = qd
@@ -112,34 +115,116 @@ def thumper() -> LagrangianSpec:
     )
     k_tr = (j_la * qlad**2 + j_ls * qlsd**2 + j_mls * qmlsd**2) / 2  # (B.3)
     theta_b = mu1 * qls - mu2 * qmls  # (5.4)
-    v_spring = k_t * theta_b**2 / 2  # (5.5)
-    v_grav = m * g * ycm
-    return LagrangianSpec(
-        name="thumper",
-        source="Poulakakis (2009) §5.3.1, eq. (5.6)-(5.15) with (5.1)-(5.5), App. B",
-        spec="hopsim.mechanics.specs.thumper",
-        q=q,
-        qd=qd,
-        params=params,
-        T=k_torso + k_links + k_tr,
-        V=v_grav + v_spring,
-        inputs=inputs,
-        Q=(n_la * u_la, sp.S.Zero, u_ls, sp.S.Zero, sp.S.Zero, sp.S.Zero),
-        points={
+    return {
+        "q": q,
+        "qd": qd,
+        "params": params,
+        "inputs": inputs,
+        "Q": (n_la * u_la, sp.S.Zero, u_ls, sp.S.Zero, sp.S.Zero, sp.S.Zero),
+        "energies": {
+            "torso": k_torso,
+            "links": k_links,
+            "transmission": k_tr,
+            "spring": k_t * theta_b**2 / 2,  # (5.5)
+            "gravity": m * g * ycm,
+        },
+        "points": {
             "toe": tuple(hip + r_toe),
             "hip": tuple(hip),
             "knee": tuple(hip + r_knee),
             "torso": tuple(hip + r_tor),
         },
+    }
+
+
+def _energy(b: dict, kind: str) -> sp.Expr:
+    names = ("torso", "links", "transmission") if kind == "T" else ("spring", "gravity")
+    return sum((b["energies"][n] for n in names), sp.S.Zero)
+
+
+def thumper() -> LagrangianSpec:
+    """Thumper's unconstrained 6-DOF model (:func:`_thumper_bodies`): the
+    impacts and the phase constraints are solved on it."""
+    b = _thumper_bodies()
+    return LagrangianSpec(
+        name="thumper",
+        source="Poulakakis (2009) §5.3.1, eq. (5.6)-(5.15) with (5.1)-(5.5), App. B",
+        spec="hopsim.mechanics.specs.thumper",
+        q=b["q"],
+        qd=b["qd"],
+        params=b["params"],
+        T=_energy(b, "T"),
+        V=_energy(b, "V"),
+        inputs=b["inputs"],
+        Q=b["Q"],
+        points=b["points"],
         module="hopsim.models.generated.thumper_eqs",
-        energies={
-            "torso": k_torso,
-            "links": k_links,
-            "transmission": k_tr,
-            "spring": v_spring,
-            "gravity": v_grav,
-        },
+        energies=b["energies"],
     )
 
 
-SPECS = {"aslip": aslip, "thumper": thumper}
+def thumper_flight() -> LagrangianSpec:
+    """Thumper in flight, Poulakakis (2009) §5.3.2, (5.16)–(5.33): the spring
+    locked on its stop, θ_B = 0, i.e. q_mLS = μ q_LS with μ = μ1/μ2 (5.18),
+    substituted into the full Lagrangian; 5 DOF r = (q_LA, q_LS, q_Tor, x_cm,
+    y_cm). The inputs' generalized forces follow by virtual work: u_LS acts on
+    q_mLS = μ q_LS, so on q_LS with μ u_LS."""
+    b = _thumper_bodies()
+    qla, qls, qmls, qtor, xcm, ycm = b["q"]
+    qlad, qlsd, qmlsd, qtord, xcmd, ycmd = b["qd"]
+    mu1, mu2 = b["params"][14:16]
+    lock = {qmls: mu1 / mu2 * qls, qmlsd: mu1 / mu2 * qlsd}
+    n_la_u_la, _, u_ls, *_ = b["Q"]
+    return LagrangianSpec(
+        name="thumper_flight",
+        source="Poulakakis (2009) §5.3.2, eq. (5.16)-(5.33): the full model with (5.18)",
+        spec="hopsim.mechanics.specs.thumper_flight",
+        q=(qla, qls, qtor, xcm, ycm),
+        qd=(qlad, qlsd, qtord, xcmd, ycmd),
+        params=b["params"],
+        T=_energy(b, "T").subs(lock),
+        V=_energy(b, "V").subs(lock),
+        inputs=b["inputs"],
+        Q=(n_la_u_la, mu1 / mu2 * u_ls, sp.S.Zero, sp.S.Zero, sp.S.Zero),
+        module="hopsim.models.generated.thumper_flight_eqs",
+    )
+
+
+def thumper_stance() -> LagrangianSpec:
+    """Thumper in stance, Poulakakis (2009) §5.3.3, (5.34)–(5.60): the toe
+    pinned at the origin, so (x_cm, y_cm) = (x_cm, y_cm) − p_toe(q_e), a
+    function of q_s = (q_LA, q_LS, q_mLS, q_Tor) alone, substituted into the
+    full Lagrangian; 4 DOF. Point ``com``: the centre of mass relative to the
+    toe (its acceleration gives the ground reaction m (ẍ_cm, ÿ_cm + g), the
+    corrected (5.57))."""
+    b = _thumper_bodies()
+    q, qd = b["q"], b["qd"]
+    qs, qsd = q[:4], qd[:4]
+    xcm, ycm = q[4:]
+    toe = b["points"]["toe"]
+    com = (xcm - toe[0], ycm - toe[1])  # independent of (x_cm, y_cm): toe = (x_cm, y_cm) + f(q_s)
+    com_rate = [total_derivative(c, qs, qsd, (0,) * 4) for c in com]
+    pinned = {q[4]: com[0], q[5]: com[1], qd[4]: com_rate[0], qd[5]: com_rate[1]}
+    return LagrangianSpec(
+        name="thumper_stance",
+        source="Poulakakis (2009) §5.3.3, eq. (5.34)-(5.60): the full model with the toe pinned",
+        spec="hopsim.mechanics.specs.thumper_stance",
+        q=qs,
+        qd=qsd,
+        params=b["params"],
+        T=_energy(b, "T").subs(pinned),
+        V=_energy(b, "V").subs(pinned),
+        inputs=b["inputs"],
+        Q=b["Q"][:4],
+        points={"com": com},
+        module="hopsim.models.generated.thumper_stance_eqs",
+        motion_points=("com",),
+    )
+
+
+SPECS = {
+    "aslip": aslip,
+    "thumper": thumper,
+    "thumper_flight": thumper_flight,
+    "thumper_stance": thumper_stance,
+}

@@ -10,11 +10,12 @@ M(q), h(q, q̇), B (:mod:`..generated.thumper_eqs`)
     [ M  −Eᵀ ] [ q̈ ]   [ B u − h ]
     [ E   0  ] [ λ  ] = [ −Ė q̇   ],
 
-solved numerically, no symbolic inverse (:func:`kkt_solve`): M is positive
-definite, so with its Cholesky factor q̈ = M⁻¹ (B u − h) + M⁻¹ Eᵀ λ and λ from
-the k × k system (E M⁻¹ Eᵀ) λ = −Ė q̇ − E M⁻¹ (B u − h) (k = 1 or 2; an
-elimination of the whole (6 + k)-system cost three times as much per
-evaluation). This is the reduced model of P written in the full coordinates:
+The phases solve it through their own Lagrangians instead (:func:`constrained`):
+the constraint substituted into the full one and generated in the phase's
+reduced coordinates, so a phase's right-hand side is straight-line code
+with no multiplier system (three to four times cheaper than the numerical
+solve of the block system above, which the impacts keep: :func:`kkt_solve`).
+This is the reduced model of P written in the full coordinates:
 
 * flight (5.16)–(5.33): the spring locked at θ_B = 0, q_mLS = μ q_LS with
   μ = μ1/μ2, E_f = [0 −μ 1 0 0 0] (5.18), (5.78); 5 DOF. λ is the stop's
@@ -46,6 +47,8 @@ import numpy as np
 from numba import njit
 
 from ..generated import thumper_eqs as eqs
+from ..generated import thumper_flight_eqs as flight_eqs
+from ..generated import thumper_stance_eqs as stance_eqs
 
 N_Q = 6
 Q_LA, Q_LS, Q_MLS, Q_TOR, X_CM, Y_CM = range(N_Q)
@@ -62,11 +65,13 @@ STATE_NAMES = (
     "chk_toe_rate",
 )
 N_EQ = len(eqs.PARAMETERS)  # the generated module's parameters come first
-P_MU1, P_MU2, P_G = 14, 15, 17
+P_M_TOR, P_M_TH, P_M_SH, P_J_MLS, P_K_T, P_MU1, P_MU2, P_G = 0, 3, 6, 12, 13, 14, 15, 17
 P_MU_S, P_ULA_MAX, P_ULS_MAX = N_EQ, N_EQ + 1, N_EQ + 2
 N_P = N_EQ + 3
 assert eqs.PARAMETERS[P_MU1] == "mu1" and eqs.PARAMETERS[P_MU2] == "mu2"
-assert eqs.PARAMETERS[P_G] == "g"
+assert eqs.PARAMETERS[P_G] == "g" and eqs.PARAMETERS[P_J_MLS] == "J_mLS"
+assert eqs.PARAMETERS[P_K_T] == "k_T" and eqs.PARAMETERS[P_M_SH] == "m_Sh"
+assert flight_eqs.PARAMETERS == stance_eqs.PARAMETERS == eqs.PARAMETERS
 
 FLIGHT, STANCE = 0, 1
 NO_INPUT = (0.0, 0.0)
@@ -142,21 +147,37 @@ def kkt_solve(M, rhs, E, e_rhs):
 
 @njit(cache=True, error_model="numpy")
 def constrained(mode, q, qd, p, u):
-    """(q̈, λ) of the phase ``mode``: the multiplier system of the module
-    docstring. Flight: λ (1) the locked spring's torque on the motor shaft;
-    stance: λ (2) the ground reaction (F^T, F^N) on the toe."""
-    B = eqs.input_matrix(q, p)
-    rhs = eqs.bias(q, qd, p)
-    for i in range(N_Q):
-        rhs[i] = B[i, 0] * u[0] + B[i, 1] * u[1] - rhs[i]
+    """(q̈, λ) of the phase ``mode``, the multiplier system of the module
+    docstring solved through each phase's own Lagrangian (generated in its
+    reduced coordinates, :mod:`..generated.thumper_flight_eqs` and
+    :mod:`..generated.thumper_stance_eqs`, no multipliers to solve for; equal
+    to the full system up to rounding, tests/test_thumper.py). Flight: q̈_mLS =
+    μ q̈_LS and λ (1) the locked spring's torque on the motor shaft, the q_mLS
+    row of M q̈ + h − B u = Eᵀ λ, i.e. J_mLS q̈_mLS − μ2 k_T θ_B − u_LS (q_mLS
+    enters K^tr and the spring alone, (B.3), (5.5)). Stance: λ (2) the ground
+    reaction (F^T, F^N) = m (ẍ_cm, ÿ_cm + g) on the toe (the corrected (5.57):
+    the COM rows of the full system)."""
+    qdd = np.empty(N_Q)
     if mode == FLIGHT:
-        E = flight_constraint(p)
-        e_rhs = np.zeros(1)
-    else:
-        E = eqs.toe_jacobian(q, p)
-        e_rhs = eqs.toe_bias(q, qd, p)
-        e_rhs[0], e_rhs[1] = -e_rhs[0], -e_rhs[1]
-    return kkt_solve(eqs.mass_matrix(q, p), rhs, E, e_rhs)
+        mu = p[P_MU1] / p[P_MU2]
+        r = (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM])
+        rd = (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM])
+        qdd[Q_LA], qdd[Q_LS], qdd[Q_TOR], qdd[X_CM], qdd[Y_CM] = flight_eqs.accelerations(
+            r, rd, p, u
+        )
+        qdd[Q_MLS] = mu * qdd[Q_LS]
+        lam = np.empty(1)
+        lam[0] = p[P_J_MLS] * qdd[Q_MLS] - p[P_MU2] * p[P_K_T] * spring_deflection(q, p) - u[1]
+        return qdd, lam
+    qs = (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR])
+    qsd = (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR])
+    qdd[Q_LA], qdd[Q_LS], qdd[Q_MLS], qdd[Q_TOR], _, _, qdd[X_CM], qdd[Y_CM] = (
+        stance_eqs.com_motion(qs, qsd, p, u)
+    )
+    m = p[P_M_TOR] + p[P_M_TH] + p[P_M_SH]
+    lam = np.empty(2)
+    lam[0], lam[1] = m * qdd[X_CM], m * (qdd[Y_CM] + p[P_G])
+    return qdd, lam
 
 
 @njit(cache=True, error_model="numpy")
