@@ -145,38 +145,56 @@ def kkt_solve(M, rhs, E, e_rhs):
     return x, lam
 
 
-@njit(cache=True, error_model="numpy")
-def constrained(mode, q, qd, p, u):
-    """(q̈, λ) of the phase ``mode``, the multiplier system of the module
-    docstring solved through each phase's own Lagrangian (generated in its
-    reduced coordinates, :mod:`..generated.thumper_flight_eqs` and
+@njit(cache=True, inline="always", error_model="numpy")
+def phase_motion(mode, q, qd, p, u):
+    """(q̈_LA, q̈_LS, q̈_mLS, q̈_Tor, ẍ_cm, ÿ_cm, λ0, λ1) of the phase ``mode``,
+    the multiplier system of the module docstring solved through each phase's
+    own Lagrangian (generated in its reduced coordinates,
+    :mod:`..generated.thumper_flight_eqs` and
     :mod:`..generated.thumper_stance_eqs`, no multipliers to solve for; equal
-    to the full system up to rounding, tests/test_thumper.py). Flight: q̈_mLS =
-    μ q̈_LS and λ (1) the locked spring's torque on the motor shaft, the q_mLS
-    row of M q̈ + h − B u = Eᵀ λ, i.e. J_mLS q̈_mLS − μ2 k_T θ_B − u_LS (q_mLS
-    enters K^tr and the spring alone, (B.3), (5.5)). Stance: λ (2) the ground
-    reaction (F^T, F^N) = m (ẍ_cm, ÿ_cm + g) on the toe (the corrected (5.57):
-    the COM rows of the full system)."""
-    qdd = np.empty(N_Q)
+    to the full system up to rounding, tests/test_thumper.py); a tuple, no
+    allocation. Flight: q̈_mLS = μ q̈_LS and λ0 the locked spring's torque on
+    the motor shaft, the q_mLS row of M q̈ + h − B u = Eᵀ λ, i.e. J_mLS q̈_mLS −
+    μ2 k_T θ_B − u_LS (q_mLS enters K^tr and the spring alone, (B.3), (5.5));
+    λ1 = 0. Stance: (λ0, λ1) the ground reaction (F^T, F^N) = m (ẍ_cm, ÿ_cm +
+    g) on the toe (the corrected (5.57): the COM rows of the full system)."""
     if mode == FLIGHT:
         mu = p[P_MU1] / p[P_MU2]
-        r = (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM])
-        rd = (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM])
-        qdd[Q_LA], qdd[Q_LS], qdd[Q_TOR], qdd[X_CM], qdd[Y_CM] = flight_eqs.accelerations(
-            r, rd, p, u
+        a_la, a_ls, a_tor, a_x, a_y = flight_eqs.accelerations(
+            (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM]),
+            (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM]),
+            p,
+            u,
         )
-        qdd[Q_MLS] = mu * qdd[Q_LS]
-        lam = np.empty(1)
-        lam[0] = p[P_J_MLS] * qdd[Q_MLS] - p[P_MU2] * p[P_K_T] * spring_deflection(q, p) - u[1]
-        return qdd, lam
-    qs = (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR])
-    qsd = (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR])
-    qdd[Q_LA], qdd[Q_LS], qdd[Q_MLS], qdd[Q_TOR], _, _, qdd[X_CM], qdd[Y_CM] = (
-        stance_eqs.com_motion(qs, qsd, p, u)
+        a_mls = mu * a_ls
+        theta_b = p[P_MU1] * q[Q_LS] - p[P_MU2] * q[Q_MLS]  # (5.4)
+        stop = p[P_J_MLS] * a_mls - p[P_MU2] * p[P_K_T] * theta_b - u[1]
+        return a_la, a_ls, a_mls, a_tor, a_x, a_y, stop, 0.0
+    a_la, a_ls, a_mls, a_tor, _, _, a_x, a_y = stance_eqs.com_motion(
+        (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR]), (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR]), p, u
     )
     m = p[P_M_TOR] + p[P_M_TH] + p[P_M_SH]
-    lam = np.empty(2)
-    lam[0], lam[1] = m * qdd[X_CM], m * (qdd[Y_CM] + p[P_G])
+    return a_la, a_ls, a_mls, a_tor, a_x, a_y, m * a_x, m * (a_y + p[P_G])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def state_q(y):
+    """(q, q̇) of a state as tuples (no array views)."""
+    return (y[0], y[1], y[2], y[3], y[4], y[5]), (y[6], y[7], y[8], y[9], y[10], y[11])
+
+
+@njit(cache=True, error_model="numpy")
+def constrained(mode, q, qd, p, u):
+    """(q̈, λ) of the phase ``mode`` as arrays (:func:`phase_motion`): flight
+    λ (1) the locked spring's torque on the motor shaft; stance λ (2) the
+    ground reaction (F^T, F^N) on the toe."""
+    m = phase_motion(mode, q, qd, p, u)
+    qdd = np.empty(N_Q)
+    for i in range(N_Q):
+        qdd[i] = m[i]
+    lam = np.empty(1 if mode == FLIGHT else 2)
+    for i in range(lam.shape[0]):
+        lam[i] = m[N_Q + i]
     return qdd, lam
 
 
@@ -211,11 +229,13 @@ def split(y):
 @njit(cache=True, error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """ẏ of flight or stance with inputs u = (u_LA, u_LS); record slots held."""
-    q, qd = split(y)
-    qdd, _ = constrained(mode, q, qd, p, u)
-    dy[:] = 0.0
-    dy[:N_Q] = qd
-    dy[N_Q : 2 * N_Q] = qdd
+    q, qd = state_q(y)
+    m = phase_motion(mode, q, qd, p, u)
+    for i in range(N_Q):
+        dy[i] = qd[i]
+        dy[N_Q + i] = m[i]
+    for i in range(2 * N_Q, N_STATE):
+        dy[i] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -227,9 +247,9 @@ def vector_field(mode, t, y, p, dy):
 @njit(cache=True, error_model="numpy")
 def ground_reaction(y, p, u):
     """(F^T, F^N) on the toe in stance: the multiplier λ, the corrected (5.57)."""
-    q, qd = split(y)
-    _, lam = constrained(STANCE, q, qd, p, u)
-    return lam[0], lam[1]
+    q, qd = state_q(y)
+    m = phase_motion(STANCE, q, qd, p, u)
+    return m[6], m[7]
 
 
 (
@@ -256,7 +276,7 @@ STOP_MARGIN = 1e-9  # N m: a force-free flight (λ = 0 up to rounding) keeps the
 @njit(cache=True, error_model="numpy")
 def actuated_guard(k, t, y, p, u):
     """Guard values with inputs u = (u_LA, u_LS); see the model's GUARDS."""
-    q, qd = split(y)
+    q, qd = state_q(y)
     if k == TOUCHDOWN:
         return eqs.toe_position(q, p)[1]
     if k == COM_GROUND:
@@ -280,8 +300,7 @@ def actuated_guard(k, t, y, p, u):
     if k == IMPACT_EXTENDS:  # THUMPER.md: the touchdown must not extend the spring
         return y[CHK_B]
     if k == STOP_HOLDS:  # the unilateral stop can only push: λ ≥ 0 (5.16) holds
-        _, lam = constrained(FLIGHT, q, qd, p, u)
-        return lam[0] + STOP_MARGIN
+        return phase_motion(FLIGHT, q, qd, p, u)[6] + STOP_MARGIN
     f_t, f_n = ground_reaction(y, p, u)
     if k == CONTACT_LOST:  # (5.58)
         return f_n
