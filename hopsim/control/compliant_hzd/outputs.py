@@ -2,7 +2,7 @@
 input–output linearisation, Poulakakis (2009) §6.2–6.3.
 
 Every output is y = q_c − h^d(σ(q)) with σ a scalar phase variable, so with
-q̈ of the plant's constrained dynamics (:func:`hopsim.models.thumper.dynamics.constrained`,
+q̈ of the plant's constrained dynamics (:func:`hopsim.models.thumper.dynamics.phase_motion`,
 affine in u: q̈ = f0 + G u, evaluated at u = 0, e1, e2)
 
     ÿ = W q̈ + c,   W = ∂q_c/∂q − h^d' ∂σ/∂q,   c = (J̇ q̇ of q_c) − h^d'' σ̇²,
@@ -177,7 +177,7 @@ def flight_outputs(q, qd, p, at):
     W = np.zeros((2, 6))
     c = np.empty(2)
     out[0] = toe[0] - q[I_X] - b
-    rate[0] = J[0] @ qd - qd[I_X] - b1 * sd
+    rate[0] = eqs.toe_velocity(q, qd, p)[0] - qd[I_X] - b1 * sd
     W[0] = J[0]
     W[0, I_X] -= 1.0 + b1 / l_max
     c[0] = jb[0] - b2 * sd * sd
@@ -204,13 +204,18 @@ def law(mode, t, y, p, at):
     q, qd = configuration(y, at)
     m = tdyn.STANCE if mode == at[PH.stance] else tdyn.FLIGHT
     out, rate, W, c = outputs(mode, q, qd, p, at)
-    f0, _ = tdyn.constrained(m, q, qd, p, (0.0, 0.0))
-    g1, _ = tdyn.constrained(m, q, qd, p, (1.0, 0.0))
-    g2, _ = tdyn.constrained(m, q, qd, p, (0.0, 1.0))
+    f0 = tdyn.phase_motion(m, q, qd, p, (0.0, 0.0))
+    g1 = tdyn.phase_motion(m, q, qd, p, (1.0, 0.0))
+    g2 = tdyn.phase_motion(m, q, qd, p, (0.0, 1.0))
     eps = p[at[Q.eps]]
     kp, kv = p[at[Q.K_P]] / (eps * eps), p[at[Q.K_V]] / eps
-    r = -kp * out - kv * rate - c - W @ f0
-    a1 = W @ (g1 - f0)
-    a2 = W @ (g2 - f0)
+    r = -kp * out - kv * rate - c
+    a1 = np.zeros(2)
+    a2 = np.zeros(2)
+    for i in range(2):
+        for j in range(6):
+            r[i] -= W[i, j] * f0[j]
+            a1[i] += W[i, j] * (g1[j] - f0[j])
+            a2[i] += W[i, j] * (g2[j] - f0[j])
     det = a1[0] * a2[1] - a2[0] * a1[1]
     return ((a2[1] * r[0] - a2[0] * r[1]) / det, (a1[0] * r[1] - a1[1] * r[0]) / det)
