@@ -15,12 +15,14 @@ import pytest
 from conftest import max_event_difference
 
 from hopsim import simulate
+from hopsim.analysis.event_lqr import EventLQR
 from hopsim.control import close_loop
-from hopsim.control.compliant_hzd import CompliantHZD, updates
+from hopsim.control.compliant_hzd import CompliantHZD, slots, updates
 from hopsim.control.compliant_hzd import outputs as out
 from hopsim.hybrid.outcomes import Status
 from hopsim.models.thumper import Thumper
 from hopsim.models.thumper import dynamics as dyn
+from hopsim.params import ParameterError
 
 PLANT = Thumper()
 Q_LS = PLANT.leg_shape(0.9)
@@ -184,3 +186,61 @@ def test_stride_map_has_rank_three(stride):
     assert np.all(sv[3:] < 1e-4 * sv[0]), sv
     eig = np.sort(np.abs(np.linalg.eigvals(J)))
     assert np.all(eig[:4] < 1e-3), eig
+
+
+BETA = ("beta_Tor", "beta_mLS", "beta_f")
+
+
+def _outer_point(y):
+    """The touchdown section's point x of the outer loop (slots.OUTER_COORDS)."""
+    names = PLANT.state_names
+    return np.array([y[names.index(c)] for c in slots.OUTER_COORDS])
+
+
+def test_without_a_gain_the_outer_loop_holds_beta_bar(stride):
+    """K = 0 (the default): β_LQR = β̄_LQR before and after every event; the
+    outer loop's point is the touchdown section's."""
+    sec = PLANT.sections()["touchdown"]
+    assert sec.coords == slots.OUTER_COORDS and set(slots.OUTER_ANGLES) == set(sec.angles)
+    idx = [LOOP.discrete_names.index(f"{b}_lqr") for b in BETA]
+    want = [design()[b] for b in BETA]
+    for e in stride.events:
+        assert list(e.z_before[idx]) == want and list(e.z_after[idx]) == want
+
+
+def test_outer_loop_sets_beta_at_touchdown_6_73():
+    """With a gain K and x̄: at each touchdown β_LQR = β̄ − K (x⁺ − x̄) on the
+    post-impact point, the outputs then use it (the torso constraint ends at
+    β_s,Tor as updated) and stay zero at the phase entries."""
+    rng = np.random.default_rng(4)
+    K = 0.02 * rng.standard_normal((3, len(slots.OUTER_COORDS)))
+    x_bar = _outer_point(_run().events[0].y_after) + 0.01
+    base = CompliantHZD(**design())
+    d = EventLQR("touchdown", slots.OUTER_COORDS, BETA, ("q_LA", "q_Tor"), x_bar,
+                 np.array([design()[b] for b in BETA]), np.eye(7), np.zeros((7, 3)), np.eye(7),
+                 np.eye(3), np.eye(7), K, "fd")  # fmt: skip
+    loop = close_loop(PLANT, base.with_outer_loop(d))
+    tr = _run(loop=loop)
+    assert tr.outcome.status == Status.COMPLETED, tr.outcome.reason
+    idx = [loop.discrete_names.index(f"{b}_lqr") for b in BETA]
+    touchdowns = [e for e in tr.events if e.guard == "touchdown"]
+    assert len(touchdowns) == 2
+    for e in touchdowns:
+        want = np.array([design()[b] for b in BETA]) - K @ (_outer_point(e.y_after) - x_bar)
+        np.testing.assert_allclose(e.z_after[idx], want, rtol=0, atol=1e-14)
+    e = touchdowns[0]
+    p = np.concatenate([loop.pack(), e.z_after])
+    h, _, _ = out.torso_constraint(THETA_TD + 10.0, p, loop.layout)  # past s_Tor = 1
+    assert h == e.z_after[idx[0]] != design()["beta_Tor"]
+    for ev in tr.events:
+        o, r = _outputs(loop, ev.y_after, ev.z_after, ev.phase_after)
+        assert np.max(np.abs(o)) <= 1e-8 and np.max(np.abs(r)) <= 1e-8
+
+
+def test_outer_loop_design_must_match():
+    base = CompliantHZD(**design())
+    one = np.eye(1)
+    d = EventLQR("touchdown", ("q_LA",), BETA, (), np.zeros(1), np.zeros(3), one,
+                 np.zeros((1, 3)), one, np.eye(3), one, np.zeros((3, 1)), "fd")  # fmt: skip
+    with pytest.raises(ParameterError, match="outer loop needs a design on"):
+        base.with_outer_loop(d)

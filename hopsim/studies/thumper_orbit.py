@@ -49,6 +49,7 @@ import numpy as np
 from ..analysis.orbit_optimisation import Constraint, OrbitProblem, Variable, optimise
 from ..control import close_loop
 from ..control.compliant_hzd import CompliantHZD
+from ..control.compliant_hzd.slots import OUTER_GAIN, OUTER_X_BAR
 from ..models.thumper import Thumper
 from ..models.thumper import dynamics as dyn
 from .nominal_orbits import DATA, provenance
@@ -191,7 +192,8 @@ def _bounds(name: str, value: float) -> tuple[float, float]:
 def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> OrbitProblem:
     """(6.77)–(6.78) for the compliant HZD controller (module docstring)."""
     s = {**START, **(start or {})}
-    ctrl = [n for n in CompliantHZD.param_names if n not in GAINS]
+    outer = {*OUTER_GAIN, *OUTER_X_BAR}  # the outer loop's: zero (β fixed) on the design
+    ctrl = [n for n in CompliantHZD.param_names if n not in GAINS and n not in outer]
     params = [Variable(n, s[n], SCALES.get(n, 0.05), *_bounds(n, START[n])) for n in ctrl]
     coords = [
         Variable(n, s[n], 0.05 if not n.endswith("d") else 0.2, *_bounds(n, START[n]))

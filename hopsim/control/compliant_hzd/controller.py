@@ -1,7 +1,8 @@
 """The compliant hybrid-zero-dynamics controller of Poulakakis (2009) ch. 6
 on Thumper (:mod:`hopsim.models.thumper`): stance and flight virtual
 constraints enforced by input–output linearisation (:mod:`.outputs`), the
-phases sc → si → sd → f with the inner-loop updates (:mod:`.updates`)."""
+phases sc → si → sd → f with the inner-loop updates and the outer loop
+(6.73) at touchdown (:mod:`.updates`)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from ..base import ControlFunctions, Controller
 from ..layout import resolve
 from . import updates
 from .outputs import law
-from .slots import LAYOUT, G
+from .slots import LAYOUT, OUTER_COORDS, OUTER_GAIN, OUTER_INPUTS, OUTER_X_BAR, G, Z
 
 START_TOLERANCE = 1e-9  # m, m/s: a start with the toe on the ground and at rest is a stance start
 
@@ -45,9 +46,11 @@ GUARDS = (  # order = updates.MAX_COMPRESSION, updates.INJECTION_END
 
 
 class CompliantHZD(Controller):
-    """The compliant HZD controller (P §6.2–6.5) with β fixed (the outer
-    loop's nominal β̄): virtual constraints on (q_Tor, q_mLS) in stance and on
-    (p_toe^h − x_cm, q_LS) in flight, events sc → si → sd → f."""
+    """The compliant HZD controller (P §6.2–6.5): virtual constraints on
+    (q_Tor, q_mLS) in stance and on (p_toe^h − x_cm, q_LS) in flight, events
+    sc → si → sd → f, and the outer loop β_LQR = β̄_LQR − K (x − x̄) at
+    touchdown; the gain K and x̄ default to zero (β fixed at β̄), and
+    :meth:`with_outer_loop` sets them from an event-based LQR design."""
 
     name = "compliant-hzd"
     title = "compliant hybrid zero dynamics (stance and flight virtual constraints)"
@@ -56,6 +59,29 @@ class CompliantHZD(Controller):
     layout = LAYOUT
     guards = GUARDS
     functions = ControlFunctions(law, updates.update, acts_in_flight=True, guard=updates.guard)
+
+    def __init__(self, **params: float) -> None:
+        super().__init__(**{**dict.fromkeys((*OUTER_GAIN, *OUTER_X_BAR), 0.0), **params})
+
+    def with_outer_loop(self, design: Any) -> CompliantHZD:
+        """This design with the outer loop of ``design`` (an
+        :class:`~hopsim.analysis.event_lqr.EventLQR` on the closed loop's
+        touchdown section with the inputs β_s,Tor, β_s,mLS, β_f, designed with
+        β fixed): its gain and fixed point; β̄ must be this design's."""
+        if tuple(design.coords) != OUTER_COORDS or tuple(design.inputs) != OUTER_INPUTS:
+            raise ParameterError(
+                f"compliant-hzd: the outer loop needs a design on {OUTER_COORDS} with the "
+                f"inputs {OUTER_INPUTS}, got {tuple(design.coords)} and {tuple(design.inputs)}"
+            )
+        beta = np.array([self.params[b] for b in OUTER_INPUTS])
+        if not np.allclose(design.beta_bar, beta, rtol=0.0, atol=1e-12):
+            raise ParameterError(
+                f"compliant-hzd: the design's beta_bar {design.beta_bar} is not this "
+                f"controller's {beta}"
+            )
+        gain = dict(zip(OUTER_GAIN, map(float, np.ravel(design.K)), strict=True))
+        x_bar = dict(zip(OUTER_X_BAR, map(float, design.x_bar), strict=True))
+        return CompliantHZD(**{**self.params, **gain, **x_bar})
 
     def validate(self) -> None:
         pr = self.params
@@ -83,6 +109,8 @@ class CompliantHZD(Controller):
         toe, toe_rate = eqs.toe_position(q, pp), eqs.toe_velocity(q, qd, pp)
         stance = max(abs(toe[1]), abs(toe_rate[0]), abs(toe_rate[1])) <= START_TOLERANCE
         p = np.concatenate([pp, self.pack(), np.zeros(len(self.discrete_names))])
+        for b in OUTER_INPUTS:  # β̄ until the first touchdown (a flight start)
+            p[at[getattr(Z, f"{b}_lqr")]] = self.params[b]
         k = at[G.touchdown] if stance else at[G.stopper]
         updates.update(k, 0.0, y, p, at)
         z = p[len(p) - len(self.discrete_names) :]

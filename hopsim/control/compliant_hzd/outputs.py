@@ -13,7 +13,8 @@ v = −K_P/ε² y − K_V/ε ẏ: the output error obeys ÿ = v exactly.
 Stance (6.2)–(6.12): q_c = (q_Tor, q_mLS), θ = −3π/2 + q_LA + q_Tor (6.3).
 
 * torso (6.4): the Bézier polynomial of (α_s,(0,1), α_s,(1,1), α_s,(2,1),
-  α_s,(3,1), β_s,Tor, β_s,Tor, β_s,Tor) (the tie (6.10)) in
+  α_s,(3,1), β_s,Tor, β_s,Tor, β_s,Tor) (β_s,Tor, β_s,mLS and β_f as the
+  outer loop holds them, :mod:`.slots`) (the tie (6.10)) in
   s_Tor = (θ − θ_Tor^min)/(β_s,set − θ_Tor^min) (6.6), β_s,Tor beyond s_Tor = 1;
 * motor (6.7): in compression (κ = sc) the held ᾱ_s,(−1,2) plus the
   correction polynomial (6.51)–(6.54), Σ α_corr,k s_corr^k with
@@ -81,7 +82,7 @@ def torso_constraint(theta, p, at):
     c = np.empty(M_ORDER + 1)
     c[0], c[1] = p[at[Z.alpha_Tor0]], p[at[Z.alpha_Tor1]]
     c[2], c[3] = p[at[Q.alpha_Tor2]], p[at[Q.alpha_Tor3]]
-    c[4:] = p[at[Q.beta_Tor]]
+    c[4:] = p[at[Z.beta_Tor_lqr]]
     lo = p[at[Z.theta_Tor_min]]
     span = p[at[Z.beta_set]] - lo
     s = (theta - lo) / span
@@ -111,7 +112,7 @@ def motor_constraint(theta, p, at):
     s = (theta - lo) / span
     if s < 0.0:
         return hold, 0.0, 0.0
-    beta = p[at[Q.beta_mLS]]
+    beta = p[at[Z.beta_mLS_lqr]]
     if s > 1.0:
         return beta, 0.0, 0.0
     c = np.empty(M_ORDER + 1)
@@ -151,7 +152,7 @@ def flight_coefficients(p, at):
     toe[0], toe[1] = p[at[Z.alpha_f01]], p[at[Z.alpha_f11]]
     toe[2], toe[3] = p[at[Q.alpha_f21]], p[at[Q.alpha_f31]]
     toe[4], toe[5] = p[at[Q.alpha_f41]], p[at[Q.alpha_f51]]
-    toe[6] = p[at[Q.beta_f]]
+    toe[6] = p[at[Z.beta_f_lqr]]
     shape[0], shape[1] = p[at[Z.alpha_f02]], p[at[Z.alpha_f12]]
     shape[2], shape[3] = p[at[Q.alpha_f22]], p[at[Q.alpha_f32]]
     shape[4], shape[5] = p[at[Q.alpha_f42]], p[at[Q.alpha_f52]]

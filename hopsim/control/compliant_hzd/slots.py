@@ -15,6 +15,13 @@ of (6.19) (0 sc, 1 si, 2 sd, 3 f), θ_Tor^min (6.59), β_s,set (6.72),
 α_s,(0,1), α_s,(1,1) (6.60), the correction coefficients α_corr,0…4 (6.61)
 and the angle θ where the correction ends (6.63), θ_mLS^min (6.66),
 x_cm^f+ (6.15) and α_f,(0,1), α_f,(1,1), α_f,(0,2), α_f,(1,2) (6.69)–(6.70).
+
+The outer loop Γ^β (6.73): the parameters β_s,Tor, β_s,mLS and β_f above are
+the nominal β̄_LQR; the values in force, β_LQR, are discrete states written at
+touchdown, β_LQR = β̄_LQR − K (x − x̄) on the touchdown section's point x
+(:data:`OUTER_COORDS`, TD⁺ where P takes x_f⁻ just before the impact: the
+same orbit, our section), with the gain K (3 × 7, row by row) and x̄ as
+parameters (zero by default: β fixed).
 """
 
 from __future__ import annotations
@@ -28,6 +35,12 @@ FLIGHT_TOE = ("alpha_f21", "alpha_f31", "alpha_f41", "alpha_f51")
 FLIGHT_SHAPE = ("alpha_f22", "alpha_f32", "alpha_f42", "alpha_f52", "alpha_f62")
 CORRECTION = ("corr0", "corr1", "corr2", "corr3", "corr4")
 SC, SI, SD, F = range(4)  # P (6.19)
+OUTER_COORDS = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")  # TD⁺
+OUTER_ANGLES = ("q_LA", "q_Tor")  # compared to the nearest whole turn, as the section does
+OUTER_INPUTS = ("beta_Tor", "beta_mLS", "beta_f")  # β_LQR of (6.73), nominal values
+OUTER_GAIN = tuple(f"K_{b}_{c}" for b in OUTER_INPUTS for c in OUTER_COORDS)
+OUTER_X_BAR = tuple(f"x_bar_{c}" for c in OUTER_COORDS)
+OUTER_BETA = tuple(f"{b}_lqr" for b in OUTER_INPUTS)  # the values in force (discrete)
 
 LAYOUT = Layout(
     reads=(*COORDS, *RATES),
@@ -50,6 +63,8 @@ LAYOUT = Layout(
         "K_P",
         "K_V",
         "eps",
+        *OUTER_GAIN,
+        *OUTER_X_BAR,
     ),
     discrete=(
         "kappa",
@@ -65,7 +80,15 @@ LAYOUT = Layout(
         "alpha_f11",
         "alpha_f02",
         "alpha_f12",
+        *OUTER_BETA,
     ),
 )
 L = LAYOUT.slots
 S, Q, Z, G, PH = L.state, L.param, L.discrete, L.guard, L.phase
+# the outer loop's slots, consecutive in the layout (indices into ``at``)
+GAIN0, X_BAR0, BETA0 = (getattr(Q, OUTER_GAIN[0]), getattr(Q, OUTER_X_BAR[0]),
+                        getattr(Z, OUTER_BETA[0]))  # fmt: skip
+BETA_BAR = tuple(getattr(Q, b) for b in OUTER_INPUTS)
+assert [getattr(Q, n) for n in OUTER_GAIN] == list(range(GAIN0, GAIN0 + len(OUTER_GAIN)))
+assert [getattr(Q, n) for n in OUTER_X_BAR] == list(range(X_BAR0, X_BAR0 + len(OUTER_X_BAR)))
+assert [getattr(Z, n) for n in OUTER_BETA] == list(range(BETA0, BETA0 + len(OUTER_BETA)))

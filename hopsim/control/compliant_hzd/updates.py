@@ -21,19 +21,44 @@ state on its zero-dynamics surface:
 * end of injection (sd): nothing (6.67);
 * lift-off (f): x_cm^f+ := x_cm, and α_f,(0,·), α_f,(1,·) from the toe and
   leg shape (6.69)–(6.70) with ṡ_f = ẋ_cm/ℓ^max.
+
+The outer loop Γ^β (6.73) at touchdown, after Γ_sc^α: β_LQR = β̄_LQR − K (x −
+x̄) on the touchdown section's point x (:mod:`.slots`; the angles' differences
+taken to the nearest whole turn, as a section reduces them). With K = 0 it
+holds β_LQR = β̄_LQR.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
 from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
-from .outputs import I_LS, I_MLS, I_TOR, I_X, configuration, leg_angle
-from .slots import M_ORDER, SC, SD, SI, F, G, Q, Z
+from .outputs import I_LA, I_LS, I_MLS, I_TOR, I_X, configuration, leg_angle
+from .slots import (
+    BETA0,
+    BETA_BAR,
+    GAIN0,
+    M_ORDER,
+    OUTER_ANGLES,
+    OUTER_COORDS,
+    SC,
+    SD,
+    SI,
+    X_BAR0,
+    F,
+    G,
+    Q,
+    Z,
+)
 
 INACTIVE = -1.0  # a subphase guard outside its subphase: below zero, never fires
+N_OUTER = len(OUTER_COORDS)
+OUTER_ANGLE = tuple(c in OUTER_ANGLES for c in OUTER_COORDS)
+TWO_PI = 2.0 * math.pi
 MAX_COMPRESSION, INJECTION_END = range(2)  # the controller's own guards
 
 
@@ -86,6 +111,21 @@ def touchdown_update(y, p, at):
 
 
 @njit(cache=True, error_model="numpy")
+def outer_update(y, p, at):
+    """Γ^β (6.73): β_LQR = β̄_LQR − K (x − x̄) (module docstring)."""
+    q, qd = configuration(y, at)
+    x = (q[I_LA], q[I_LS], q[I_TOR], qd[I_LA], qd[I_LS], qd[I_MLS], qd[I_TOR])
+    for i in range(len(BETA_BAR)):
+        b = p[at[BETA_BAR[i]]]
+        for j in range(N_OUTER):
+            dx = x[j] - p[at[X_BAR0 + j]]
+            if OUTER_ANGLE[j]:
+                dx -= TWO_PI * round(dx / TWO_PI)
+            b -= p[at[GAIN0 + N_OUTER * i + j]] * dx
+        p[at[BETA0 + i]] = b
+
+
+@njit(cache=True, error_model="numpy")
 def liftoff_update(y, p, at):
     """Γ_f^α (6.69)–(6.70)."""
     q, qd = configuration(y, at)
@@ -105,6 +145,7 @@ def update(k, t, y, p, at):
     """The inner-loop update at event ``k`` (module docstring)."""
     if k == at[G.touchdown]:
         touchdown_update(y, p, at)
+        outer_update(y, p, at)
     elif k == at[G.max_compression]:
         q, _ = configuration(y, at)
         p[at[Z.kappa]] = SI
