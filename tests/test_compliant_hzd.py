@@ -23,6 +23,7 @@ from hopsim.hybrid.outcomes import Status
 from hopsim.models.thumper import Thumper
 from hopsim.models.thumper import dynamics as dyn
 from hopsim.params import ParameterError
+from hopsim.studies.thumper_outer_loop import design_outer_loop
 
 PLANT = Thumper()
 Q_LS = PLANT.leg_shape(0.9)
@@ -244,3 +245,23 @@ def test_outer_loop_design_must_match():
                  np.zeros((1, 3)), one, np.eye(3), one, np.zeros((3, 1)), "fd")  # fmt: skip
     with pytest.raises(ParameterError, match="outer loop needs a design on"):
         base.with_outer_loop(d)
+
+
+def test_outer_loop_lqr_on_the_linearised_map(stride):
+    """design_outer_loop (P (6.73), dlqr on our own linearised map, central
+    differences) at the hand-set design's first touchdown point (not a fixed
+    point: the linearisation and its structure exist at any point whose
+    stride lifts off in sd). P_NOTES H7: with β fixed at least four
+    multipliers vanish (rank ≤ 3 on our seven-coordinate section); β moves
+    the same three lift-off numbers, so A − B K keeps them, and the LQR puts
+    the rest inside the unit circle (here A has a multiplier 1.9). The
+    controller it returns applies that gain."""
+    sec = LOOP.sections()["touchdown"]
+    x0 = sec.reduce(LOOP.state_names, stride.events[0].y_after)
+    ol = design_outer_loop(design(), x0)
+    fixed, closed = ol.fixed_beta_multipliers, ol.multipliers
+    assert np.sum(fixed < 1e-4) >= 4 and fixed[0] > 1.0, fixed
+    assert np.sum(closed < 1e-4) >= 4 and closed[0] < 1.0, closed
+    gain = np.array([ol.controller.params[n] for n in slots.OUTER_GAIN]).reshape(3, -1)
+    np.testing.assert_array_equal(gain, ol.design.K)
+    np.testing.assert_array_equal([ol.controller.params[n] for n in slots.OUTER_X_BAR], x0)

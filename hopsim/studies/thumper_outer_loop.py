@@ -1,0 +1,76 @@
+"""The outer loop of Thumper's compliant HZD controller, Poulakakis (2009)
+§6.5.2, eq. (6.73)–(6.76) and the multipliers (6.80): a discrete LQR on the
+parameters β_LQR = (β_s,Tor, β_s,mLS, β_f), designed on our own linearised
+return map of the closed loop with β fixed.
+
+The map is the closed loop's ``touchdown`` section (TD⁺, seven coordinates,
+:data:`~hopsim.control.compliant_hzd.slots.OUTER_COORDS`; P linearises at
+x_f⁻ just before the impact, eight coordinates) with β_LQR as event inputs
+set at that event. Its linearisation (P (6.50)), δx[k+1] = A δx[k] + B δβ[k],
+comes by central differences; :func:`~hopsim.analysis.event_lqr.dlqr` gives
+K for β = β̄ − K (x − x̄) (P's (6.73) with K of the opposite sign). What P's
+structure predicts (P_NOTES H7): the inner loop is deadbeat, so with β fixed
+A has rank ≤ 3 (at least four zero multipliers on our section, five on P's);
+with the outer loop A − B K has rank ≤ 6 (at least one zero here, two on
+P's).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.event_lqr import EventLQR, design_event_lqr
+from ..analysis.return_map import ReturnMap
+from ..control import close_loop
+from ..control.compliant_hzd import CompliantHZD
+from ..control.compliant_hzd.slots import OUTER_INPUTS
+from ..models.thumper import Thumper
+from .thumper_orbit import controller_values
+
+# checked as constraints by the orbit design, not ends of a stride: the same
+# strides as thumper_orbit.problem
+DISABLE = ("stop_releases", "contact_lost", "friction_cone")
+
+
+@dataclass(frozen=True)
+class OuterLoop:
+    """An outer-loop design: the LQR (A, B, K, multipliers) and the
+    controller that applies it."""
+
+    design: EventLQR
+    controller: CompliantHZD
+
+    @property
+    def fixed_beta_multipliers(self) -> np.ndarray:
+        """|λ| of A (β fixed), largest first."""
+        return np.abs(self.design.open_loop_multipliers)
+
+    @property
+    def multipliers(self) -> np.ndarray:
+        """|λ| of A − B K (with the outer loop), largest first."""
+        return np.abs(self.design.multipliers)
+
+
+def design_outer_loop(
+    values: dict[str, float],
+    x_bar: np.ndarray,
+    Q: np.ndarray | None = None,
+    R: np.ndarray | None = None,
+    rtol: float = 1e-11,
+    atol: float = 1e-12,
+) -> OuterLoop:
+    """The discrete LQR of (6.73) for the design ``values`` (the controller's
+    parameters, as :func:`hopsim.studies.thumper_orbit.controller_values`
+    reads them) at the touchdown point ``x_bar`` (a fixed point of its map);
+    ``Q``, ``R`` default to identities."""
+    base = CompliantHZD(**controller_values(values))
+    loop = close_loop(Thumper(), base)
+    sec = loop.sections()["touchdown"]
+    z0 = loop.discrete_state(sec.lift(loop.state_names, np.asarray(x_bar, dtype=float)))
+    rmap = ReturnMap(
+        loop, sec, rtol=rtol, atol=atol, inputs=OUTER_INPUTS, z0=z0, disable=DISABLE
+    )  # z0: the discrete states of x̄'s update (the default lift of 0 has θ̇ = 0)
+    design = design_event_lqr(rmap, x_bar, Q=Q, R=R, method="fd")
+    return OuterLoop(design, base.with_outer_loop(design))
