@@ -32,8 +32,24 @@ tied to the orbit's maximum compression and 70 % of its θ range
 (6.71): the record reports both (our simplification; any values keep the
 inner loop exact).
 
-Run ``python -m hopsim.studies.thumper_orbit`` to design it again; it writes
-``hopsim/studies/data/thumper-nominal.json``.
+Two methods (``--method``). ``slsqp``: :func:`optimise` on the whole
+problem (it stalls: no acceptable orbit found). ``lsq`` (:func:`relaxed`,
+then :func:`periodic_point`): a relaxed feasibility problem, Levenberg–
+Marquardt on the residual
+
+    r(w) = [ (P(x) − x)/s_x ;  W min(g(stride) − m, 0) ;  ρ w ]
+
+over the controller's free coefficients and the section point (the ties
+enforced by construction, :func:`tie`; θ̄_mLS^min through its offset from
+θ̄^min so that (6.54)'s order holds), with a chosen set of the inequality
+constraints g as hinge penalties with a margin m, so that the optimiser sees
+a smooth least-squares problem without the equality-constrained QP of
+SLSQP; then the section point alone is solved for periodicity (6.78) with
+the coefficients fixed (:func:`periodic_point`). The cost (6.77) is not
+minimised by ``lsq``: it reports it.
+
+Run ``python -m hopsim.studies.thumper_orbit [--method lsq --start FILE]``
+to design it again; it writes ``hopsim/studies/data/thumper-nominal.json``.
 """
 
 from __future__ import annotations
@@ -41,16 +57,23 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
+import time
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.optimize import least_squares
 
-from ..analysis.orbit_optimisation import Constraint, OrbitProblem, Variable, optimise
+from ..analysis.orbit_optimisation import Constraint, OrbitProblem, Stride, Variable, optimise
+from ..analysis.return_map import ReturnMap
+from ..analysis.stability import stability
 from ..control import close_loop
 from ..control.compliant_hzd import CompliantHZD
 from ..models.thumper import Thumper
 from ..models.thumper import dynamics as dyn
+from ..params import ParameterError
 from .nominal_orbits import DATA, provenance
 
 NAME = "thumper-nominal"
@@ -213,6 +236,176 @@ def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> Orbit
     )
 
 
+# ----------------------------------------------------------------- method lsq
+
+TIED = ("alpha_mLS_hold", "theta_min_bar")  # the ties of _constraints, by construction
+SPAN = "theta_mLS_min_bar"  # enters lsq as its offset from θ̄^min (6.54)
+SECTION_SCALE = {"q_LAd": 0.2, "q_LSd": 0.2, "q_mLSd": 0.2 * 31.57 / 5.196, "q_Tord": 0.2}
+
+
+def tie(values: dict[str, float], span: float | None = None) -> dict[str, float]:
+    """``values`` with the ties of :func:`_constraints` met exactly:
+    ᾱ_s,(−1,2) = μ q_LS and θ̄^min = θ at the section point; with ``span``,
+    θ̄_mLS^min = θ̄^min + span."""
+    out = dict(values)
+    out["alpha_mLS_hold"] = Thumper().mu * out["q_LS"]
+    out["theta_min_bar"] = -1.5 * math.pi + out["q_LA"] + out["q_Tor"]
+    if span is not None:
+        out[SPAN] = out["theta_min_bar"] + span
+    return out
+
+
+def lifts_off_in_sd(st: Stride) -> np.ndarray:
+    """10 (max θ in stance − β_s,set) ≥ 0: the last entry of the gait constraint."""
+    s = st.samples
+    stance = np.flatnonzero(s["mode"] == dyn.STANCE)
+    return np.array([10.0 * (max(theta(st, i) for i in stance) - float(s["beta_set"][stance[-1]]))])
+
+
+def goal_a(mu: float) -> tuple[Constraint, ...]:
+    """The constraints of a valid stride (goal A of the orbit search): F^N ≥ 0,
+    the motor torque limits and lift-off in sd; the others of
+    :func:`_constraints` are reported, not imposed."""
+    named = {c.name: c for c in _constraints(mu)}
+    return (
+        named["F_N >= 0"],
+        named["u_LA limit"],
+        named["u_LS limit"],
+        Constraint("lift-off in sd", "ineq", lifts_off_in_sd),
+    )
+
+
+@dataclass
+class LsqResult:
+    """An orbit of method lsq: its decision ``values`` (ties met), its stride,
+    the periodicity max |P(x) − x| and how the least squares went."""
+
+    values: dict[str, float]
+    stride: Stride
+    periodicity: float
+    evaluations: int
+    seconds: float
+    message: str
+    method: str = "lsq"
+    history: list[str] = field(default_factory=list)
+
+    @property
+    def cost(self) -> float:
+        """(6.77) on the stride (not minimised by lsq)."""
+        return cost(self.stride)
+
+    @property
+    def violation(self) -> float:
+        """The largest violation of the goal-A constraints (0 if met)."""
+        g = np.concatenate([np.atleast_1d(c.fun(self.stride)) for c in goal_a(Thumper().mu)])
+        return max(0.0, -float(np.min(g)))
+
+    @property
+    def iterations(self) -> int:
+        return self.evaluations
+
+
+def _stride(pb: OrbitProblem, values: dict[str, float]) -> Stride | None:
+    pb.strides += 1
+    try:
+        st = pb.stride(values)
+    except ParameterError:  # e.g. θ̄_mLS^min ≤ θ̄^min (6.54)
+        return None
+    return st if st.ok else None
+
+
+def relaxed(
+    pb: OrbitProblem,
+    start: dict[str, float],
+    constraints: tuple[Constraint, ...],
+    weight: float = 10.0,
+    margin: float = 0.03,
+    reg: float = 1e-4,
+    max_nfev: int = 1500,
+) -> dict[str, float]:
+    """Levenberg–Marquardt on the relaxed residual of the module docstring
+    from ``start`` (finite differences; a stride that does not return gets
+    residuals of 100). Returns the values, ties met."""
+    free = [v.name for v in pb.params if v.name not in (*TIED, SPAN)]
+    scale = {v.name: v.scale for v in pb.params}
+    p0 = np.array([start[n] for n in free])
+    ps = np.array([scale[n] for n in free])
+    xs = np.array([SECTION_SCALE.get(c, 0.05) for c in SECTION])
+    span0 = start[SPAN] - tie(start)["theta_min_bar"]
+    z0 = np.concatenate([np.zeros(len(free) + 1), np.array([start[c] for c in SECTION]) / xs])
+
+    def values(z: np.ndarray) -> dict[str, float]:
+        v = {**start, **dict(zip(free, p0 + ps * z[: len(free)], strict=True))}
+        v.update(zip(SECTION, z[len(free) + 1 :] * xs, strict=True))
+        return tie(v, span0 + 0.05 * z[len(free)])
+
+    first = _stride(pb, values(z0))
+    if first is None:
+        raise ParameterError("lsq: the start's stride does not return to the section")
+    n_g = sum(len(np.atleast_1d(c.fun(first))) for c in constraints)
+
+    def residual(z: np.ndarray) -> np.ndarray:
+        st = _stride(pb, values(z))
+        if st is None:
+            return np.full(len(SECTION) + n_g + len(z), 100.0)
+        g = np.concatenate([np.atleast_1d(c.fun(st)) for c in constraints])
+        per = (st.x_next - st.x) / xs
+        return np.concatenate([per, weight * np.minimum(g - margin, 0.0), reg * (z - z0)])
+
+    sol = least_squares(residual, z0, method="lm", diff_step=1e-7, xtol=1e-15, ftol=1e-15,
+                        gtol=1e-15, max_nfev=max_nfev)  # fmt: skip
+    return values(sol.x)
+
+
+def periodic_point(
+    pb: OrbitProblem, values: dict[str, float], tol: float = 1e-11
+) -> tuple[dict[str, float], float]:
+    """Periodicity (6.78) for the section point alone, the coefficients fixed
+    (the ties re-met at every trial: they read the point): Levenberg–Marquardt
+    on P(x) − x. Returns the values and max |P(x) − x|."""
+    xs = np.array([SECTION_SCALE.get(c, 0.05) for c in SECTION])
+    span = values[SPAN] - values["theta_min_bar"]
+
+    def at(z: np.ndarray) -> dict[str, float]:
+        return tie({**values, **dict(zip(SECTION, z * xs, strict=True))}, span)
+
+    def residual(z: np.ndarray) -> np.ndarray:
+        st = _stride(pb, at(z))
+        return np.full(len(SECTION), 100.0) if st is None else (st.x_next - st.x) / xs
+
+    z0 = np.array([values[c] for c in SECTION]) / xs
+    sol = least_squares(residual, z0, method="lm", diff_step=1e-8, xtol=tol * 1e-3,
+                        ftol=1e-15, gtol=1e-15, max_nfev=400)  # fmt: skip
+    out = at(sol.x)
+    st = _stride(pb, out)
+    return out, math.inf if st is None else float(np.max(np.abs(st.x_next - st.x)))
+
+
+def multipliers(values: dict[str, float]) -> np.ndarray:
+    """Eigenvalues of DP at the fixed point (central differences on the
+    closed loop's ReturnMap from the touchdown section, the controller
+    fixed, β fixed): P's claim (P_NOTES H7) is rank DP ≤ 3."""
+    loop = model(values)
+    sec = loop.sections()["touchdown"]
+    x = np.array([values[c] for c in sec.coords])
+    z0 = loop.discrete_state(sec.lift(loop.state_names, x))
+    rmap = ReturnMap(loop, sec, rtol=1e-10, atol=1e-11, t_max=3.0, z0=z0,
+                     disable=("stop_releases", "contact_lost", "friction_cone"))  # fmt: skip
+    return stability(rmap, x, conservative=False, method="fd").multipliers
+
+
+def margins(st: Stride) -> dict[str, float]:
+    """The smallest value of every constraint of :func:`_constraints` on the
+    stride (≥ 0 met; equalities: max |residual|), plus lift-off in sd."""
+    out = {}
+    for c in (*_constraints(Thumper().mu), Constraint("lift-off in sd", "ineq", lifts_off_in_sd)):
+        g = np.atleast_1d(c.fun(st))
+        out[c.name] = float(np.max(np.abs(g)) if c.kind == "eq" else np.min(g))
+    gait = np.atleast_1d(next(c for c in _constraints(Thumper().mu) if c.name == "gait").fun(st))
+    out["clearance (10 m)"], out["speed - 1.25 m/s"] = float(gait[0]), float(gait[1])
+    return out
+
+
 def record(result: Any, command: str) -> dict[str, Any]:
     """The JSON record of an optimised orbit."""
     st = result.stride
@@ -232,19 +425,41 @@ def record(result: Any, command: str) -> dict[str, Any]:
         "pitch_range": float(np.max(s["q_Tor"]) - np.min(s["q_Tor"])),
         "periodicity": float(np.max(np.abs(st.x_next - st.x))),
         "n_samples": len(st.t),
+        "margins": margins(st),
+        "multipliers": [[float(v.real), float(v.imag)] for v in multipliers(result.values)],
         **provenance(result, command),
     }
 
 
+def lsq(start: dict[str, float], max_nfev: int = 1500) -> LsqResult:
+    """Method lsq (module docstring): :func:`relaxed` on the goal-A
+    constraints, then :func:`periodic_point`."""
+    pb = problem()
+    t0 = time.perf_counter()
+    n0 = pb.strides
+    values = relaxed(pb, start, goal_a(Thumper().mu), max_nfev=max_nfev)
+    values, per = periodic_point(pb, values)
+    st = pb.stride(values)
+    return LsqResult(values, st, per, pb.strides - n0, time.perf_counter() - t0,
+                     "relaxed least squares, then periodicity on the section point")  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m hopsim.studies.thumper_orbit")
-    ap.add_argument("--max-iter", type=int, default=300)
+    ap.add_argument("--method", choices=("slsqp", "lsq"), default="slsqp")
+    ap.add_argument("--max-iter", type=int, default=300, help="slsqp iterations, lsq evaluations")
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--start", help="a JSON record whose values start the search")
     args = ap.parse_args(argv)
     start = json.loads(Path(args.start).read_text())["values"] if args.start else None
-    result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
-    rec = record(result, "python -m hopsim.studies.thumper_orbit")
+    command = "python -m hopsim.studies.thumper_orbit " + " ".join(
+        sys.argv[1:] if argv is None else argv
+    )
+    if args.method == "lsq":
+        result = lsq({**START, **(start or {})}, max_nfev=args.max_iter)
+    else:
+        result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
+    rec = record(result, command.strip())
     DATA.mkdir(exist_ok=True)
     (DATA / f"{NAME}.json").write_text(json.dumps(rec, indent=2) + "\n")
     print(json.dumps({k: v for k, v in rec.items() if k != "values"}, indent=2))
