@@ -7,6 +7,7 @@ replaced by constraints (``disable``)."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -101,3 +102,27 @@ def test_pitch_constraint_is_sample_by_sample(problem, start):
     q = start.samples["q_Tor"]
     assert len(g) == len(start.t)
     np.testing.assert_allclose(g, 10.0 * (0.5 * orbit.PITCH_RANGE - np.abs(q - q.mean())))
+
+
+def test_stored_orbit_is_periodic_and_valid():
+    """The stored orbit (method lsq): one stride from its touchdown point
+    returns to it (6.78) to 1e-7, lifts off in sd after β_s,set (6.19), has
+    F^N ≥ 0 through stance and the motor torques within 32.781 / 62.130 N m
+    (P §6.6), meets the ties, and its return map has rank 3: four of the
+    seven stored multipliers vanish (the deadbeat inner loop, P_NOTES H7)."""
+    rec = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+    pb = orbit.problem(n_samples=41)
+    st = pb.stride(rec["values"])
+    assert st.ok, st.reason
+    assert np.max(np.abs(st.x_next - st.x)) <= 1e-7
+    assert pytest.approx(rec["T"], rel=1e-6) == st.T
+    s = st.samples
+    stance = s["mode"] == dyn.STANCE
+    assert 2.0 in set(s["kappa"].tolist())  # sd reached
+    assert orbit.lifts_off_in_sd(st)[0] > 0.0
+    assert np.min(s["F_N"][stance]) > 0.0
+    assert np.max(np.abs(s["u_LA"])) <= 32.781 and np.max(np.abs(s["u_LS"])) <= 62.130
+    ties = _constraint(pb, "ties").fun(st)
+    np.testing.assert_allclose(ties, 0.0, atol=1e-12)
+    lam = np.hypot(*np.array(rec["multipliers"]).T)
+    assert np.sum(lam < 1e-3) == 4 and np.max(lam) < 1.0
