@@ -59,7 +59,7 @@ import json
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -240,6 +240,8 @@ def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> Orbit
 
 TIED = ("alpha_mLS_hold", "theta_min_bar")  # the ties of _constraints, by construction
 SPAN = "theta_mLS_min_bar"  # enters lsq as its offset from θ̄^min (6.54)
+# the section point's scales in lsq: 0.05 rad on angles, 0.2 rad/s on rates, and the
+# motor rate q_mLSd (≈ μ/μ1 q_LSd off the stop) 0.2 μ/μ1 rad/s
 SECTION_SCALE = {"q_LAd": 0.2, "q_LSd": 0.2, "q_mLSd": 0.2 * 31.57 / 5.196, "q_Tord": 0.2}
 
 
@@ -287,7 +289,6 @@ class LsqResult:
     seconds: float
     message: str
     method: str = "lsq"
-    history: list[str] = field(default_factory=list)
 
     @property
     def cost(self) -> float:
@@ -302,6 +303,7 @@ class LsqResult:
 
     @property
     def iterations(self) -> int:
+        """The strides simulated (what the provenance calls iterations for lsq)."""
         return self.evaluations
 
 
