@@ -48,6 +48,22 @@ SLSQP; then the section point alone is solved for periodicity (6.78) with
 the coefficients fixed (:func:`periodic_point`). The cost (6.77) is not
 minimised by ``lsq``: it reports it.
 
+``--impose`` adds constraints of :func:`_constraints` to the hinges.
+
+The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
+same residual in stages from START, as its note says) is a valid stride, not
+P's optimum: periodic to 5e-10, lift-off in sd, F^N ≥ 35 N in stance,
+|u_LA| ≤ 31.8 N m (the 3 % margin), |u_LS| ≤ 14.3 N m, T = 0.364 s; its
+speed (1.04 m/s), pitch range (0.40 rad), friction cone (inside stance) and
+the hard stop's sign in flight are not met. Imposing the gait constraint too
+(``--impose gait --weight 1`` from it) reaches 1.28 m/s, but Levenberg–
+Marquardt on the section point stalls at max |P(x) − x| ≈ 1.8e-7 there and
+iterating the map from that point jumps by up to 8e-5: not stored. The
+pitch range is the hard part with the stand-in inertias: the leg's swing in
+flight pitches the torso forward (on the stored orbit 0.37 rad for a 0.51 rad
+swing of the leg angle: angular momentum
+about the COM), which the stance phase must undo.
+
 Run ``python -m hopsim.studies.thumper_orbit [--method lsq --start FILE]``
 to design it again; it writes ``hopsim/studies/data/thumper-nominal.json``.
 """
@@ -264,6 +280,9 @@ def lifts_off_in_sd(st: Stride) -> np.ndarray:
     return np.array([10.0 * (max(theta(st, i) for i in stance) - float(s["beta_set"][stance[-1]]))])
 
 
+IMPOSABLE = ("gait", "friction cone", "stop pushes", "pitch range")  # lsq --impose
+
+
 def goal_a(mu: float) -> tuple[Constraint, ...]:
     """The constraints of a valid stride (goal A of the orbit search): F^N ≥ 0,
     the motor torque limits and lift-off in sd; the others of
@@ -433,13 +452,21 @@ def record(result: Any, command: str) -> dict[str, Any]:
     }
 
 
-def lsq(start: dict[str, float], max_nfev: int = 1500) -> LsqResult:
+def lsq(
+    start: dict[str, float],
+    max_nfev: int = 1500,
+    impose: tuple[str, ...] = (),
+    weight: float = 10.0,
+) -> LsqResult:
     """Method lsq (module docstring): :func:`relaxed` on the goal-A
-    constraints, then :func:`periodic_point`."""
+    constraints and those of :func:`_constraints` named in ``impose``, with
+    the hinge ``weight``, then :func:`periodic_point`."""
     pb = problem()
     t0 = time.perf_counter()
     n0 = pb.strides
-    values = relaxed(pb, start, goal_a(Thumper().mu), max_nfev=max_nfev)
+    named = {c.name: c for c in pb.constraints}
+    imposed = (*goal_a(Thumper().mu), *(named[n] for n in impose))
+    values = relaxed(pb, start, imposed, weight=weight, max_nfev=max_nfev)
     values, per = periodic_point(pb, values)
     st = pb.stride(values)
     return LsqResult(values, st, per, pb.strides - n0, time.perf_counter() - t0,
@@ -452,13 +479,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-iter", type=int, default=300, help="slsqp iterations, lsq evaluations")
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--start", help="a JSON record whose values start the search")
+    ap.add_argument("--impose", nargs="*", default=[], choices=IMPOSABLE,
+                    help="lsq: constraints imposed besides goal A's")  # fmt: skip
+    ap.add_argument("--weight", type=float, default=10.0, help="lsq: the hinge weight W")
     args = ap.parse_args(argv)
     start = json.loads(Path(args.start).read_text())["values"] if args.start else None
     command = "python -m hopsim.studies.thumper_orbit " + " ".join(
         sys.argv[1:] if argv is None else argv
     )
     if args.method == "lsq":
-        result = lsq({**START, **(start or {})}, max_nfev=args.max_iter)
+        result = lsq({**START, **(start or {})}, args.max_iter, tuple(args.impose), args.weight)
     else:
         result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
     rec = record(result, command.strip())
