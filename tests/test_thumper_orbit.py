@@ -126,3 +126,21 @@ def test_stored_orbit_is_periodic_and_valid():
     np.testing.assert_allclose(ties, 0.0, atol=1e-12)
     lam = np.hypot(*np.array(rec["multipliers"]).T)
     assert np.sum(lam < 1e-3) == 4 and np.max(lam) < 1.0
+
+
+def test_stored_orbit_attracts_nearby_strides():
+    """All stored multipliers lie inside the unit circle (max |λ| ≈ 0.86), so
+    strides from the stored point stay on it: 20 strides of the closed loop,
+    each from the last one's return, all within 1e-6 of the point (integration at
+    rtol 1e-10; the same 20 strides from an orbit with |λ| = 1.5 would grow
+    a 1e-9 error to 3e-6)."""
+    rec = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+    pb = orbit.problem(n_samples=5)
+    v = dict(rec["values"])
+    x0 = np.array([v[c] for c in orbit.SECTION])
+    span = v[orbit.SPAN] - v["theta_min_bar"]
+    for _ in range(20):
+        st = pb.stride(v)
+        assert st.ok, st.reason
+        v = orbit.tie({**v, **dict(zip(orbit.SECTION, st.x_next, strict=True))}, span)
+        assert np.max(np.abs(st.x_next - x0)) <= 1e-6
