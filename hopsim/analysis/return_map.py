@@ -202,6 +202,10 @@ class ReturnMap:
         )
         # the lift of every point of a section without a complete function
         self._y_fixed = self.lift(np.zeros(len(sec.coords))) if sec.complete is None else None
+        # one-row views shared by every call (p is changed in place, never replaced)
+        self._p_row = self.p[None, :]
+        self._y_row = None if self._y_fixed is None else self._y_fixed[None, :]
+        self._no_inputs = np.empty((1, 0))
 
     def _resolve_inputs(self) -> tuple[list[int], list[int]]:
         """Per input, its parameter slot and its state coordinate (−1: none)."""
@@ -263,7 +267,7 @@ class ReturnMap:
         m = len(self.inputs)
         if B is None:
             if not m:
-                return np.empty((n, 0))
+                return self._no_inputs if n == 1 else np.empty((n, 0))
             return np.ascontiguousarray(np.tile(self.input_values(), (n, 1)).reshape(n, m))
         B = np.ascontiguousarray(np.atleast_2d(np.asarray(B, dtype=float)))
         if B.shape != (n, m):
@@ -286,8 +290,8 @@ class ReturnMap:
             raise self.section.shape_error(X.shape[1:] if X.ndim == 2 else X.shape)
         n = len(X)
         Bn = self._inputs(B, n)
-        if self._y_fixed is not None:  # every point lifts to the same fixed values
-            Y_lift = self._y_fixed[None, :]
+        if self._y_row is not None:  # every point lifts to the same fixed values
+            Y_lift = self._y_row
         else:
             bad = ~(np.abs(X) <= STATE_BOUND)  # also NaN; checked before the lift in Python
             if bad.any():
@@ -296,9 +300,8 @@ class ReturnMap:
             Y_lift = np.array(rows).reshape(n, self.model.system.n)
         X1, T = np.empty_like(X), np.empty(n)
         ST, Y = np.empty(n, np.int64), np.empty((n, self.model.system.n))
-        P = self.p[None, :]
         bad = self._compiled.batch_map(
-            X, Bn, Y_lift, P, self.t_max, self.rtol, self.atol, X1, T, ST, Y
+            X, Bn, Y_lift, self._p_row, self.t_max, self.rtol, self.atol, X1, T, ST, Y
         )
         if bad >= 0:  # checked in compiled code before any stride runs
             self._reject(X, bad)
