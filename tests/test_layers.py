@@ -88,6 +88,7 @@ LAZY: dict[str, dict[str, str]] = {
     "hopsim.runs.basin": {"hopsim.viz.basin": FIGURES},
     "hopsim.runs.comparison": {"hopsim.viz.compare": FIGURES},
     "hopsim.runs.aslip_transients": {"hopsim.viz.transients": FIGURES},
+    "hopsim.runs.thumper_hzd": {"hopsim.viz": FIGURES, "hopsim.viz.thumper": FIGURES},
     "hopsim.runs.family": {"hopsim.viz.gaits": FIGURES},
     "hopsim.runs.passive_gaits": {"hopsim.viz.passive_gaits": FIGURES},
     "hopsim.hybrid.kernel_cache": {"hopsim": VERSION},

@@ -41,6 +41,20 @@ EXPLAINED_ROWS = {
         "largest rejected δθ < 0, (4.67)–(4.68) minus (4.75)–(4.76) [deg] (> 0: the enlarged rule "
         "rejects more)"
     },
+    # the stand-in Thumper orbit: goal A of its design only (hopsim.studies.thumper_orbit)
+    "thumper-nominal": {
+        "forward speed of the nominal orbit [m/s] (P §6.6: more than 1.2 m/s)",
+        "peak |u_LA| on the nominal orbit [N m] (Fig. 6.11: never above 15 N m)",
+        "largest |F^T|/F^N inside stance on the nominal orbit (P §6.6: static friction 0.7)",
+        "torso pitch range over the nominal stride [rad] (P §6.6: kept small)",
+    },
+    "thumper-multipliers": {"largest |λ| with the outer loop (6.80)"},  # stand-in parameters
+    "thumper-recovery": {
+        "(6.81): the outer loop runs 30 strides (1 = yes)",
+        "half (6.81): largest |F^T|/F^N inside stance (Fig. 6.15: within the 0.7 cone)",
+        "half (6.81): peak |u_LA| [N m] (Fig. 6.16: within 32.781 N m)",
+        "half (6.81): torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",
+    },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {
         f"LQR gain K on {c} in P's coordinates (φ, θ, l̇, φ̇, θ̇) (4.74)"

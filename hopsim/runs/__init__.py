@@ -16,6 +16,7 @@ from . import (
     gaits,
     passive_gaits,
     simulate,
+    thumper_hzd,
 )
 from .kind import Kind
 from .summary import Report
@@ -32,6 +33,7 @@ KINDS: dict[str, Kind] = {
         comparison.KIND,
         event_lqr.KIND,
         aslip_transients.KIND,
+        thumper_hzd.KIND,
     )
 }
 

@@ -1,0 +1,152 @@
+"""Scenarios of ``kind = "thumper-hzd"``: Thumper under the compliant HZD
+controller on its stored nominal orbit (Poulakakis (2009) §6.6–6.7, Figs.
+6.7–6.16, (6.80)–(6.81)); what is run and measured is
+:mod:`hopsim.studies.thumper_recovery`.
+
+The ``[thumper-hzd]`` table: ``[[thumper-hzd.run]]`` tables, each a
+``label``, ``outer_loop`` (true: the LQR of (6.73); false: β fixed),
+``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself) and
+``strides``; optional ``figures`` (false: none).
+
+Metrics for the ``[[compare]]`` rows: ``LABEL::NAME`` with NAME one of
+:func:`~hopsim.studies.thumper_recovery.measure`'s (``strides``,
+``completed``, ``min_F_N``, ``max_friction_ratio``, ``max_abs_u_LA``,
+``max_abs_u_LS``, ``pitch_peak_to_peak_deg``, …); ``multipliers::NAME``
+(:func:`~hopsim.studies.thumper_recovery.multiplier_metrics`: ``fixed_max``,
+``outer_max``, ``fixed_rank``, ``outer_rank``, …) and ``orbit::NAME`` (the
+stored orbit's record: ``speed``, ``T``, ``clearance``, ``max_abs_u_LA``,
+``max_abs_u_LS``, ``min_F_N``, ``pitch_range``, ``periodicity``).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..params import ParameterError
+from ..studies import thumper_orbit as orbit
+from ..studies import thumper_recovery as rec
+from .aslip_transients import resolve
+from .kind import Kind
+from .summary import Report, finite_or_none, log, rows_lines, write_summary
+
+if TYPE_CHECKING:
+    from ..scenarios import Scenario
+
+OPTIONS = ("run", "figures")
+RUN_KEYS = ("label", "outer_loop", "scale", "strides")
+
+
+def check(options: dict[str, Any], where: str, model: type) -> None:
+    """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥ 1."""
+    unknown = sorted(set(options) - set(OPTIONS))
+    if unknown or not options.get("run"):
+        raise ParameterError(f"{where}: unknown {unknown} or no [[thumper-hzd.run]]; "
+                             f"known: {OPTIONS}")  # fmt: skip
+    for r in options["run"]:
+        if set(r) != set(RUN_KEYS) or not float(r["scale"]) >= 0.0 or int(r["strides"]) < 1:
+            raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1): {r}")
+
+
+def orbit_metrics() -> dict[str, float]:
+    """The stored orbit's record (:mod:`hopsim.studies.thumper_orbit`)."""
+    r = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+    margins = r["margins"]
+    return {
+        "orbit::speed": r["speed"],
+        "orbit::T": r["T"],
+        "orbit::clearance": orbit.CLEARANCE + margins["clearance (10 m)"] / 10.0,
+        "orbit::max_abs_u_LA": r["max_abs_u_LA"],
+        "orbit::max_abs_u_LS": r["max_abs_u_LS"],
+        "orbit::min_F_N": r["min_F_N"],
+        "orbit::pitch_range": r["pitch_range"],
+        "orbit::periodicity": r["periodicity"],
+    }
+
+
+def run(
+    scenario: Scenario, out: Path, backend: str = "compiled", figures: bool = True,
+    animation: bool = False,
+) -> Report:  # fmt: skip
+    """The multipliers, then every run from its perturbed touchdown."""
+    out.mkdir(parents=True, exist_ok=True)
+    opt = scenario.options
+    log.info("the stored orbit and its outer loop (dlqr on the linearised map)")
+    nom = rec.nominal()
+    mult = rec.multiplier_metrics(nom)
+    metrics: dict[str, float] = {**orbit_metrics(), **{f"multipliers::{k}": v
+                                                        for k, v in mult.items()}}  # fmt: skip
+    table, runs, errors = [], {}, {}
+    x_ref = rec.pre_impact(nom)
+    for r in opt["run"]:
+        scale, strides = float(r["scale"]), int(r["strides"])
+        delta = {k: scale * v for k, v in rec.PERTURBATION.items()}
+        log.info("%s: %d strides", r["label"], strides)
+        recovery = rec.recover(nom, bool(r["outer_loop"]), strides, delta=delta)
+        runs[r["label"]] = recovery.traj
+        errors[r["label"]] = rec.touchdown_errors(recovery.traj, x_ref)
+        metrics.update({f"{r['label']}::{k}": v for k, v in recovery.metrics.items()})
+        table.append({**r, "outcome": recovery.traj.outcome.reason,
+                      **{k: finite_or_none(v) for k, v in recovery.metrics.items()}})  # fmt: skip
+    written = ["summary.json"]
+    if figures and opt.get("figures", True):
+        from ..viz import thumper as fig
+
+        folder = out / "figures"
+        paths = [fig.save(fig.plot_run(runs, scenario.title), folder, "run"),
+                 fig.save(fig.plot_touchdown_errors(errors, scenario.title), folder,
+                          "touchdown_errors")]  # fmt: skip
+        written += [str(p.relative_to(out)) for p in paths]
+    summary = {
+        "scenario": scenario.name,
+        "title": scenario.title,
+        "source": scenario.source,
+        "kind": "thumper-hzd",
+        "model": scenario.model,
+        "choices": {
+            "perturbation": "(6.81) on x_f⁻ scaled by each run's scale; the motor on its stop "
+            "and y_cm moved so that the toe is on the ground, then the touchdown impact",
+            "strides": f"touchdowns after the perturbed one until the pitch and the speed errors "
+            f"before touchdown stay within {rec.CONVERGED:.0%} of the perturbation's",
+            "outer loop": "dlqr with Q = I, R = I on the touchdown section (TD⁺, 7 coordinates; "
+            "P: x_f⁻, 8)",
+        },
+        "multipliers": {
+            "ours_fixed_beta": [float(v) for v in nom.outer.fixed_beta_multipliers],
+            "ours_outer_loop": [float(v) for v in nom.outer.multipliers],
+            "P_6_80": list(rec.P_MULTIPLIERS),
+        },
+        "table": table,
+        "metrics": {k: finite_or_none(v) for k, v in metrics.items()},
+        "comparison": [c.judge(resolve(metrics, c.ours)) for c in scenario.compare],
+        "files": written,
+    }
+    write_summary(out, summary, scenario.description)
+    return Report(scenario, next(iter(runs.values())), summary, out)
+
+
+def _num(v: Any, spec: str = ".3g") -> str:
+    return "—" if v is None else format(v, spec)
+
+
+def show(summary: dict[str, Any]) -> list[str]:
+    """The multipliers beside P's (6.80), then one line per run."""
+    m = summary["multipliers"]
+    lines = [
+        "  |λ| β fixed:    " + ", ".join(f"{v:.3g}" for v in m["ours_fixed_beta"]),
+        "  |λ| outer loop: " + ", ".join(f"{v:.3g}" for v in m["ours_outer_loop"]),
+        "  P (6.80):       " + ", ".join(f"{v:g}" for v in m["P_6_80"]),
+        "  run: strides, min F^N [N], max |F^T|/F^N, max |u_LA|, |u_LS| [N m], "
+        "pitch p-p [deg], outcome",
+    ]
+    for r in summary["table"]:
+        lines.append(
+            f"    {r['label']}: {_num(r['strides'])}, {_num(r['min_F_N'])}, "
+            f"{_num(r['max_friction_ratio'])}, {_num(r['max_abs_u_LA'])}, "
+            f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, {r['outcome']}"
+        )
+    return [*lines, *rows_lines(summary)]
+
+
+KIND = Kind("thumper-hzd", run, show, table=True, needs_table=True, check=check)

@@ -1,0 +1,193 @@
+"""Thumper under the compliant HZD controller on its stored nominal orbit
+(:mod:`.thumper_orbit`): the multipliers (6.80) with β fixed and with the
+outer loop (:mod:`.thumper_outer_loop`), and the recovery from the
+perturbation (6.81), Poulakakis (2009) §6.7, Figs. 6.12–6.16.
+
+**The perturbation** (6.81) is P's, on the state just before a touchdown of
+the orbit, x_f⁻: +2° on q_LA, q_LS and q_Tor, +10°/s on their rates, +0.1 m/s
+on ẋ_cm and ẏ_cm; the motor follows the leg shape on its stop (q_mLS = μ
+q_LS, q̇_mLS = μ q̇_LS, the flight constraint (5.18)) and y_cm is moved so
+that the toe is on the ground (P_NOTES H8). The touchdown impact Δ_f→s then
+gives the point on the closed loop's touchdown section the run starts from.
+
+**Errors at touchdown** (Fig. 6.12): the torso pitch q_Tor and the forward
+speed ẋ_cm just before each touchdown, minus the orbit's. The recovery
+``strides`` is the first touchdown k after which both stay within 1 % of
+their values at the perturbed touchdown (our reading of P's "converge").
+
+**Stance checks**: F^N and |F^T|/F^N over every stance sample (the ratio
+inside stance, not at its first and last samples, as the orbit design);
+the motor torques over the whole run; the torso pitch peak to peak
+(Fig. 6.14, P about 10°). The runs disable the stop's release and the
+friction cone as ends of a run, as the orbit design does (the stand-in
+orbit leaves both: :mod:`.thumper_orbit`); the contact guard stays on.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..analysis.orbit_optimisation import lift_at_event
+from ..control import close_loop
+from ..control.compliant_hzd import CompliantHZD
+from ..hybrid.simulate import simulate
+from ..hybrid.trajectory import Trajectory
+from ..models.generated import thumper_eqs as eqs
+from ..models.thumper import Thumper
+from ..models.thumper import dynamics as dyn
+from . import thumper_orbit as orbit
+from .thumper_outer_loop import OuterLoop, design_outer_loop
+
+DEG = math.pi / 180.0
+PERTURBATION = {  # (6.81), on x_f⁻
+    "q_LA": 2.0 * DEG, "q_LS": 2.0 * DEG, "q_Tor": 2.0 * DEG,
+    "q_LAd": 10.0 * DEG, "q_LSd": 10.0 * DEG, "q_Tord": 10.0 * DEG,
+    "x_cmd": 0.1, "y_cmd": 0.1,
+}  # fmt: skip
+DISABLE = ("stop_releases", "friction_cone")  # checked as values, not ends of a run
+CONVERGED = 0.01  # 1 % of the error at the perturbed touchdown
+ZERO = 1e-3  # |λ| below it counts as zero (central differences leave ~1e-4)
+RTOL, ATOL = 1e-10, 1e-11
+P_MULTIPLIERS = (0.79, -0.09, -0.09, 0.01, 0.0, 0.0, 0.0, 0.0)  # (6.80)
+P_PITCH_PEAK_TO_PEAK_DEG = 10.0  # Fig. 6.14, "about"
+
+
+@dataclass(frozen=True)
+class Nominal:
+    """The stored orbit: the design values, its touchdown point, the closed
+    loop with β fixed and the outer-loop design at that point."""
+
+    values: dict[str, float]
+    x_bar: np.ndarray
+    fixed: Any
+    outer: OuterLoop
+
+    def loop(self, outer_loop: bool):
+        """The closed loop, with the outer loop or with β fixed."""
+        return close_loop(Thumper(), self.outer.controller) if outer_loop else self.fixed
+
+
+def nominal() -> Nominal:
+    """The stored orbit (``thumper-nominal.json``) and its outer loop (Q = I, R = I)."""
+    rec = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+    values = dict(rec["values"])
+    x_bar = np.array([values[c] for c in orbit.SECTION])
+    fixed = close_loop(Thumper(), CompliantHZD(**orbit.controller_values(values)))
+    return Nominal(values, x_bar, fixed, design_outer_loop(values, x_bar, rtol=RTOL, atol=ATOL))
+
+
+def _run(loop, x: np.ndarray, touchdowns: int, dt_sample: float) -> Trajectory:
+    """Strides of ``loop`` from the touchdown point ``x`` until the
+    ``touchdowns``-th touchdown."""
+    sec = loop.sections()["touchdown"]
+    y0, z0 = lift_at_event(loop, sec, x)
+    return simulate(loop, y0, z0=z0, phase="stance", stop_at="touchdown", stop_count=touchdowns,
+                    t_end=60.0, dt_sample=dt_sample, rtol=RTOL, atol=ATOL, disable=DISABLE,
+                    check_start=False)  # fmt: skip
+
+
+def pre_impact(nom: Nominal) -> np.ndarray:
+    """The orbit's plant state just before touchdown (x_f⁻), from one stride."""
+    tr = _run(nom.fixed, nom.x_bar, 1, 0.0)
+    return np.asarray(tr.events[-1].y_before[: len(Thumper().state_names)], dtype=float)
+
+
+def perturbed_point(nom: Nominal, delta: dict[str, float] = PERTURBATION) -> np.ndarray:
+    """The touchdown-section point after the perturbed x_f⁻ (module docstring)."""
+    plant = Thumper()
+    names, p = plant.state_names, plant.pack()
+    y = pre_impact(nom)
+    for name, d in delta.items():
+        y[names.index(name)] += d
+    y[dyn.Q_MLS], y[dyn.N_Q + dyn.Q_MLS] = plant.mu * y[dyn.Q_LS], plant.mu * y[dyn.N_Q + dyn.Q_LS]
+    y[dyn.Y_CM] -= eqs.toe_position(y[: dyn.N_Q], p)[1]
+    after = np.empty_like(y)
+    dyn.reset(dyn.TOUCHDOWN, 0.0, y, p, after)
+    loop = nom.fixed
+    sec = loop.sections()["touchdown"]
+    return sec.reduce(loop.state_names, np.concatenate([after, np.zeros(loop.system.n - len(y))]))
+
+
+@dataclass(frozen=True)
+class Recovery:
+    traj: Trajectory
+    metrics: dict[str, float]
+
+
+def recover(
+    nom: Nominal, outer_loop: bool, strides: int, delta: dict[str, float] = PERTURBATION,
+    dt_sample: float = 1e-3,
+) -> Recovery:  # fmt: skip
+    """The run from :func:`perturbed_point` for ``strides`` strides and its
+    measures (module docstring)."""
+    loop = nom.loop(outer_loop)
+    tr = _run(loop, perturbed_point(nom, delta), strides + 1, dt_sample)
+    return Recovery(tr, measure(tr, pre_impact(nom), delta))
+
+
+def strides_to(errors: np.ndarray, bound: float) -> float:
+    """The first index k from which on every |error| ≤ bound (NaN if none)."""
+    ok = np.abs(errors) <= bound
+    for k in range(len(ok)):
+        if ok[k:].all():
+            return float(k)
+    return math.nan
+
+
+def touchdown_errors(tr: Trajectory, x_ref: np.ndarray) -> dict[str, np.ndarray]:
+    """q_Tor and ẋ_cm just before each touchdown of ``tr`` minus the orbit's
+    (``x_ref``, :func:`pre_impact`)."""
+    names = tr.state_names
+    before = tr.event_states("touchdown")
+    i, j = names.index("q_Tor"), names.index("x_cmd")
+    return {"pitch": before[:, i] - x_ref[i], "speed": before[:, j] - x_ref[j]}
+
+
+def measure(tr: Trajectory, x_ref: np.ndarray, delta: dict[str, float]) -> dict[str, float]:
+    """Errors at touchdown, recovery strides (NaN without a perturbation or
+    without convergence), stance checks and pitch range."""
+    e = touchdown_errors(tr, x_ref)
+    d_pitch, d_speed = abs(delta.get("q_Tor", 0.0)), abs(delta.get("x_cmd", 0.0))
+    k = math.nan
+    if d_pitch > 0.0 and d_speed > 0.0:
+        k = max(strides_to(e["pitch"], CONVERGED * d_pitch),
+                strides_to(e["speed"], CONVERGED * d_speed))  # fmt: skip
+    obs = tr.observables
+    stance = tr.mode == dyn.STANCE
+    edges = np.flatnonzero(np.diff(stance.astype(int)) != 0)
+    inner = stance.copy()
+    inner[edges] = inner[edges + 1] = False  # the first and last sample of each stance
+    inner[0] = inner[-1] = False
+    ratio = np.abs(obs["F_T"][inner]) / obs["F_N"][inner]
+    q_tor = tr.y[:, tr.state_names.index("q_Tor")]
+    return {
+        "strides": k + 1.0,  # touchdowns after the perturbed one (NaN stays NaN)
+        "completed": float(tr.outcome.ok),
+        "touchdowns": float(len(e["pitch"])),
+        "pitch_error_last_deg": float(e["pitch"][-1] / DEG) if len(e["pitch"]) else math.nan,
+        "speed_error_last": float(e["speed"][-1]) if len(e["speed"]) else math.nan,
+        "min_F_N": float(np.min(obs["F_N"][stance])),
+        "max_friction_ratio": float(np.max(ratio)) if ratio.size else math.nan,
+        "max_abs_u_LA": float(np.max(np.abs(obs["u_LA"]))),
+        "max_abs_u_LS": float(np.max(np.abs(obs["u_LS"]))),
+        "pitch_peak_to_peak_deg": float((np.max(q_tor) - np.min(q_tor)) / DEG),
+    }
+
+
+def multiplier_metrics(nom: Nominal) -> dict[str, float]:
+    """|λ| of the linearised map with β fixed and with the outer loop,
+    largest first, how many vanish and the rank of the rest."""
+    out: dict[str, float] = {}
+    for name, lam in (("fixed", nom.outer.fixed_beta_multipliers),
+                      ("outer", nom.outer.multipliers)):  # fmt: skip
+        for i, v in enumerate(lam):
+            out[f"{name}_{i + 1}"] = float(v)
+        out[f"{name}_max"] = float(lam[0])
+        out[f"{name}_zeros"] = float(np.sum(lam < ZERO))
+        out[f"{name}_rank"] = float(len(lam) - np.sum(lam < ZERO))
+    return out

@@ -1,0 +1,84 @@
+"""Thumper under the compliant HZD controller on its stored orbit after the
+perturbation (6.81) (hopsim.studies.thumper_recovery, kind thumper-hzd): the
+perturbed start is built on the orbit's own pre-impact state, the outer loop
+rejects what β fixed does not, and misuse of the kind's table is refused."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hopsim.hybrid.outcomes import Status
+from hopsim.models.generated import thumper_eqs as eqs
+from hopsim.models.thumper import Thumper
+from hopsim.params import ParameterError
+from hopsim.runs.thumper_hzd import check
+from hopsim.studies import thumper_recovery as rec
+
+HALF = {k: 0.5 * v for k, v in rec.PERTURBATION.items()}
+
+
+@pytest.fixture(scope="module")
+def nom():
+    return rec.nominal()
+
+
+def test_without_a_perturbation_the_start_is_the_orbit(nom):
+    """The orbit's state just before touchdown, through the touchdown impact,
+    is the stored touchdown point (to the orbit's periodicity, 5e-10)."""
+    x = rec.perturbed_point(nom, dict.fromkeys(rec.PERTURBATION, 0.0))
+    np.testing.assert_allclose(x, nom.x_bar, rtol=0.0, atol=1e-8)
+
+
+def test_the_perturbed_pre_impact_state_touches_down_on_its_stop(nom):
+    """(6.81) on x_f⁻: the toe on the ground, the spring on its stop
+    (q_mLS = μ q_LS, q̇_mLS = μ q̇_LS), the COM rates +0.1 m/s."""
+    plant = Thumper()
+    names, p = plant.state_names, plant.pack()
+    y0 = rec.pre_impact(nom)
+    y = y0.copy()
+    for n, d in rec.PERTURBATION.items():
+        y[names.index(n)] += d
+    x = rec.perturbed_point(nom)
+    assert x[0] == pytest.approx(y[names.index("q_LA")], abs=1e-15)  # the impact keeps q
+    assert eqs.toe_position(y0[:6], p)[1] == pytest.approx(0.0, abs=1e-9)
+    d_theta = np.radians(2.0)
+    assert x[1] - y0[names.index("q_LS")] == pytest.approx(d_theta, abs=1e-15)
+
+
+def test_the_outer_loop_rejects_half_of_6_81_and_beta_fixed_does_not(nom):
+    """From half of (6.81): with the outer loop both touchdown errors are
+    within 1 % after a finite number of strides, F^N > 0 throughout; with
+    β fixed the third touchdown's impulse would pull on the ground."""
+    outer = rec.recover(nom, True, 30, delta=HALF)
+    assert outer.traj.outcome.ok, outer.traj.outcome.reason
+    m = outer.metrics
+    assert math.isfinite(m["strides"]) and m["strides"] <= 30
+    assert m["min_F_N"] > 0.0 and abs(m["pitch_error_last_deg"]) < 0.01 * 1.0
+    fixed = rec.recover(nom, False, 30, delta=HALF)
+    assert fixed.traj.outcome.status == Status.CONTACT_LOST
+    assert "Remark 5.5" in fixed.traj.outcome.reason
+
+
+def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
+    """P_NOTES H7 on the stored orbit: rank 3 with β fixed (four zeros on our
+    seven coordinates) and with the outer loop, which lowers the largest |λ|."""
+    m = rec.multiplier_metrics(nom)
+    assert m["fixed_rank"] == 3 and m["outer_rank"] == 3
+    assert m["outer_max"] < m["fixed_max"] < 1.0
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({}, "no [[thumper-hzd.run]]"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": -1.0, "strides": 3}]}, "scale >= 0"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0}]}, "a run has"),
+        ({"run": [], "bogus": 1}, "unknown ['bogus']"),
+    ],
+)
+def test_kind_refuses_a_malformed_table(options, message):
+    with pytest.raises(ParameterError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        check(options, "thumper-x", Thumper)
