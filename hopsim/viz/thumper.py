@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from .frame import fig_legend, new_figure, run_data, shade_phase, stance_handle
 from .style import DPI
@@ -26,7 +27,7 @@ FRICTION = 0.7  # P §6.6
 def plot_run(runs: dict[str, Trajectory], title: str) -> Figure:
     """Five rows per run: q_Tor [deg], ẋ_cm, θ_B, F^N with |F^T|/F^N, and
     u_LA, u_LS with their limits (dashed)."""
-    fig = new_figure((4.4 * len(runs), 9.0))
+    fig = new_figure((max(6.4, 4.4 * len(runs)), 9.0))
     axes = fig.subplots(5, len(runs), sharex="col", squeeze=False)
     for j, (label, traj) in enumerate(runs.items()):
         axes[0, j].set_title(label, fontsize="small")
@@ -42,22 +43,28 @@ def plot_run(runs: dict[str, Trajectory], title: str) -> Figure:
         axes[2, j].plot(t, obs["theta_B"] * RAD, lw=1.0)
         axes[2, j].set_ylabel(r"$\theta_B$ [deg]")
         f_n = np.where(stance, obs["F_N"], np.nan)
-        axes[3, j].plot(t, f_n, lw=1.0, label="$F^N$ [N]")
+        axes[3, j].plot(t, f_n, lw=1.0)
         ratio = axes[3, j].twinx()
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio.plot(t, np.where(stance, np.abs(obs["F_T"]) / obs["F_N"], np.nan), lw=0.8,
-                       color="C1", label="$|F^T|/F^N$")  # fmt: skip
+                       color="C1")  # fmt: skip
         ratio.axhline(FRICTION, ls="--", lw=0.8, color="C1")
         ratio.set_ylim(0.0, 2.0 * FRICTION)
         axes[3, j].set_ylabel("$F^N$ [N]")
         for name, color in (("u_LA", "C0"), ("u_LS", "C2")):
-            axes[4, j].plot(t, obs[name], lw=1.0, color=color, label=f"${name}$")
+            axes[4, j].plot(t, obs[name], lw=1.0, color=color)
             for sign in (1.0, -1.0):
                 axes[4, j].axhline(sign * LIMITS[name], ls="--", lw=0.7, color=color)
         axes[4, j].set_ylabel("torque [N m]")
         axes[4, j].set_xlabel("$t$ [s]")
-    handles = [*axes[3, 0].get_lines()[:1], *axes[4, 0].get_lines()[::3], stance_handle()]
-    fig_legend(fig, handles)
+    h_fn, h_ratio, h_la, h_ls = (
+        Line2D([], [], color=c, lw=1.0, label=t)
+        for c, t in (("C0", "$F^N$"), ("C1", "$|F^T|/F^N$ (dashed: 0.7)"),
+                     ("C0", "$u_{LA}$"), ("C2", "$u_{LS}$ (dashed: motor limits)"))
+    )  # fmt: skip
+    axes[3, 0].legend(handles=[h_fn, h_ratio], fontsize="x-small", loc="upper right")
+    axes[4, 0].legend(handles=[h_la, h_ls], fontsize="x-small", loc="upper right")
+    fig_legend(fig, [stance_handle()])
     fig.suptitle(title, fontsize="medium")
     return fig
 
