@@ -13,7 +13,8 @@ simplification,
     B(q)      = ∂Q/∂u
     p(q), J(q) = ∂p/∂q, J̇q̇ = (∂(J q̇)/∂q) q̇     for every point p
 
-and :func:`emit` writes them, after common-subexpression elimination
+(with ``trigsimp=True`` M and h simplified entry by entry, for small models
+whose entries collapse) and :func:`emit` writes them, after common-subexpression elimination
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
@@ -75,6 +76,8 @@ def derive(spec: LagrangianSpec) -> Derived:
             for i in range(n)
         ]
     )
+    if spec.trigsimp:  # opt-in, entry by entry (module docstring: no blanket simplification)
+        M, h = M.applyfunc(sp.trigsimp), h.applyfunc(sp.trigsimp)
     Q = sp.Matrix(list(spec.Q)) if spec.Q else sp.zeros(n, 0)
     B = Q.jacobian(list(spec.inputs)) if spec.inputs else sp.zeros(n, 0)
     if spec.inputs and (Q - B * sp.Matrix(list(spec.inputs))).expand() != sp.zeros(n, 1):

@@ -179,6 +179,10 @@ class LagrangianSpec:
     # points whose velocity and acceleration are also emitted fused with the
     # accelerations, as <name>_motion(q, qd, p, u) (a stance right-hand side)
     motion_points: tuple[str, ...] = ()
+    # simplify M and h entry by entry with sympy's trigsimp (sin² + cos² and
+    # angle sums collapse: a small model's right-hand side gets much shorter;
+    # off by default, a large model's entries take long)
+    trigsimp: bool = False
 
     def __post_init__(self) -> None:
         unknown = [pt for pt in self.motion_points if pt not in self.points]

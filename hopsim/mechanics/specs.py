@@ -50,6 +50,7 @@ def aslip() -> LagrangianSpec:
         module="hopsim.models.generated.aslip_eqs",
         variational=True,
         motion_points=("com",),
+        trigsimp=True,  # M and h reduce to P's (3.7) form
     )
 
 
