@@ -108,13 +108,14 @@ def perturbed_point(nom: Nominal, delta: dict[str, float] = PERTURBATION) -> np.
     y[dyn.Y_CM] -= eqs.toe_position(y[: dyn.N_Q], p)[1]
     after = np.empty_like(y)
     dyn.reset(dyn.TOUCHDOWN, 0.0, y, p, after)
-    loop = nom.fixed
-    sec = loop.sections()["touchdown"]
-    return sec.reduce(loop.state_names, np.concatenate([after, np.zeros(loop.system.n - len(y))]))
+    loop = nom.fixed  # the controller adds no continuous states: the plant's state is the loop's
+    return loop.sections()["touchdown"].reduce(loop.state_names, after)
 
 
 @dataclass(frozen=True)
 class Recovery:
+    """A run from a perturbed touchdown and its :func:`measure`."""
+
     traj: Trajectory
     metrics: dict[str, float]
 
