@@ -71,10 +71,10 @@ def initial_step(f, mode, t0, y0, f0, p, t_bound, h_max, rtol, atol, work):
     return min(100.0 * h0, h1, interval, h_max)
 
 
-def _weighted(coefficients: np.ndarray, stages: str = "K") -> str:
+def _weighted(coefficients: np.ndarray) -> str:
     """Python source of Σ_j c_j K[j, i] over the nonzero c_j, the numbers
     written out (0.0 for an all-zero row)."""
-    terms = [f"{float(c)!r} * {stages}[{j}, i]" for j, c in enumerate(coefficients) if c != 0.0]
+    terms = [f"{float(c)!r} * K[{j}, i]" for j, c in enumerate(coefficients) if c != 0.0]
     return " + ".join(terms) or "0.0"
 
 
