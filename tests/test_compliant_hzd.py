@@ -265,3 +265,19 @@ def test_outer_loop_lqr_on_the_linearised_map(stride):
     gain = np.array([ol.controller.params[n] for n in slots.OUTER_GAIN]).reshape(3, -1)
     np.testing.assert_array_equal(gain, ol.design.K)
     np.testing.assert_array_equal([ol.controller.params[n] for n in slots.OUTER_X_BAR], x0)
+
+
+def test_a_touchdown_with_the_leg_angle_not_increasing_is_an_outcome(stride):
+    """θ (6.3) parametrises the stance constraints, so it must increase: a
+    stance start with θ̇ ≤ 0 ends at once as fallen, with the reason and the
+    fix, instead of running on an undefined constraint."""
+    sec = LOOP.sections()["touchdown"]
+    x = sec.reduce(LOOP.state_names, stride.events[0].y_after)
+    i_la, i_tor = sec.coords.index("q_LAd"), sec.coords.index("q_Tord")
+    x[i_la] = -x[i_tor] - 0.5  # θ̇ = −0.5 rad/s
+    y0 = sec.lift(LOOP.state_names, x)
+    run = simulate(LOOP, y0, phase="stance", stop_at="touchdown", t_end=1.0, dt_sample=0.0,
+                   rtol=1e-10, atol=1e-11, check_start=False)  # fmt: skip
+    assert run.outcome.status == Status.FELL and run.t_final == 0.0
+    assert "theta (6.3) stops increasing" in run.outcome.reason
+    assert "q_LAd + q_Tord > 0" in run.outcome.reason

@@ -22,7 +22,7 @@ from .slots import LAYOUT, OUTER_COORDS, OUTER_GAIN, OUTER_INPUTS, OUTER_X_BAR, 
 
 START_TOLERANCE = 1e-9  # m, m/s: a start with the toe on the ground and at rest is a stance start
 
-GUARDS = (  # order = updates.MAX_COMPRESSION, updates.INJECTION_END
+GUARDS = (  # order = updates.MAX_COMPRESSION, updates.INJECTION_END, updates.LEG_REVERSES
     Guard(
         "max_compression",
         "stance",
@@ -41,6 +41,16 @@ GUARDS = (  # order = updates.MAX_COMPRESSION, updates.INJECTION_END
         description="si -> sd: theta reaches beta_s,set (6.32); violated at the start of "
         "injection when the spring's maximum compression comes after beta_s,set",
         remedy="maximum compression came after the settling angle beta_s,set: raise set_range",
+    ),
+    Guard.fall(
+        "leg_reverses",
+        "stance",
+        +1,
+        "the leg angle theta (6.3) stops increasing in stance; violated at a touchdown "
+        "with theta rate <= 0",
+        at_start=True,
+        remedy="the stance constraints are functions of theta, which must increase through "
+        "stance: touch down with the leg sweeping backward (q_LAd + q_Tord > 0)",
     ),
 )
 

@@ -59,17 +59,22 @@ INACTIVE = -1.0  # a subphase guard outside its subphase: below zero, never fire
 N_OUTER = len(OUTER_COORDS)
 OUTER_ANGLE = tuple(c in OUTER_ANGLES for c in OUTER_COORDS)
 TWO_PI = 2.0 * math.pi
-MAX_COMPRESSION, INJECTION_END = range(2)  # the controller's own guards
+MAX_COMPRESSION, INJECTION_END, LEG_REVERSES = range(3)  # the controller's own guards
+THETA_RATE_MIN = 1e-9  # rad/s: below it θ no longer parametrises the stance constraints
 
 
 @njit(cache=True, error_model="numpy")
 def guard(j, t, y, p, at):
-    """H_sc→si = θ̇_B and H_si→sd = θ − β_s,set (6.32), live in sc and si."""
+    """H_sc→si = θ̇_B and H_si→sd = θ − β_s,set (6.32), live in sc and si;
+    and the fall guard θ̇_min − θ̇ in all of stance (θ must increase: the
+    constraints are functions of it, (6.3)–(6.8))."""
     q, qd = configuration(y, at)
     kappa = p[at[Z.kappa]]
     if j == MAX_COMPRESSION:
         return tdyn.spring_deflection(qd, p) if kappa == SC else INACTIVE
-    return leg_angle(q) - p[at[Z.beta_set]] if kappa == SI else INACTIVE
+    if j == INJECTION_END:
+        return leg_angle(q) - p[at[Z.beta_set]] if kappa == SI else INACTIVE
+    return THETA_RATE_MIN - (qd[I_LA] + qd[I_TOR])
 
 
 @njit(cache=True, error_model="numpy")
