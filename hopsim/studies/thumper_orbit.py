@@ -101,6 +101,9 @@ FRICTION = 0.7  # P §6.6
 GAINS = {"K_P": 100.0, "K_V": 20.0, "eps": 1.0}  # THUMPER.md §5 (SI)
 SECTION = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")
 SET_FRACTION = 0.7  # (6.71)
+# guards the design checks as constraints (or, the stop's release, leaves
+# open: the stored orbit's stop pulls in flight), not as ends of a stride
+DISABLE = ("stop_releases", "contact_lost", "friction_cone")
 
 
 def controller_values(values: dict[str, float]) -> dict[str, float]:
@@ -247,7 +250,7 @@ def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> Orbit
         phase=None,
         constraints=_constraints(Thumper().mu),
         n_samples=n_samples,
-        disable=("stop_releases", "contact_lost", "friction_cone"),  # constraints here
+        disable=DISABLE,
         t_max=3.0,
         rtol=1e-10,
         atol=1e-11,
@@ -412,8 +415,7 @@ def multipliers(values: dict[str, float]) -> np.ndarray:
     sec = loop.sections()["touchdown"]
     x = np.array([values[c] for c in sec.coords])
     z0 = loop.discrete_state(sec.lift(loop.state_names, x))
-    rmap = ReturnMap(loop, sec, rtol=1e-10, atol=1e-11, t_max=3.0, z0=z0,
-                     disable=("stop_releases", "contact_lost", "friction_cone"))  # fmt: skip
+    rmap = ReturnMap(loop, sec, rtol=1e-10, atol=1e-11, t_max=3.0, z0=z0, disable=DISABLE)
     return stability(rmap, x, conservative=False, method="fd").multipliers
 
 

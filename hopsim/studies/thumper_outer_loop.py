@@ -27,11 +27,7 @@ from ..control import close_loop
 from ..control.compliant_hzd import CompliantHZD
 from ..control.compliant_hzd.slots import OUTER_INPUTS
 from ..models.thumper import Thumper
-from .thumper_orbit import controller_values
-
-# checked as constraints by the orbit design, not ends of a stride: the same
-# strides as thumper_orbit.problem
-DISABLE = ("stop_releases", "contact_lost", "friction_cone")
+from .thumper_orbit import DISABLE, controller_values  # the strides of the orbit design
 
 
 @dataclass(frozen=True)
