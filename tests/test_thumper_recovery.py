@@ -37,7 +37,7 @@ def test_the_perturbed_pre_impact_state_touches_down_on_its_stop(nom):
     (q_mLS = μ q_LS, q̇_mLS = μ q̇_LS), the COM rates +0.1 m/s."""
     plant = Thumper()
     names, p = plant.state_names, plant.pack()
-    y0 = rec.pre_impact(nom)
+    y0 = nom.x_minus
     y = y0.copy()
     for n, d in rec.PERTURBATION.items():
         y[names.index(n)] += d

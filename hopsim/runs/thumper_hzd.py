@@ -20,7 +20,6 @@ stored orbit's record: ``speed``, ``T``, ``clearance``, ``max_abs_u_LA``,
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -49,9 +48,8 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
             raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1): {r}")
 
 
-def orbit_metrics() -> dict[str, float]:
-    """The stored orbit's record (:mod:`hopsim.studies.thumper_orbit`)."""
-    r = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+def orbit_metrics(r: dict[str, Any]) -> dict[str, float]:
+    """The stored orbit's record ``r`` (:mod:`hopsim.studies.thumper_orbit`)."""
     margins = r["margins"]
     return {
         "orbit::speed": r["speed"],
@@ -75,17 +73,16 @@ def run(
     log.info("the stored orbit and its outer loop (dlqr on the linearised map)")
     nom = rec.nominal()
     mult = rec.multiplier_metrics(nom)
-    metrics: dict[str, float] = {**orbit_metrics(), **{f"multipliers::{k}": v
+    metrics: dict[str, float] = {**orbit_metrics(nom.record), **{f"multipliers::{k}": v
                                                         for k, v in mult.items()}}  # fmt: skip
     table, runs, errors = [], {}, {}
-    x_ref = rec.pre_impact(nom)
     for r in opt["run"]:
         scale, strides = float(r["scale"]), int(r["strides"])
         delta = {k: scale * v for k, v in rec.PERTURBATION.items()}
         log.info("%s: %d strides", r["label"], strides)
         recovery = rec.recover(nom, bool(r["outer_loop"]), strides, delta=delta)
         runs[r["label"]] = recovery.traj
-        errors[r["label"]] = rec.touchdown_errors(recovery.traj, x_ref)
+        errors[r["label"]] = recovery.errors
         metrics.update({f"{r['label']}::{k}": v for k, v in recovery.metrics.items()})
         table.append({**r, "outcome": recovery.traj.outcome.reason,
                       **{k: finite_or_none(v) for k, v in recovery.metrics.items()}})  # fmt: skip

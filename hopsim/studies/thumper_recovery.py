@@ -59,11 +59,13 @@ P_PITCH_PEAK_TO_PEAK_DEG = 10.0  # Fig. 6.14, "about"
 
 @dataclass(frozen=True)
 class Nominal:
-    """The stored orbit: the design values, its touchdown point, the closed
-    loop with β fixed and the outer-loop design at that point."""
+    """The stored orbit: its record, its touchdown point, the state just
+    before its touchdown (x_f⁻), the closed loop with β fixed and the
+    outer-loop design at that point."""
 
-    values: dict[str, float]
+    record: dict[str, Any]
     x_bar: np.ndarray
+    x_minus: np.ndarray
     fixed: Any
     outer: OuterLoop
 
@@ -73,12 +75,16 @@ class Nominal:
 
 
 def nominal() -> Nominal:
-    """The stored orbit (``thumper-nominal.json``) and its outer loop (Q = I, R = I)."""
-    rec = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
-    values = dict(rec["values"])
+    """The stored orbit (``thumper-nominal.json``), its x_f⁻ from one stride
+    and its outer loop (Q = I, R = I)."""
+    record = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+    values = record["values"]
     x_bar = np.array([values[c] for c in orbit.SECTION])
     fixed = close_loop(Thumper(), CompliantHZD(**orbit.controller_values(values)))
-    return Nominal(values, x_bar, fixed, design_outer_loop(values, x_bar, rtol=RTOL, atol=ATOL))
+    tr = _run(fixed, x_bar, 1, 0.0)
+    x_minus = np.asarray(tr.events[-1].y_before[: len(Thumper().state_names)], dtype=float)
+    outer = design_outer_loop(values, x_bar, rtol=RTOL, atol=ATOL)
+    return Nominal(record, x_bar, x_minus, fixed, outer)
 
 
 def _run(loop, x: np.ndarray, touchdowns: int, dt_sample: float) -> Trajectory:
@@ -91,17 +97,11 @@ def _run(loop, x: np.ndarray, touchdowns: int, dt_sample: float) -> Trajectory:
                     check_start=False)  # fmt: skip
 
 
-def pre_impact(nom: Nominal) -> np.ndarray:
-    """The orbit's plant state just before touchdown (x_f⁻), from one stride."""
-    tr = _run(nom.fixed, nom.x_bar, 1, 0.0)
-    return np.asarray(tr.events[-1].y_before[: len(Thumper().state_names)], dtype=float)
-
-
 def perturbed_point(nom: Nominal, delta: dict[str, float] = PERTURBATION) -> np.ndarray:
     """The touchdown-section point after the perturbed x_f⁻ (module docstring)."""
     plant = Thumper()
     names, p = plant.state_names, plant.pack()
-    y = pre_impact(nom)
+    y = nom.x_minus.copy()
     for name, d in delta.items():
         y[names.index(name)] += d
     y[dyn.Q_MLS], y[dyn.N_Q + dyn.Q_MLS] = plant.mu * y[dyn.Q_LS], plant.mu * y[dyn.N_Q + dyn.Q_LS]
@@ -114,9 +114,11 @@ def perturbed_point(nom: Nominal, delta: dict[str, float] = PERTURBATION) -> np.
 
 @dataclass(frozen=True)
 class Recovery:
-    """A run from a perturbed touchdown and its :func:`measure`."""
+    """A run from a perturbed touchdown, its pitch and speed errors before
+    each touchdown (:func:`touchdown_errors`) and its :func:`measure`."""
 
     traj: Trajectory
+    errors: dict[str, np.ndarray]
     metrics: dict[str, float]
 
 
@@ -128,7 +130,8 @@ def recover(
     measures (module docstring)."""
     loop = nom.loop(outer_loop)
     tr = _run(loop, perturbed_point(nom, delta), strides + 1, dt_sample)
-    return Recovery(tr, measure(tr, pre_impact(nom), delta))
+    errors = touchdown_errors(tr, nom.x_minus)
+    return Recovery(tr, errors, measure(tr, errors, delta))
 
 
 def strides_to(errors: np.ndarray, bound: float) -> float:
@@ -142,17 +145,17 @@ def strides_to(errors: np.ndarray, bound: float) -> float:
 
 def touchdown_errors(tr: Trajectory, x_ref: np.ndarray) -> dict[str, np.ndarray]:
     """q_Tor and ẋ_cm just before each touchdown of ``tr`` minus the orbit's
-    (``x_ref``, :func:`pre_impact`)."""
+    (``x_ref``: :attr:`Nominal.x_minus`)."""
     names = tr.state_names
     before = tr.event_states("touchdown")
     i, j = names.index("q_Tor"), names.index("x_cmd")
     return {"pitch": before[:, i] - x_ref[i], "speed": before[:, j] - x_ref[j]}
 
 
-def measure(tr: Trajectory, x_ref: np.ndarray, delta: dict[str, float]) -> dict[str, float]:
-    """Errors at touchdown, recovery strides (NaN without a perturbation or
-    without convergence), stance checks and pitch range."""
-    e = touchdown_errors(tr, x_ref)
+def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -> dict[str, float]:
+    """Errors at touchdown ``e`` (:func:`touchdown_errors`), recovery
+    strides (NaN without a perturbation or without convergence), stance
+    checks and pitch range."""
     d_pitch, d_speed = abs(delta.get("q_Tor", 0.0)), abs(delta.get("x_cmd", 0.0))
     k = math.nan
     if d_pitch > 0.0 and d_speed > 0.0:
