@@ -105,6 +105,22 @@ def slip_embedding_model(values: dict[str, float], enlarged: bool = True):
     return close_loop(plant, ctrl)
 
 
+LIFTOFF_COORDS = ("xd_cm", "y_cm", "yd_cm", "theta", "thetad")  # both lift-off sections
+
+
+def _liftoff_coords(s: dict[str, float], names: tuple[str, ...]) -> list[Variable]:
+    """The lift-off point's coordinates ``names`` as decision variables from
+    the start ``s``, with the scales and boxes both controllers' problems use."""
+    box = {
+        "xd_cm": (0.1, 1.0, 4.0),
+        "y_cm": (0.01, 0.9, 1.3),
+        "yd_cm": (0.1, 0.2, 3.0),
+        "theta": (0.05, s["theta"] - 0.5, s["theta"] + 0.5),
+        "thetad": (0.1, -2.0, 2.0),
+    }
+    return [Variable(n, s[n], *box[n]) for n in names]
+
+
 def slip_embedding_problem(n_samples: int = 41) -> OrbitProblem:
     """P (4.77)–(4.78) for the SLIP-embedding controller (module docstring)."""
 
@@ -118,13 +134,7 @@ def slip_embedding_problem(n_samples: int = 41) -> OrbitProblem:
         Variable("xd_bar", s["xd_bar"], 0.1, 1.0, 4.0),
         Variable("E_bar", s["E_bar"], 5.0, 300.0, 600.0),
     ]
-    coords = [
-        Variable("xd_cm", s["xd_cm"], 0.1, 1.0, 4.0),
-        Variable("y_cm", s["y_cm"], 0.01, 0.9, 1.3),
-        Variable("yd_cm", s["yd_cm"], 0.1, 0.2, 3.0),
-        Variable("theta", s["theta"], 0.05, s["theta"] - 0.5, s["theta"] + 0.5),
-        Variable("thetad", s["thetad"], 0.1, -2.0, 2.0),
-    ]
+    coords = _liftoff_coords(s, LIFTOFF_COORDS)
     return OrbitProblem(
         build=slip_embedding_model,
         section=lambda loop: liftoff_section(loop.plant),
@@ -195,12 +205,7 @@ def rtm_problem(n_samples: int = 41) -> OrbitProblem:
         Variable("phi_td_bar", s["phi_td_bar"], 0.02, -1.55, -1.0),
         Variable("theta_bar", s["theta_bar"], 0.05, s["theta_bar"] - 0.3, s["theta_bar"] + 0.3),
     ]
-    coords = [
-        Variable("y_cm", s["y_cm"], 0.01, 0.9, 1.3),
-        Variable("yd_cm", s["yd_cm"], 0.1, 0.2, 3.0),
-        Variable("theta", s["theta"], 0.05, s["theta"] - 0.5, s["theta"] + 0.5),
-        Variable("thetad", s["thetad"], 0.1, -2.0, 2.0),
-    ]
+    coords = _liftoff_coords(s, LIFTOFF_COORDS[1:])  # ẋ_cm held
     return OrbitProblem(
         build=rtm_model,
         section=lambda loop: rtm.liftoff_section(loop.plant),
