@@ -174,11 +174,9 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
     def gait(st) -> np.ndarray:
         s = st.samples
         flight = s["mode"] == dyn.FLIGHT
-        stance = np.flatnonzero(s["mode"] == dyn.STANCE)
         speed = (s["x_cm"][-1] - s["x_cm"][0]) / st.T
-        passed_set = max(theta(st, i) for i in stance) - float(s["beta_set"][stance[-1]])
         return np.array([
-            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED, 10.0 * passed_set,
+            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED, *lifts_off_in_sd(st),
         ])  # fmt: skip
 
     def pitch(st) -> np.ndarray:
@@ -264,6 +262,7 @@ SPAN = "theta_mLS_min_bar"  # enters lsq as its offset from θ̄^min (6.54)
 # the section point's scales in lsq: 0.05 rad on angles, 0.2 rad/s on rates, and the
 # motor rate q_mLSd (≈ μ/μ1 q_LSd off the stop) 0.2 μ/μ1 rad/s
 SECTION_SCALE = {"q_LAd": 0.2, "q_LSd": 0.2, "q_mLSd": 0.2 * 31.57 / 5.196, "q_Tord": 0.2}
+SECTION_SCALES = np.array([SECTION_SCALE.get(c, 0.05) for c in SECTION])  # in SECTION's order
 
 
 def tie(values: dict[str, float], span: float | None = None) -> dict[str, float]:
@@ -356,7 +355,7 @@ def relaxed(
     scale = {v.name: v.scale for v in pb.params}
     p0 = np.array([start[n] for n in free])
     ps = np.array([scale[n] for n in free])
-    xs = np.array([SECTION_SCALE.get(c, 0.05) for c in SECTION])
+    xs = SECTION_SCALES
     span0 = start[SPAN] - tie(start)["theta_min_bar"]
     z0 = np.concatenate([np.zeros(len(free) + 1), np.array([start[c] for c in SECTION]) / xs])
 
@@ -389,7 +388,7 @@ def periodic_point(
     """Periodicity (6.78) for the section point alone, the coefficients fixed
     (the ties re-met at every trial: they read the point): Levenberg–Marquardt
     on P(x) − x. Returns the values and max |P(x) − x|."""
-    xs = np.array([SECTION_SCALE.get(c, 0.05) for c in SECTION])
+    xs = SECTION_SCALES
     span = values[SPAN] - values["theta_min_bar"]
 
     def at(z: np.ndarray) -> dict[str, float]:
