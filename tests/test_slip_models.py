@@ -283,26 +283,48 @@ def stance_state(model, alpha, alphad, r, rd):
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("turns", [0, -1, 1])
 def test_outcome_is_2pi_periodic_in_alpha(backend, turns):
-    """A pitching-SLIP stance start that hops once and then tips over: the same
-    run with α shifted by whole turns (as after somersaults) must end the same
-    way, with the leg_horizontal fall at the same time."""
+    """A pitching-SLIP stance start with the leg near horizontal that tips over
+    in its stance: the same run with α shifted by whole turns (as after
+    somersaults) must end the same way, with the leg_horizontal fall at the
+    same time."""
     model = PitchingSLIP()
     r0 = model.params.r0
     ref = simulate(
         model,
-        stance_state(model, 1.3, 1.0, 0.9 * r0, -1.0),
+        stance_state(model, 1.5, 1.0, 0.8 * r0, -1.0),
         phase="stance",
         t_end=5.0,
         dt_sample=0,
         backend=backend,
     )
     assert ref.outcome.status == Status.FELL and ref.events[-1].guard == "leg_horizontal"
-    y0 = stance_state(model, 1.3 + 2.0 * math.pi * turns, 1.0, 0.9 * r0, -1.0)
+    y0 = stance_state(model, 1.5 + 2.0 * math.pi * turns, 1.0, 0.8 * r0, -1.0)
     tr = simulate(model, y0, phase="stance", t_end=5.0, dt_sample=0, backend=backend)
     ALL_RUNS.append(tr)
     assert [e.guard for e in tr.events] == [e.guard for e in ref.events]
     assert tr.outcome.status == Status.FELL
     assert abs(tr.events[-1].t - ref.events[-1].t) <= 1e-9
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_touchdown_that_would_pull_ends_as_contact_lost_there(backend):
+    """A pitching-SLIP hop whose second touchdown, with the leg 88° from the
+    vertical, leaves the COM moving away from the foot (ṙ⁺ > 0): the leg
+    would stretch past r0 and pull, F_N = K_r (r0 − r) cos α < 0 from the
+    touchdown on, though F_N = 0 at the touchdown itself. The run ends as
+    contact lost at the touchdown (the grazing rule of hopsim.hybrid.system),
+    not with a stance on a pulling leg."""
+    model = PitchingSLIP()
+    r0 = model.params.r0
+    y0 = stance_state(model, 1.3, 1.0, 0.9 * r0, -1.0)
+    tr = simulate(model, y0, phase="stance", t_end=5.0, dt_sample=0, backend=backend)
+    ALL_RUNS.append(tr)
+    assert [e.guard for e in tr.events] == ["bottom", "liftoff", "touchdown", "contact_lost"]
+    assert tr.outcome.status == Status.CONTACT_LOST
+    touchdown, lost = tr.events[-2:]
+    assert touchdown.y_after[7] > 1.0  # ṙ⁺ (index of rd in the state)
+    assert model.state_names[7] == "rd"
+    assert abs(lost.t - touchdown.t) <= 1e-12
 
 
 # --------------------------------------------------------------------------- F. outcomes, bad input

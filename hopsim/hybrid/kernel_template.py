@@ -169,6 +169,7 @@ def kernel(
     buf = np.empty(n)
     work = np.empty(2 * n)
     armed = np.zeros(N_GUARDS, dtype=np.bool_)
+    grazing = np.zeros(N_GUARDS, dtype=np.bool_)  # terminal guards on zero at the phase start
     status = _COMPLETED
     k_end = -1
     if sampling:
@@ -232,12 +233,10 @@ def kernel(
             VF(mode, t, y, p, f_cur)
             h = rk.initial_step(VF, mode, t, y, f_cur, p, t_phase_end, h_max, rtol, atol, buf)
             for k in range(N_GUARDS):
-                armed[k] = (
-                    G_PHASE[k] == mode
-                    and enabled[k]
-                    and k != just_fired
-                    and G_DIR[k] * GUARD(k, t, y, p) < 0.0
-                )
+                live = G_PHASE[k] == mode and enabled[k] and k != just_fired
+                g0 = G_DIR[k] * GUARD(k, t, y, p) if live else 1.0
+                armed[k] = g0 < 0.0
+                grazing[k] = G_TARGET[k] < 0 and abs(g0) <= START_TOLERANCE
             steps = 0
             while True:
                 # --- one accepted step
@@ -277,14 +276,20 @@ def kernel(
                     if G_PHASE[k] != mode or not enabled[k]:
                         continue
                     gb = G_DIR[k] * GUARD(k, t_new, y_new, p)
-                    if armed[k] and gb >= 0.0:
+                    crossed = armed[k] and gb >= 0.0
+                    # a terminal guard on zero at the phase start and past it after the
+                    # first step is violated from the start (a touchdown that pulls)
+                    grazed = grazing[k] and steps == 1 and gb > START_TOLERANCE
+                    if crossed or grazed:
                         if not dense:
                             rk.dense_coefficients(
                                 VF, mode, t, h, y, y_new, K[rk.N_STAGES], p, K, F, work
                             )
                             dense = True
-                        ga = G_DIR[k] * GUARD(k, t, y, p)
-                        tr = locate(k, F, t, h, y, ga, t_new, gb, p, buf)
+                        tr = t
+                        if crossed:
+                            ga = G_DIR[k] * GUARD(k, t, y, p)
+                            tr = locate(k, F, t, h, y, ga, t_new, gb, p, buf)
                         if tr < t_hit - TIE_TIME:
                             t_hit = tr
                             k_hit = k

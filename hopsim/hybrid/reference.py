@@ -18,12 +18,32 @@ from .raw import RawRun, RunOptions
 from .system import START_TOLERANCE, TIE_TIME, HybridSystem
 
 
-def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, armed: bool):
+class _Grazed(Exception):
+    """Raised by a guard's event: terminal guard ``k``, on zero at the phase
+    start, is past zero at the first step's end, so it is violated from the
+    start (the trigger rule of :mod:`.system`)."""
+
+    def __init__(self, k: int):
+        super().__init__(k)
+        self.k = k
+
+
+def _armed_event(
+    system: HybridSystem, k: int, p: np.ndarray, t_start: float, g0: float | None
+):
+    """Guard ``k`` as a scipy event under the trigger rule of :mod:`.system`;
+    ``g0``: its value (direction applied) at the phase start, ``None`` if it is
+    disarmed there (it produced the phase's event)."""
     d = float(system.guards[k].direction)
-    state = {"armed": armed}
+    grazing = g0 is not None and system.guards[k].target is None and abs(g0) <= START_TOLERANCE
+    state = {"armed": g0 is not None and g0 < 0.0, "grazing": grazing}
 
     def event(t: float, y: np.ndarray) -> float:
         v = d * system.guard(k, t, y, p)
+        if state["grazing"] and t > t_start:  # the first step's end
+            state["grazing"] = False
+            if not state["armed"] and v > START_TOLERANCE:
+                raise _Grazed(k)
         if state["armed"]:
             return v
         if v < 0.0 and t > t_start:
@@ -54,6 +74,14 @@ def _tie_winner(system, p, ks, i, events, sol, t_ev):
             t_j = brentq(value, t_lo, t_hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
             return k, float(t_j), sol.sol(t_j).copy()
     return ks[i], t_ev, sol.y_events[i][0].copy()
+
+
+def _terminal(
+    run: RawRun, system: HybridSystem, k: int, t: float, y: np.ndarray, mode: int, z: np.ndarray
+) -> RawRun:
+    """End ``run`` at terminal guard ``k``'s event (t, y)."""
+    run.event(t, k, y, y, mode, mode, z.copy())
+    return run.finish(system.guards[k].outcome, k, t, y, mode)
 
 
 EVALUATIONS_PER_STEP = 12  # DOP853's stages of one step
@@ -104,7 +132,7 @@ def run_reference(
                 k,
                 p,
                 t,
-                k != just_fired and system.guards[k].direction * system.guard(k, t, y, p) < 0.0,
+                None if k == just_fired else system.guards[k].direction * system.guard(k, t, y, p),
             )
             for k in ks
         ]
@@ -127,6 +155,8 @@ def run_reference(
             return run.finish(Status.NON_FINITE, -1, t, y, mode)
         except _StepBudgetSpent:  # as the kernel; the run ends at the phase start
             return run.finish(Status.STEP_LIMIT, -1, t, y, mode)
+        except _Grazed as hit:  # as the kernel; the run ends at the phase start
+            return _terminal(run, system, hit.k, t, y, mode, z)
         if sol.status == -1:
             return run.finish(Status.STEP_FAILED, -1, float(sol.t[-1]), sol.y[:, -1], mode)
         fired = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
@@ -149,10 +179,9 @@ def run_reference(
             return run.finish(Status.NON_FINITE, -1, t, y, mode)
         t = t_hit
         g = system.guards[k]
-        z_before = z.copy()
         if g.target is None:
-            run.event(t, k, y_ev, y_ev, mode, mode, z_before)
-            return run.finish(g.outcome, k, t, y_ev, mode)
+            return _terminal(run, system, k, t, y_ev, mode, z)
+        z_before = z.copy()
         y = np.empty_like(y_ev)
         system.reset(k, t, y_ev, p, y)
         system.on_event(k, t, y, p)

@@ -36,7 +36,12 @@ event: an apex start with ż = 0 does not produce an apex event at t = 0, and th
 lift-off guard r − r0 = 0 right after touchdown does not fire. The guard that
 produced the event a phase starts from is disarmed at that start, whatever its
 round-off sign; in a closed-form phase it stays disarmed for the whole phase
-(no guard of the SLIP family can fire twice in one flight). When several guards
+(no guard of the SLIP family can fire twice in one flight). A terminal guard
+(``target`` None: a fall, a contact loss) that is on zero at the start of a
+numerically integrated phase (within ``START_TOLERANCE``) and past zero at the
+end of the phase's first step is violated from the start: the run ends there,
+at the phase start (a touchdown after which the leg would at once pull on the
+ground ends as contact lost at the touchdown). When several guards
 fire in one interval the earliest root wins; roots within ``TIE_TIME`` go to the
 guard declared first.
 """
