@@ -5,8 +5,10 @@ modules and loads its compiled kernels, about a second of work. A command
 that will run a sweep on local processes calls :func:`start_early` first
 thing, so the workers do that while the command itself imports the same
 modules; :func:`local_executor` then hands that pool over instead of starting
-another. This module imports only the standard library, so calling it costs
-the command nothing.
+another. If the task's module defines ``warm_up()``, the workers call it after
+the import, so that they also load the task's compiled kernels (numba's own
+start, a few tenths of a second) before the first task arrives. This module
+imports only the standard library, so calling it costs the command nothing.
 """
 
 from __future__ import annotations
@@ -65,12 +67,15 @@ def local_executor(workers: int, context: str = "spawn") -> cf.ProcessPoolExecut
 
 
 def _import(module: str) -> None:
-    importlib.import_module(module)
+    warm_up = getattr(importlib.import_module(module), "warm_up", None)
+    if warm_up is not None:
+        warm_up()
 
 
 def start_early(workers: int, module: str, context: str = "spawn") -> None:
     """Start ``workers`` pool processes now, each importing ``module`` (the
-    task's), for the next :func:`local_executor` of that size to take over."""
+    task's) and calling its ``warm_up()`` if it has one, for the next
+    :func:`local_executor` of that size to take over."""
     if workers < 1 or (workers, context) in _early:
         return
     pool = _early[workers, context] = _new_pool(workers, context)

@@ -28,9 +28,7 @@ class _Grazed(Exception):
         self.k = k
 
 
-def _armed_event(
-    system: HybridSystem, k: int, p: np.ndarray, t_start: float, g0: float | None
-):
+def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, g0: float | None):
     """Guard ``k`` as a scipy event under the trigger rule of :mod:`.system`;
     ``g0``: its value (direction applied) at the phase start, ``None`` if it is
     disarmed there (it produced the phase's event)."""

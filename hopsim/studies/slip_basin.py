@@ -256,6 +256,13 @@ def basin_task(point: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v[0].item() for k, v in cols.items()}
 
 
+def warm_up() -> None:
+    """Load the kernels a basin chunk runs (the section map and the stride
+    loop), with one stride from one apex: a sweep worker does this while its
+    sweep starts (:func:`hopsim.processes.start_early`)."""
+    basin_batch([{"alpha_TD": 0.35, "xd0": 3.0, "z0": 0.3, "strides": 1}])
+
+
 def basin_grid(alphas: Sequence[float], xd0: Sequence[float], z0: Sequence[float]) -> Grid:
     """The (α_TD × ẋ0 × z0) product grid, z0 fastest."""
     from ..analysis.sweep import Grid
