@@ -144,3 +144,21 @@ def test_stored_orbit_attracts_nearby_strides():
         assert st.ok, st.reason
         v = orbit.tie({**v, **dict(zip(orbit.SECTION, st.x_next, strict=True))}, span)
         assert np.max(np.abs(st.x_next - x0)) <= 1e-6
+
+
+def test_continuation_stages_and_staged_constraints(problem, start):
+    """A stage is SPEED:FRICTION:FLOOR[:PITCH] ('-': not imposed); the staged
+    constraints are those of the problem at P's values and shift with them."""
+    assert orbit.stage("1.23:0.7:-") == (1.23, 0.7, None, None)
+    assert orbit.stage("1.1:-:-0.5:0.4") == (1.1, None, -0.5, 0.4)
+    with pytest.raises(Exception, match="SPEED:FRICTION:FLOOR"):
+        orbit.stage("1.2:0.7")
+    for name, staged in (
+        ("friction cone", orbit.friction_cone()),
+        ("stop pushes", orbit.stop_pushes()),
+        ("gait", orbit.gait()),
+        ("pitch range", orbit.pitch_range()),
+    ):
+        np.testing.assert_array_equal(staged.fun(start), _constraint(problem, name).fun(start))
+    np.testing.assert_allclose(orbit.stop_pushes(-1.0).fun(start), orbit.stop_torque(start) + 1.0)
+    assert orbit.gait(1.0).fun(start)[1] == pytest.approx(orbit.gait().fun(start)[1] + 0.25)

@@ -50,6 +50,22 @@ minimised by ``lsq``: it reports it.
 
 ``--impose`` adds constraints of :func:`_constraints` to the hinges.
 
+A third method, ``continuation`` (:func:`continuation`), runs the relaxed
+least squares in stages (``--stages SPEED:FRICTION:FLOOR[:PITCH] ...``),
+each from the last one's orbit with the speed target, the friction
+coefficient of the cone, the floor of the stop's torque (and a bound on the
+pitch range) moved a step towards P's, and closes each stage's orbit with
+:func:`periodic_point`, at rtol 1e-12; the last point is then closed at
+the record's rtol 1e-10 by Newton's method (:func:`newton_point`). Two
+things make it work where the single ``lsq`` run with the gait imposed
+stalled: finite differences of the residual at rtol 1e-10 read the
+integration's noise (≈ 1e-9 on P, up to 1e-6 on some strides:
+Levenberg–Marquardt then stops on a point where the noise happens to
+cancel P(x) − x, and iterating the map from it drifts away, by 1e-5 on one
+such point), which rtol 1e-12 lowers to ≈ 1e-10; and Newton's steps of
+1e-5 times the section scales see the smooth map. ``--out`` writes the
+record elsewhere than the stored orbit's file.
+
 The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
 same residual in stages from START, as its note says) is a valid stride, not
 P's optimum: periodic to 5e-10, lift-off in sd, F^N ≥ 35 N in stance,
@@ -150,10 +166,58 @@ def stop_torque(stride) -> np.ndarray:
     return out
 
 
+WEIGHT = 294.0  # N: mg, the scale of the force constraints
+
+
+def friction_cone(coefficient: float = FRICTION) -> Constraint:
+    """(coefficient F^N − |F^T|)/mg ≥ 0 at every sample (a fixed number of
+    constraints), met outside stance's interior."""
+
+    def fun(st) -> np.ndarray:
+        s = st.samples
+        inner = np.flatnonzero(s["mode"] == dyn.STANCE)[1:-1]
+        out = np.ones(len(st.t))
+        out[inner] = (coefficient * s["F_N"][inner] - np.abs(s["F_T"][inner])) / WEIGHT
+        return out
+
+    return Constraint("friction cone", "ineq", fun)
+
+
+def stop_pushes(floor: float = 0.0) -> Constraint:
+    """The hard stop's torque in flight ≥ ``floor`` N m (0: it pushes)."""
+    return Constraint("stop pushes", "ineq", lambda st: stop_torque(st) - floor)
+
+
+def gait(speed: float | None = None) -> Constraint:
+    """The clearance (×10), the mean speed − ``speed`` (default SPEED) and
+    lift-off in sd, ≥ 0."""
+
+    def fun(st) -> np.ndarray:
+        s = st.samples
+        flight = s["mode"] == dyn.FLIGHT
+        v = (s["x_cm"][-1] - s["x_cm"][0]) / st.T
+        return np.array([
+            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE),
+            v - (SPEED if speed is None else speed), *lifts_off_in_sd(st),
+        ])  # fmt: skip
+
+    return Constraint("gait", "ineq", fun)
+
+
+def pitch_range(bound: float = PITCH_RANGE) -> Constraint:
+    """Every sample within ``bound``/2 of the stride's mean pitch (a smooth
+    form of the range ≤ ``bound``; it implies it), ×10."""
+
+    def fun(st) -> np.ndarray:
+        q = st.samples["q_Tor"]
+        return 10.0 * (0.5 * bound - np.abs(q - np.mean(q)))
+
+    return Constraint("pitch range", "ineq", fun)
+
+
 def _constraints(mu: float) -> tuple[Constraint, ...]:
     """The ties and bounds of the module docstring, each scaled to order one
     (the weight of mg ≈ 294 N for forces, the motor limits for torques)."""
-    weight = 294.0
 
     def ties(st) -> np.ndarray:
         v = st.values
@@ -162,38 +226,15 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
             v["theta_min_bar"] - (-1.5 * math.pi + v["q_LA"] + v["q_Tor"]),
         ])  # fmt: skip
 
-    def friction(st) -> np.ndarray:
-        """At every sample (a fixed number of constraints), met outside
-        stance's interior."""
-        s = st.samples
-        inner = np.flatnonzero(s["mode"] == dyn.STANCE)[1:-1]
-        out = np.ones(len(st.t))
-        out[inner] = (FRICTION * s["F_N"][inner] - np.abs(s["F_T"][inner])) / weight
-        return out
-
-    def gait(st) -> np.ndarray:
-        s = st.samples
-        flight = s["mode"] == dyn.FLIGHT
-        speed = (s["x_cm"][-1] - s["x_cm"][0]) / st.T
-        return np.array([
-            10.0 * (np.max(s["z_foot"][flight]) - CLEARANCE), speed - SPEED, *lifts_off_in_sd(st),
-        ])  # fmt: skip
-
-    def pitch(st) -> np.ndarray:
-        """Every sample within PITCH_RANGE/2 of the stride's mean pitch (a
-        smooth form of the range ≤ PITCH_RANGE; it implies it)."""
-        q = st.samples["q_Tor"]
-        return 10.0 * (0.5 * PITCH_RANGE - np.abs(q - np.mean(q)))
-
     return (
         Constraint("ties", "eq", ties),
-        Constraint("F_N >= 0", "ineq", lambda st: st.samples["F_N"] / weight),
-        Constraint("friction cone", "ineq", friction),
+        Constraint("F_N >= 0", "ineq", lambda st: st.samples["F_N"] / WEIGHT),
+        friction_cone(),
         Constraint("u_LA limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LA"]) / 32.781),
         Constraint("u_LS limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LS"]) / 62.130),
-        Constraint("stop pushes", "ineq", stop_torque),
-        Constraint("gait", "ineq", gait),
-        Constraint("pitch range", "ineq", pitch),
+        stop_pushes(),
+        gait(),
+        pitch_range(),
     )
 
 
@@ -406,6 +447,66 @@ def periodic_point(
     return out, math.inf if st is None else float(np.max(np.abs(st.x_next - st.x)))
 
 
+def newton_point(
+    pb: OrbitProblem, values: dict[str, float], step: float = 1e-5, max_iter: int = 8
+) -> tuple[dict[str, float], float]:
+    """Periodicity (6.78) for the section point alone, as :func:`periodic_point`
+    (the coefficients fixed, the ties re-met at every trial), by Newton's method
+    on P(x) − x with a central-difference Jacobian of steps ``step`` times the
+    section scales: steps far above the integration's noise (≈ 1e-9 on
+    P at rtol 1e-10), where Levenberg–Marquardt's steps of 1e-8 read the noise
+    and can stop on a point where it happens to cancel the residual (such a
+    point is not a fixed point of the smooth map, and iterating from it
+    drifts away). Stops when a step no longer lowers max |P(x) − x|; returns
+    the best values and that maximum."""
+    xs = SECTION_SCALES
+    span = values[SPAN] - values["theta_min_bar"]
+
+    def at(x: np.ndarray) -> dict[str, float]:
+        return tie({**values, **dict(zip(SECTION, x, strict=True))}, span)
+
+    def residual(x: np.ndarray) -> np.ndarray | None:
+        st = _stride(pb, at(x))
+        return None if st is None else st.x_next - st.x
+
+    x = np.array([values[c] for c in SECTION])
+    r = residual(x)
+    if r is None:
+        return values, math.inf
+    for _ in range(max_iter):
+        J = np.empty((len(x), len(x)))
+        for i, h in enumerate(step * xs):
+            e = np.zeros(len(x))
+            e[i] = h
+            hi, lo = residual(x + e), residual(x - e)
+            if hi is None or lo is None:
+                return at(x), float(np.max(np.abs(r)))
+            J[:, i] = (hi - lo) / (2.0 * h)
+        x_new = x - np.linalg.solve(J, r)
+        r_new = residual(x_new)
+        if r_new is None or np.max(np.abs(r_new)) >= np.max(np.abs(r)):
+            break
+        x, r = x_new, r_new
+    return at(x), float(np.max(np.abs(r)))
+
+
+def drift(pb: OrbitProblem, values: dict[str, float], n: int = 5) -> float:
+    """max |P^k(x) − x| over k = 1..n from the section point of ``values``
+    (the ties re-met at every stride, as the stored orbit's test does): small
+    on a fixed point of a regular map, not on a point where the integration's
+    noise happens to cancel P(x) − x."""
+    span = values[SPAN] - values["theta_min_bar"]
+    x0 = np.array([values[c] for c in SECTION])
+    v, out = dict(values), 0.0
+    for _ in range(n):
+        st = _stride(pb, v)
+        if st is None:
+            return math.inf
+        out = max(out, float(np.max(np.abs(st.x_next - x0))))
+        v = tie({**v, **dict(zip(SECTION, st.x_next, strict=True))}, span)
+    return out
+
+
 def multipliers(values: dict[str, float]) -> np.ndarray:
     """Eigenvalues of DP at the fixed point (central differences on the
     closed loop's ReturnMap from the touchdown section, the controller
@@ -476,15 +577,95 @@ def lsq(
                      "relaxed least squares, then periodicity on the section point")  # fmt: skip
 
 
+def stage(text: str) -> tuple[float, float | None, float | None, float | None]:
+    """A stage of :func:`continuation` from ``SPEED:FRICTION:FLOOR[:PITCH]``
+    (``-`` or no PITCH: that constraint not imposed)."""
+    parts = text.split(":")
+    if len(parts) not in (3, 4) or parts[0] == "-":
+        raise argparse.ArgumentTypeError(f"a stage is SPEED:FRICTION:FLOOR[:PITCH], got {text!r}")
+    speed, friction, floor, pitch = (None if p == "-" else float(p) for p in (*parts, "-")[:4])
+    return speed, friction, floor, pitch
+
+
+# the candidate orbit's stage, from data/thumper-seed2.json (its note gives
+# the stages that made it from the stored orbit; run in one go from there, all at
+# rtol 1e-12 with 1000 evaluations a stage, they end 2e-2 from periodic)
+STAGES = ("1.23:0.7:-",)
+STAGES = (
+    "1.1:-:-",
+    "1.16:-:-",
+    "1.22:-:-",
+    "1.22:1.2:-2",
+    "1.22:1.0:-1",
+    "1.22:0.85:-0.5",
+    "1.23:0.76:-",
+    "1.23:0.7:-",
+)
+
+
+def continuation(
+    start: dict[str, float],
+    stages: tuple[tuple[float, float | None, float | None, float | None], ...],
+    max_nfev: int = 600,
+    weight: float = 10.0,
+    rtol: float = 1e-12,
+) -> LsqResult:
+    """Continuation in the gait's targets: for each stage (speed, friction
+    coefficient, stop floor), :func:`relaxed` on goal A, the gait constraint
+    with that speed, the friction cone with that coefficient and the stop's
+    torque ≥ that floor (None: not imposed), from the last stage's orbit,
+    then :func:`periodic_point`; strides at ``rtol`` (1e-12: finite
+    differences of 1e-7 see the map, not the integration's noise). The last
+    point is closed by :func:`newton_point` at the record's tolerance
+    (:func:`problem`'s rtol 1e-10)."""
+    design = problem()
+    design.rtol, design.atol = rtol, 0.1 * rtol
+    check = problem()
+    t0 = time.perf_counter()
+    mu = Thumper().mu
+    values = dict(start)
+    for speed, friction, floor, pitch in stages:
+        imposed = (*goal_a(mu), gait(speed))
+        imposed += () if friction is None else (friction_cone(friction),)
+        imposed += () if floor is None else (stop_pushes(floor),)
+        imposed += () if pitch is None else (pitch_range(pitch),)
+        values = relaxed(design, values, imposed, weight=weight, max_nfev=max_nfev)
+        values, per = periodic_point(design, values)
+        st = _stride(design, values)
+        if st is not None:
+            m = margins(st)
+            print(f"stage {speed}:{friction}:{floor}:{pitch}: max |P(x) - x| {per:.2e}, "
+                  f"speed {m['speed - 1.25 m/s'] + SPEED:.4f}, friction {m['friction cone']:.4f}, "
+                  f"stop {m['stop pushes']:.4f}, lift-off in sd {m['lift-off in sd']:.4f}, "
+                  f"pitch range {np.ptp(st.samples['q_Tor']):.4f}, "
+                  f"{time.perf_counter() - t0:.0f} s",
+                  file=sys.stderr, flush=True)  # fmt: skip
+    values, per = newton_point(check, values)
+    st = check.stride(values)
+    n = design.strides + check.strides
+    return LsqResult(values, st, per, n, time.perf_counter() - t0,
+                     "continuation in the gait's targets (relaxed least squares, periodicity "
+                     "on the section point per stage), then Newton on the section point",
+                     method="continuation")  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m hopsim.studies.thumper_orbit")
-    ap.add_argument("--method", choices=("slsqp", "lsq"), default="slsqp")
+    ap.add_argument("--method", choices=("slsqp", "lsq", "continuation"), default="slsqp")
     ap.add_argument("--max-iter", type=int, default=300, help="slsqp iterations, lsq evaluations")
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--start", help="a JSON record whose values start the search")
     ap.add_argument("--impose", nargs="*", default=[], choices=IMPOSABLE,
                     help="lsq: constraints imposed besides goal A's")  # fmt: skip
     ap.add_argument("--weight", type=float, default=10.0, help="lsq: the hinge weight W")
+    ap.add_argument(
+        "--stages",
+        nargs="+",
+        type=stage,
+        default=[stage(t) for t in STAGES],
+        help="continuation: SPEED:FRICTION:FLOOR[:PITCH] per stage ('-': not imposed)",
+    )
+    ap.add_argument("--out", help="the record's path (default: the stored orbit's)")
     args = ap.parse_args(argv)
     start = json.loads(Path(args.start).read_text())["values"] if args.start else None
     command = "python -m hopsim.studies.thumper_orbit " + " ".join(
@@ -492,11 +673,15 @@ def main(argv: list[str] | None = None) -> int:
     )
     if args.method == "lsq":
         result = lsq({**START, **(start or {})}, args.max_iter, tuple(args.impose), args.weight)
+    elif args.method == "continuation":
+        result = continuation({**START, **(start or {})}, tuple(args.stages), args.max_iter,
+                              args.weight)  # fmt: skip
     else:
         result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
     rec = record(result, command.strip())
-    DATA.mkdir(exist_ok=True)
-    (DATA / f"{NAME}.json").write_text(json.dumps(rec, indent=2) + "\n")
+    out = Path(args.out) if args.out else DATA / f"{NAME}.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(rec, indent=2) + "\n")
     print(json.dumps({k: v for k, v in rec.items() if k != "values"}, indent=2))
     return 0
 
