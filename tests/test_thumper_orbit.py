@@ -162,3 +162,23 @@ def test_continuation_stages_and_staged_constraints(problem, start):
         np.testing.assert_array_equal(staged.fun(start), _constraint(problem, name).fun(start))
     np.testing.assert_allclose(orbit.stop_pushes(-1.0).fun(start), orbit.stop_torque(start) + 1.0)
     assert orbit.gait(1.0).fun(start)[1] == pytest.approx(orbit.gait().fun(start)[1] + 0.25)
+
+
+def test_continuation_orbit_is_fast_and_inside_the_cone():
+    """The continuation's orbit (data/thumper-continuation.json, the module
+    docstring): one stride returns to its point to 1e-9, at a mean speed
+    ≥ 1.25 m/s (P: > 1.2), |F^T| ≤ 0.7 F^N inside stance, F^N > 0, torques
+    within the limits, lift-off in sd; and, as its record says, the stop
+    still pulls in flight and a complex pair of multipliers lies outside the
+    unit circle (so it is not the stored orbit)."""
+    rec = json.loads((orbit.DATA / "thumper-continuation.json").read_text())
+    st = orbit.problem().stride(rec["values"])
+    assert st.ok, st.reason
+    assert np.max(np.abs(st.x_next - st.x)) <= 1e-9
+    m = orbit.margins(st)
+    assert m["speed - 1.25 m/s"] >= 0.0 and m["friction cone"] >= 0.0
+    assert m["F_N >= 0"] >= 0.0 and m["lift-off in sd"] > 0.0
+    assert m["u_LA limit"] > 0.0 and m["u_LS limit"] > 0.0
+    assert m["stop pushes"] < 0.0
+    lam = np.hypot(*np.array(rec["multipliers"]).T)
+    assert np.max(lam) == pytest.approx(1.442, abs=1e-3)

@@ -64,7 +64,14 @@ Levenberg–Marquardt then stops on a point where the noise happens to
 cancel P(x) − x, and iterating the map from it drifts away, by 1e-5 on one
 such point), which rtol 1e-12 lowers to ≈ 1e-10; and Newton's steps of
 1e-5 times the section scales see the smooth map. ``--out`` writes the
-record elsewhere than the stored orbit's file.
+record elsewhere than the stored orbit's file. Its orbit,
+``data/thumper-continuation.json`` (``--method continuation --start
+hopsim/studies/data/thumper-seed2.json --stages 1.23:0.7:- --max-iter 1500
+--out hopsim/studies/data/thumper-continuation.json``, 134 s), runs at 1.26 m/s with the
+friction cone met inside stance (|F^T|/F^N ≤ 0.59), F^N ≥ 20.6 N, |u_LA| ≤
+31.8 N m, periodic to 3.7e-10; its stop still pulls in flight (−0.53 N m),
+its pitch range is 0.48 rad, and with β fixed it is unstable (|λ| = 1.44, a
+complex pair), so it is not the stored orbit: the scenarios run the stored one.
 
 The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
 same residual in stages from START, as its note says) is a valid stride, not
@@ -587,20 +594,11 @@ def stage(text: str) -> tuple[float, float | None, float | None, float | None]:
     return speed, friction, floor, pitch
 
 
-# the candidate orbit's stage, from data/thumper-seed2.json (its note gives
-# the stages that made it from the stored orbit; run in one go from there, all at
-# rtol 1e-12 with 1000 evaluations a stage, they end 2e-2 from periodic)
+# the stage that makes data/thumper-continuation.json from data/thumper-seed2.json
+# (the seed's note gives the stages that made it from the stored orbit; run in
+# one go from there, all at rtol 1e-12 with 1000 evaluations a stage, they end
+# 2e-2 from periodic)
 STAGES = ("1.23:0.7:-",)
-STAGES = (
-    "1.1:-:-",
-    "1.16:-:-",
-    "1.22:-:-",
-    "1.22:1.2:-2",
-    "1.22:1.0:-1",
-    "1.22:0.85:-0.5",
-    "1.23:0.76:-",
-    "1.23:0.7:-",
-)
 
 
 def continuation(
