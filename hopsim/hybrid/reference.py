@@ -28,12 +28,20 @@ class _Grazed(Exception):
         self.k = k
 
 
-def _armed_event(system: HybridSystem, k: int, p: np.ndarray, t_start: float, g0: float | None):
+def _armed_event(
+    system: HybridSystem, k: int, p: np.ndarray, t_start: float, g0: float | None, closed: bool
+):
     """Guard ``k`` as a scipy event under the trigger rule of :mod:`.system`;
     ``g0``: its value (direction applied) at the phase start, ``None`` if it is
-    disarmed there (it produced the phase's event)."""
+    disarmed there (it produced the phase's event); ``closed``: the phase has a
+    closed form (the kernel's flow: no grazing rule there)."""
     d = float(system.guards[k].direction)
-    grazing = g0 is not None and system.guards[k].target is None and abs(g0) <= START_TOLERANCE
+    grazing = (
+        not closed
+        and g0 is not None
+        and system.guards[k].target is None
+        and abs(g0) <= START_TOLERANCE
+    )
     state = {"armed": g0 is not None and g0 < 0.0, "grazing": grazing}
 
     def event(t: float, y: np.ndarray) -> float:
@@ -131,6 +139,7 @@ def run_reference(
                 p,
                 t,
                 None if k == just_fired else system.guards[k].direction * system.guard(k, t, y, p),
+                phase.closed_form,
             )
             for k in ks
         ]
