@@ -135,15 +135,8 @@ def test_stored_orbit_attracts_nearby_strides():
     rtol 1e-10; the same 20 strides from an orbit with |λ| = 1.5 would grow
     a 1e-9 error to 3e-6)."""
     rec = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
-    pb = orbit.problem(n_samples=5)
-    v = dict(rec["values"])
-    x0 = np.array([v[c] for c in orbit.SECTION])
-    span = v[orbit.SPAN] - v["theta_min_bar"]
-    for _ in range(20):
-        st = pb.stride(v)
-        assert st.ok, st.reason
-        v = orbit.tie({**v, **dict(zip(orbit.SECTION, st.x_next, strict=True))}, span)
-        assert np.max(np.abs(st.x_next - x0)) <= 1e-6
+    # drift is inf if a stride fails
+    assert orbit.drift(orbit.problem(n_samples=5), rec["values"], 20) <= 1e-6
 
 
 def test_continuation_stages_and_staged_constraints(problem, start):

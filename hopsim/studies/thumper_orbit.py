@@ -328,6 +328,17 @@ def tie(values: dict[str, float], span: float | None = None) -> dict[str, float]
     return out
 
 
+def span_of(values: dict[str, float]) -> float:
+    """θ̄_mLS^min − θ̄^min of ``values``, the offset :func:`tie` keeps."""
+    return values[SPAN] - values["theta_min_bar"]
+
+
+def at_point(values: dict[str, float], x: np.ndarray, span: float) -> dict[str, float]:
+    """``values`` with the section point ``x`` (in :data:`SECTION`'s order),
+    the ties re-met (:func:`tie`, θ̄_mLS^min ``span`` above θ̄^min)."""
+    return tie({**values, **dict(zip(SECTION, x, strict=True))}, span)
+
+
 def lifts_off_in_sd(st: Stride) -> np.ndarray:
     """10 (max θ in stance − β_s,set) ≥ 0: the last entry of the gait constraint."""
     s = st.samples
@@ -440,10 +451,10 @@ def periodic_point(
     (the ties re-met at every trial: they read the point): Levenberg–Marquardt
     on P(x) − x. Returns the values and max |P(x) − x|."""
     xs = SECTION_SCALES
-    span = values[SPAN] - values["theta_min_bar"]
+    span = span_of(values)
 
     def at(z: np.ndarray) -> dict[str, float]:
-        return tie({**values, **dict(zip(SECTION, z * xs, strict=True))}, span)
+        return at_point(values, z * xs, span)
 
     def residual(z: np.ndarray) -> np.ndarray:
         st = _stride(pb, at(z))
@@ -470,10 +481,10 @@ def newton_point(
     drifts away). Stops when a step no longer lowers max |P(x) − x|; returns
     the best values and that maximum."""
     xs = SECTION_SCALES
-    span = values[SPAN] - values["theta_min_bar"]
+    span = span_of(values)
 
     def at(x: np.ndarray) -> dict[str, float]:
-        return tie({**values, **dict(zip(SECTION, x, strict=True))}, span)
+        return at_point(values, x, span)
 
     def residual(x: np.ndarray) -> np.ndarray | None:
         st = _stride(pb, at(x))
@@ -505,7 +516,7 @@ def drift(pb: OrbitProblem, values: dict[str, float], n: int = 5) -> float:
     (the ties re-met at every stride, as the stored orbit's test does): small
     on a fixed point of a regular map, not on a point where the integration's
     noise happens to cancel P(x) − x."""
-    span = values[SPAN] - values["theta_min_bar"]
+    span = span_of(values)
     x0 = np.array([values[c] for c in SECTION])
     v, out = dict(values), 0.0
     for _ in range(n):
@@ -513,7 +524,7 @@ def drift(pb: OrbitProblem, values: dict[str, float], n: int = 5) -> float:
         if st is None:
             return math.inf
         out = max(out, float(np.max(np.abs(st.x_next - x0))))
-        v = tie({**v, **dict(zip(SECTION, st.x_next, strict=True))}, span)
+        v = at_point(v, st.x_next, span)
     return out
 
 
