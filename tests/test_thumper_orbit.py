@@ -161,11 +161,15 @@ def test_continuation_orbit_is_fast_and_inside_the_cone():
     """The continuation's orbit (data/thumper-continuation.json, the module
     docstring): one stride returns to its point to 1e-9, at a mean speed
     ≥ 1.25 m/s (P: > 1.2), |F^T| ≤ 0.7 F^N inside stance, F^N > 0, torques
-    within the limits, lift-off in sd; and, as its record says, the stop
-    still pulls in flight and a complex pair of multipliers lies outside the
-    unit circle (so it is not the stored orbit)."""
+    within the limits, lift-off in sd, θ̄_mLS^min at the stride's maximum
+    compression (the compression tie, to 1e-7 rad; its start, seed3, is
+    0.17 rad off); and, as its record says, the stop still pulls in flight
+    and a complex pair of multipliers lies outside the unit circle with β
+    fixed (the outer loop's multipliers: test_thumper_recovery)."""
     rec = json.loads((orbit.DATA / "thumper-continuation.json").read_text())
-    st = orbit.problem().stride(rec["values"])
+    assert rec["name"] == "thumper-continuation"
+    pb = orbit.problem()
+    st = pb.stride(rec["values"])
     assert st.ok, st.reason
     assert np.max(np.abs(st.x_next - st.x)) <= 1e-9
     m = orbit.margins(st)
@@ -173,5 +177,9 @@ def test_continuation_orbit_is_fast_and_inside_the_cone():
     assert m["F_N >= 0"] >= 0.0 and m["lift-off in sd"] > 0.0
     assert m["u_LA limit"] > 0.0 and m["u_LS limit"] > 0.0
     assert m["stop pushes"] < 0.0
+    assert abs(orbit.compression_tie().fun(st)[0]) <= 1e-6  # ×10 in the constraint
+    seed = json.loads((orbit.DATA / "thumper-seed3.json").read_text())
+    assert orbit.compression_tie().fun(pb.stride(seed["values"]))[0] < -1.0
     lam = np.hypot(*np.array(rec["multipliers"]).T)
-    assert np.max(lam) == pytest.approx(1.442, abs=1e-3)
+    assert np.max(lam) == pytest.approx(1.269, abs=1e-3)
+    assert np.sum(np.abs(lam - np.max(lam)) < 1e-9) == 2  # the complex pair

@@ -77,8 +77,38 @@ def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
         ({"run": [{"label": "a", "outer_loop": True, "scale": -1.0, "strides": 3}]}, "scale >= 0"),
         ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0}]}, "a run has"),
         ({"run": [], "bogus": 1}, "unknown ['bogus']"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
+          "orbit": "thumper-fast"}, "orbit must be one of"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
+          "largest": {"outer_loop": True}}, "[thumper-hzd.largest] has"),
     ],
-)
+)  # fmt: skip
 def test_kind_refuses_a_malformed_table(options, message):
     with pytest.raises(ParameterError, match=message.replace("[", r"\[").replace("]", r"\]")):
         check(options, "thumper-x", Thumper)
+
+
+def test_an_orbit_not_stored_is_refused():
+    with pytest.raises(ParameterError, match="no orbit 'thumper-fast'; stored"):
+        rec.nominal("thumper-fast")
+
+
+@pytest.mark.parametrize("edge, expected", [(0.3, 0.296875), (1.0, 1.0), (0.01, 0.0)])
+def test_largest_rejected_bisects_on_the_fraction(monkeypatch, edge, expected):
+    """Six halvings of [0, 1] from the whole of (6.81): with every fraction up
+    to ``edge`` rejected (a stand-in for the runs: completed, errors
+    converged), the search returns the largest rejected fraction it tried,
+    1 when the whole is, and 0 with no run when none it tried is."""
+    tried = []
+
+    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3):
+        s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
+        tried.append(s)
+        ok = s <= edge
+        return rec.Recovery(None, {}, {"completed": float(ok), "strides": 3.0 if ok else math.nan})
+
+    monkeypatch.setattr(rec, "recover", fake)
+    scale, run = rec.largest_rejected(None, True, 30)
+    assert scale == pytest.approx(expected, abs=1e-15)
+    assert tried[0] == 1.0 and len(tried) == (1 if edge >= 1.0 else 7)
+    assert (run is None) == (expected == 0.0)

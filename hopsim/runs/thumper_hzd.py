@@ -6,7 +6,12 @@ controller on its stored nominal orbit (Poulakakis (2009) §6.6–6.7, Figs.
 The ``[thumper-hzd]`` table: ``[[thumper-hzd.run]]`` tables, each a
 ``label``, ``outer_loop`` (true: the LQR of (6.73); false: β fixed),
 ``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself) and
-``strides``; optional ``figures`` (false: none).
+``strides``; optional ``figures`` (false: none), ``orbit`` (one of
+:data:`~hopsim.studies.thumper_recovery.ORBITS`, default the stored orbit
+``thumper-nominal``) and a ``[thumper-hzd.largest]`` table (``outer_loop``,
+``strides``): the largest fraction of (6.81) that run rejects
+(:func:`~hopsim.studies.thumper_recovery.largest_rejected`), metrics
+``largest::scale`` and ``largest::NAME`` of its run.
 
 Metrics for the ``[[compare]]`` rows: ``LABEL::NAME`` with NAME one of
 :func:`~hopsim.studies.thumper_recovery.measure`'s (``strides``,
@@ -33,12 +38,14 @@ from .summary import Report, finite_or_none, log, rows_lines, write_summary
 if TYPE_CHECKING:
     from ..scenarios import Scenario
 
-OPTIONS = ("run", "figures")
+OPTIONS = ("run", "figures", "orbit", "largest")
 RUN_KEYS = ("label", "outer_loop", "scale", "strides")
+LARGEST_KEYS = ("outer_loop", "strides")
 
 
 def check(options: dict[str, Any], where: str, model: type) -> None:
-    """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥ 1."""
+    """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥
+    1; a stored orbit; the largest search with outer_loop and strides ≥ 1."""
     unknown = sorted(set(options) - set(OPTIONS))
     if unknown or not options.get("run"):
         raise ParameterError(f"{where}: unknown {unknown} or no [[thumper-hzd.run]]; "
@@ -46,6 +53,13 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
     for r in options["run"]:
         if set(r) != set(RUN_KEYS) or not float(r["scale"]) >= 0.0 or int(r["strides"]) < 1:
             raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1): {r}")
+    if options.get("orbit", orbit.NAME) not in rec.ORBITS:
+        raise ParameterError(f"{where}: orbit must be one of {rec.ORBITS}, "
+                             f"got {options['orbit']!r}")  # fmt: skip
+    big = options.get("largest")
+    if big is not None and (set(big) != set(LARGEST_KEYS) or int(big["strides"]) < 1):
+        raise ParameterError(f"{where}: [thumper-hzd.largest] has {LARGEST_KEYS} "
+                             f"(strides >= 1): {big}")  # fmt: skip
 
 
 def orbit_metrics(r: dict[str, Any]) -> dict[str, float]:
@@ -70,8 +84,9 @@ def run(
     """The multipliers, then every run from its perturbed touchdown."""
     out.mkdir(parents=True, exist_ok=True)
     opt = scenario.options
-    log.info("the stored orbit and its outer loop (dlqr on the linearised map)")
-    nom = rec.nominal()
+    name = opt.get("orbit", orbit.NAME)
+    log.info("the orbit %s and its outer loop (dlqr on the linearised map)", name)
+    nom = rec.nominal(name)
     mult = rec.multiplier_metrics(nom)
     metrics: dict[str, float] = {**orbit_metrics(nom.record), **{f"multipliers::{k}": v
                                                         for k, v in mult.items()}}  # fmt: skip
@@ -86,6 +101,18 @@ def run(
         metrics.update({f"{r['label']}::{k}": v for k, v in recovery.metrics.items()})
         table.append({**r, "outcome": recovery.traj.outcome.reason,
                       **{k: finite_or_none(v) for k, v in recovery.metrics.items()}})  # fmt: skip
+    largest = None
+    if "largest" in opt:
+        big = opt["largest"]
+        log.info("the largest fraction of (6.81) rejected (bisection, %d strides a run)",
+                 int(big["strides"]))  # fmt: skip
+        scale, found = rec.largest_rejected(nom, bool(big["outer_loop"]), int(big["strides"]))
+        largest = {"outer_loop": bool(big["outer_loop"]), "scale": scale,
+                   **({} if found is None else
+                      {k: finite_or_none(v) for k, v in found.metrics.items()})}  # fmt: skip
+        metrics["largest::scale"] = scale
+        if found is not None:
+            metrics.update({f"largest::{k}": v for k, v in found.metrics.items()})
     written = ["summary.json"]
     if figures and opt.get("figures", True):
         from ..viz import thumper as fig
@@ -108,13 +135,17 @@ def run(
             f"before touchdown stay within {rec.CONVERGED:.0%} of the perturbation's",
             "outer loop": "dlqr with Q = I, R = I on the touchdown section (TD⁺, 7 coordinates; "
             "P: x_f⁻, 8)",
+            "largest": "bisection on the fraction s of (6.81) in [0, 1], six halvings: the "
+            "largest s whose run completes its strides with both errors converged",
         },
         "multipliers": {
             "ours_fixed_beta": [float(v) for v in nom.outer.fixed_beta_multipliers],
             "ours_outer_loop": [float(v) for v in nom.outer.multipliers],
             "P_6_80": list(rec.P_MULTIPLIERS),
         },
+        "orbit": name,
         "table": table,
+        "largest": largest,
         "metrics": {k: finite_or_none(v) for k, v in metrics.items()},
         "comparison": [c.judge(resolve(metrics, c.ours)) for c in scenario.compare],
         "files": written,
@@ -142,6 +173,15 @@ def show(summary: dict[str, Any]) -> list[str]:
             f"    {r['label']}: {_num(r['strides'])}, {_num(r['min_F_N'])}, "
             f"{_num(r['max_friction_ratio'])}, {_num(r['max_abs_u_LA'])}, "
             f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, {r['outcome']}"
+        )
+    big = summary.get("largest")
+    if big is not None:
+        loop = "outer loop" if big["outer_loop"] else "beta fixed"
+        lines.append(
+            f"  largest fraction of (6.81) rejected ({loop}): "
+            f"{big['scale']:.3g}; max |u_LA| {_num(big.get('max_abs_u_LA'))}, "
+            f"|u_LS| {_num(big.get('max_abs_u_LS'))} N m, "
+            f"max |F^T|/F^N {_num(big.get('max_friction_ratio'))}"
         )
     return [*lines, *rows_lines(summary)]
 

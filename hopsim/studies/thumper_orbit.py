@@ -44,7 +44,8 @@ enforced by construction, :func:`tie`; θ̄_mLS^min through its offset from
 θ̄^min so that (6.54)'s order holds), with a chosen set of the inequality
 constraints g as hinge penalties with a margin m, so that the optimiser sees
 a smooth least-squares problem without the equality-constrained QP of
-SLSQP; then the section point alone is solved for periodicity (6.78) with
+SLSQP (an equality constraint, such as :func:`compression_tie`, enters as
+W g); then the section point alone is solved for periodicity (6.78) with
 the coefficients fixed (:func:`periodic_point`). The cost (6.77) is not
 minimised by ``lsq``: it reports it.
 
@@ -64,14 +65,28 @@ Levenberg–Marquardt then stops on a point where the noise happens to
 cancel P(x) − x, and iterating the map from it drifts away, by 1e-5 on one
 such point), which rtol 1e-12 lowers to ≈ 1e-10; and Newton's steps of
 1e-5 times the section scales see the smooth map. ``--out`` writes the
-record elsewhere than the stored orbit's file. Its orbit,
-``data/thumper-continuation.json`` (``--method continuation --start
-hopsim/studies/data/thumper-seed2.json --stages 1.23:0.7:- --max-iter 1500
---out hopsim/studies/data/thumper-continuation.json``, 134 s), runs at 1.26 m/s with the
-friction cone met inside stance (|F^T|/F^N ≤ 0.59), F^N ≥ 20.6 N, |u_LA| ≤
-31.8 N m, periodic to 3.7e-10; its stop still pulls in flight (−0.53 N m),
-its pitch range is 0.48 rad, and with β fixed it is unstable (|λ| = 1.44, a
-complex pair), so it is not the stored orbit: the scenarios run the stored one.
+record elsewhere than the stored orbit's file. ``--tie-compression``
+adds :func:`compression_tie` (θ̄_mLS^min at the stride's maximum
+compression, P's meaning in (6.54)): left free, the relaxed problem shrank
+θ̄_mLS^min − θ̄^min to 0.011 rad (``data/thumper-seed3.json``, made from
+``data/thumper-seed2.json`` by ``--stages 1.23:0.7:- --max-iter 1500``), so
+that the touchdown correction (6.61)–(6.63) stops the motor within a few
+milliseconds and a quarter of (6.81) already fails. ``--samples`` sets the
+samples the constraints read (81). Its orbit, ``data/thumper-continuation.json``
+(``--method continuation --start hopsim/studies/data/thumper-seed3.json
+--stages 1.23:0.7:- --tie-compression --max-iter 1500 --out
+hopsim/studies/data/thumper-continuation.json``, 403 s), runs at 1.26 m/s
+with the friction cone met on the design's samples inside stance, F^N ≥
+22.6 N, |u_LA| ≤ 31.8 N m, |u_LS| ≤ 25.7 N m, periodic to 9e-10, θ̄_mLS^min
+0.177 rad above θ̄^min; its stop still pulls in flight (−0.79 N m), its pitch
+range is 0.47 rad, and with β fixed it is unstable (|λ| = 1.27, a complex
+pair), so it is not the stored orbit: the outer loop (6.73) stabilises it
+(largest |λ| 0.83), scenario ``thumper-fast-orbit``. Between the design's
+samples, in the first 3 ms after touchdown, the ground reaction leaves the
+cone (ratio up to 2, every 1 ms); the same stages on 321 samples (from it,
+549 s) leave it only in the first 0.6 ms, at 1.26 m/s, but with the stop
+pulling by 3.9 N m and an outer loop converging more slowly (|λ| 0.87, β
+fixed 1.03): not stored.
 
 The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
 same residual in stages from START, as its note says) is a valid stride, not
@@ -223,6 +238,22 @@ def pitch_range(bound: float = PITCH_RANGE) -> Constraint:
         return 10.0 * (0.5 * bound - np.abs(q - np.mean(q)))
 
     return Constraint("pitch range", "ineq", fun)
+
+
+def compression_tie() -> Constraint:
+    """θ̄_mLS^min = θ at the stride's maximum compression (P's meaning of the
+    nominal value in (6.54)), ×10: without it the relaxed problem may shrink
+    θ̄_mLS^min − θ̄^min, the span of the touchdown correction (6.61)–(6.63),
+    until the correction stops the motor within a few milliseconds off the
+    orbit (0.011 rad on data/thumper-continuation.json: −363 N m on u_LS at
+    the touchdown after (6.81))."""
+
+    def fun(st) -> np.ndarray:
+        s = st.samples
+        last = np.flatnonzero(s["mode"] == dyn.STANCE)[-1]
+        return np.array([10.0 * (st.values[SPAN] - float(s["theta_mLS_min"][last]))])
+
+    return Constraint("compression tie", "eq", fun)
 
 
 def _constraints(mu: float) -> tuple[Constraint, ...]:
@@ -435,9 +466,11 @@ def relaxed(
         st = _stride(pb, values(z))
         if st is None:
             return np.full(len(SECTION) + n_g + len(z), 100.0)
-        g = np.concatenate([np.atleast_1d(c.fun(st)) for c in constraints])
+        g = [np.atleast_1d(c.fun(st)) for c in constraints]
+        hinge = [gi if c.kind == "eq" else np.minimum(gi - margin, 0.0)
+                 for c, gi in zip(constraints, g, strict=True)]  # fmt: skip
         per = (st.x_next - st.x) / xs
-        return np.concatenate([per, weight * np.minimum(g - margin, 0.0), reg * (z - z0)])
+        return np.concatenate([per, weight * np.concatenate(hinge), reg * (z - z0)])
 
     sol = least_squares(residual, z0, method="lm", diff_step=1e-7, xtol=1e-15, ftol=1e-15,
                         gtol=1e-15, max_nfev=max_nfev)  # fmt: skip
@@ -552,12 +585,12 @@ def margins(st: Stride) -> dict[str, float]:
     return out
 
 
-def record(result: Any, command: str) -> dict[str, Any]:
-    """The JSON record of an optimised orbit."""
+def record(result: Any, command: str, name: str = NAME) -> dict[str, Any]:
+    """The JSON record ``name`` of an optimised orbit."""
     st = result.stride
     s = st.samples
     return {
-        "name": NAME,
+        "name": name,
         "source": "Poulakakis (2009) §6.6, eq. (6.77)-(6.78)",
         "method": result.method,
         "values": result.values,
@@ -621,18 +654,21 @@ def continuation(
     max_nfev: int = 600,
     weight: float = 10.0,
     rtol: float = 1e-12,
+    tie_compression: bool = False,
+    n_samples: int = 81,
 ) -> LsqResult:
     """Continuation in the gait's targets: for each stage (speed, friction
     coefficient, stop floor), :func:`relaxed` on goal A, the gait constraint
     with that speed, the friction cone with that coefficient and the stop's
-    torque ≥ that floor (None: not imposed), from the last stage's orbit,
+    torque ≥ that floor (None: not imposed), and with ``tie_compression``
+    :func:`compression_tie`, from the last stage's orbit,
     then :func:`periodic_point`; strides at ``rtol`` (1e-12: finite
     differences of 1e-7 see the map, not the integration's noise). The last
     point is closed by :func:`newton_point` at the record's tolerance
     (:func:`problem`'s rtol 1e-10)."""
-    design = problem()
+    design = problem(n_samples=n_samples)
     design.rtol, design.atol = rtol, 0.1 * rtol
-    check = problem()
+    check = problem(n_samples=n_samples)
     t0 = time.perf_counter()
     mu = Thumper().mu
     values = dict(start)
@@ -641,6 +677,7 @@ def continuation(
         imposed += () if friction is None else (friction_cone(friction),)
         imposed += () if floor is None else (stop_pushes(floor),)
         imposed += () if pitch is None else (pitch_range(pitch),)
+        imposed += (compression_tie(),) if tie_compression else ()
         values = relaxed(design, values, imposed, weight=weight, max_nfev=max_nfev)
         values, per = periodic_point(design, values)
         st = _stride(design, values)
@@ -677,6 +714,14 @@ def main(argv: list[str] | None = None) -> int:
         default=[stage(t) for t in STAGES],
         help="continuation: SPEED:FRICTION:FLOOR[:PITCH] per stage ('-': not imposed)",
     )
+    ap.add_argument("--tie-compression", action="store_true",
+                    help="continuation: impose θ̄_mLS^min = θ at maximum compression")  # fmt: skip
+    ap.add_argument(
+        "--samples",
+        type=int,
+        default=81,
+        help="continuation: samples of a stride the constraints are checked on",
+    )
     ap.add_argument("--out", help="the record's path (default: the stored orbit's)")
     args = ap.parse_args(argv)
     start = json.loads(Path(args.start).read_text())["values"] if args.start else None
@@ -687,11 +732,12 @@ def main(argv: list[str] | None = None) -> int:
         result = lsq({**START, **(start or {})}, args.max_iter, tuple(args.impose), args.weight)
     elif args.method == "continuation":
         result = continuation({**START, **(start or {})}, tuple(args.stages), args.max_iter,
-                              args.weight)  # fmt: skip
+                              args.weight, tie_compression=args.tie_compression,
+                              n_samples=args.samples)  # fmt: skip
     else:
         result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)
-    rec = record(result, command.strip())
     out = Path(args.out) if args.out else DATA / f"{NAME}.json"
+    rec = record(result, command.strip(), out.stem)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(rec, indent=2) + "\n")
     print(json.dumps({k: v for k, v in rec.items() if k != "values"}, indent=2))

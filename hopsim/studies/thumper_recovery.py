@@ -40,6 +40,7 @@ from ..hybrid.trajectory import Trajectory
 from ..models.generated import thumper_eqs as eqs
 from ..models.thumper import Thumper
 from ..models.thumper import dynamics as dyn
+from ..params import ParameterError
 from . import thumper_orbit as orbit
 from .thumper_outer_loop import OuterLoop, design_outer_loop
 
@@ -74,10 +75,16 @@ class Nominal:
         return close_loop(Thumper(), self.outer.controller) if outer_loop else self.fixed
 
 
-def nominal() -> Nominal:
-    """The stored orbit (``thumper-nominal.json``), its x_f⁻ from one stride
-    and its outer loop (Q = I, R = I)."""
-    record = json.loads((orbit.DATA / f"{orbit.NAME}.json").read_text())
+ORBITS = (orbit.NAME, "thumper-continuation")  # the orbits of data/ a run can start on
+
+
+def nominal(name: str = orbit.NAME) -> Nominal:
+    """The orbit ``name`` of :data:`ORBITS` (default the stored one,
+    ``thumper-nominal.json``), its x_f⁻ from one stride and its outer loop
+    (Q = I, R = I)."""
+    if name not in ORBITS:
+        raise ParameterError(f"thumper: no orbit {name!r}; stored: {ORBITS}")
+    record = json.loads((orbit.DATA / f"{name}.json").read_text())
     values = record["values"]
     x_bar = np.array([values[c] for c in orbit.SECTION])
     fixed = close_loop(Thumper(), CompliantHZD(**orbit.controller_values(values)))
@@ -195,3 +202,36 @@ def multiplier_metrics(nom: Nominal) -> dict[str, float]:
         out[f"{name}_zeros"] = float(np.sum(lam < ZERO))
         out[f"{name}_rank"] = float(len(lam) - np.sum(lam < ZERO))
     return out
+
+
+def rejected(rec_: Recovery) -> bool:
+    """The run completed its strides and both touchdown errors converged."""
+    return bool(rec_.metrics["completed"]) and math.isfinite(rec_.metrics["strides"])
+
+
+def largest_rejected(
+    nom: Nominal, outer_loop: bool, strides: int, steps: int = 6
+) -> tuple[float, Recovery | None]:
+    """The largest fraction s of (6.81) whose run :func:`rejected`, by
+    bisection on [0, 1] in ``steps`` halvings (s = 1 if the whole of it is),
+    and that run (None if no fraction tried was): a measure of the closed
+    loop's reach along P's perturbation, which our stand-in orbits do not
+    reject whole. Bisection assumes the rejected fractions form an interval
+    from 0; the runs it makes are the evidence, not a proof of it."""
+
+    def attempt(s: float) -> Recovery:
+        return recover(nom, outer_loop, strides, {k: s * v for k, v in PERTURBATION.items()})
+
+    best: tuple[float, Recovery | None] = (0.0, None)
+    whole = attempt(1.0)  # the perturbation (6.81) itself
+    if rejected(whole):
+        return 1.0, whole
+    lo, hi = 0.0, 1.0
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        r = attempt(mid)
+        if rejected(r):
+            lo, best = mid, (mid, r)
+        else:
+            hi = mid
+    return best
