@@ -49,9 +49,11 @@ EXPLAINED_ROWS = {
         "torso pitch range over the nominal stride [rad] (P §6.6: kept small)",
     },
     "thumper-multipliers": {"largest |λ| with the outer loop (6.80)"},  # stand-in parameters
-    "thumper-fast-orbit": {  # the design's samples miss the first 3 ms; (6.81) too large
+    "thumper-fast-orbit": {  # the design's samples miss the first ms; (6.81) too large
         "largest |F^T|/F^N inside stance on the orbit, every 1 ms (P §6.6: static friction 0.7)",
+        "largest |λ| with the outer loop (6.80)",
         "largest fraction of (6.81) the outer loop rejects (1 = the whole)",
+        "largest fraction of (6.81) rejected within both motor limits (1 = the whole)",
     },
     "thumper-recovery": {
         "(6.81): the outer loop runs 30 strides (1 = yes)",

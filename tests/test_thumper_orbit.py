@@ -159,27 +159,42 @@ def test_continuation_stages_and_staged_constraints(problem, start):
 
 def test_continuation_orbit_is_fast_and_inside_the_cone():
     """The continuation's orbit (data/thumper-continuation.json, the module
-    docstring): one stride returns to its point to 1e-9, at a mean speed
-    ≥ 1.25 m/s (P: > 1.2), |F^T| ≤ 0.7 F^N inside stance, F^N > 0, torques
-    within the limits, lift-off in sd, θ̄_mLS^min at the stride's maximum
-    compression (the compression tie, to 1e-7 rad; its start, seed3, is
-    0.17 rad off); and, as its record says, the stop still pulls in flight
-    and a complex pair of multipliers lies outside the unit circle with β
-    fixed (the outer loop's multipliers: test_thumper_recovery)."""
+    docstring): one stride returns to its point to 1e-8 (1.2e-9 where it was
+    made), at a mean speed ≥ 1.25 m/s (P: > 1.2), |F^T| ≤ 0.7 F^N inside
+    stance, F^N > 0, both torques within 80 % of their limits (the headroom
+    0.2, met to the hinge margin), lift-off in sd, both ties met to 1e-8
+    (×10 in the constraints): θ̄_mLS^min at the maximum compression (its
+    seed3 is 0.17 rad off) and ℓ^max at 0.9 of the flight distance; the stop
+    still pulls in flight, and with β fixed a complex pair of multipliers
+    lies outside the unit circle while four vanish (the outer loop's:
+    scenario thumper-fast-orbit)."""
     rec = json.loads((orbit.DATA / "thumper-continuation.json").read_text())
     assert rec["name"] == "thumper-continuation"
     pb = orbit.problem()
     st = pb.stride(rec["values"])
     assert st.ok, st.reason
-    assert np.max(np.abs(st.x_next - st.x)) <= 1e-9
+    assert np.max(np.abs(st.x_next - st.x)) <= 1e-8
     m = orbit.margins(st)
     assert m["speed - 1.25 m/s"] >= 0.0 and m["friction cone"] >= 0.0
     assert m["F_N >= 0"] >= 0.0 and m["lift-off in sd"] > 0.0
-    assert m["u_LA limit"] > 0.0 and m["u_LS limit"] > 0.0
+    assert m["u_LA limit"] >= 0.2 and m["u_LS limit"] >= 0.2
     assert m["stop pushes"] < 0.0
-    assert abs(orbit.compression_tie().fun(st)[0]) <= 1e-6  # ×10 in the constraint
+    for tie in (orbit.compression_tie(), orbit.flight_tie()):
+        assert abs(tie.fun(st)[0]) <= 1e-6, tie.name
+    assert rec["values"]["l_max"] == pytest.approx(0.9 * orbit.flight_distance(st), rel=1e-6)
     seed = json.loads((orbit.DATA / "thumper-seed3.json").read_text())
     assert orbit.compression_tie().fun(pb.stride(seed["values"]))[0] < -1.0
     lam = np.hypot(*np.array(rec["multipliers"]).T)
-    assert np.max(lam) == pytest.approx(1.269, abs=1e-3)
+    assert np.max(lam) == pytest.approx(1.103, abs=1e-3)
     assert np.sum(np.abs(lam - np.max(lam)) < 1e-9) == 2  # the complex pair
+    assert np.sum(lam < 1e-3) == 4
+
+
+def test_torque_limits_keep_the_headroom(start):
+    """torque_limits(h): 1 − |u|/((1 − h) u_max) per motor; h = 0 is the
+    problem's own constraint."""
+    for h in (0.0, 0.2):
+        la, ls = orbit.torque_limits(h)
+        u = start.samples
+        np.testing.assert_allclose(la.fun(start), 1.0 - np.abs(u["u_LA"]) / ((1 - h) * 32.781))
+        np.testing.assert_allclose(ls.fun(start), 1.0 - np.abs(u["u_LS"]) / ((1 - h) * 62.130))

@@ -80,7 +80,7 @@ def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
         ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
           "orbit": "thumper-fast"}, "orbit must be one of"),
         ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
-          "largest": {"outer_loop": True}}, "[thumper-hzd.largest] has"),
+          "largest": [{"outer_loop": True}]}, "a [[thumper-hzd.largest]] has"),
     ],
 )  # fmt: skip
 def test_kind_refuses_a_malformed_table(options, message):
@@ -112,3 +112,20 @@ def test_largest_rejected_bisects_on_the_fraction(monkeypatch, edge, expected):
     assert scale == pytest.approx(expected, abs=1e-15)
     assert tried[0] == 1.0 and len(tried) == (1 if edge >= 1.0 else 7)
     assert (run is None) == (expected == 0.0)
+
+
+def test_largest_rejected_within_limits_also_reads_the_torques(monkeypatch):
+    """with ``within_limits`` a converged run counts only with both torques
+    within 32.781 / 62.130 N m: here the leg-angle torque (80 s N m at the
+    fraction s) passes its limit from s = 32.781/80 ≈ 0.41 on, so the search
+    ends just below that instead of at the whole."""
+
+    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3):
+        s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
+        return rec.Recovery(None, {}, {"completed": 1.0, "strides": 3.0,
+                                       "max_abs_u_LA": 80.0 * s, "max_abs_u_LS": 10.0})  # fmt: skip
+
+    monkeypatch.setattr(rec, "recover", fake)
+    assert rec.largest_rejected(None, True, 30)[0] == 1.0
+    scale, run = rec.largest_rejected(None, True, 30, within_limits=True)
+    assert 0.39 < scale < 32.781 / 80.0 and run.metrics["max_abs_u_LA"] <= 32.781

@@ -8,10 +8,12 @@ The ``[thumper-hzd]`` table: ``[[thumper-hzd.run]]`` tables, each a
 ``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself) and
 ``strides``; optional ``figures`` (false: none), ``orbit`` (one of
 :data:`~hopsim.studies.thumper_recovery.ORBITS`, default the stored orbit
-``thumper-nominal``) and a ``[thumper-hzd.largest]`` table (``outer_loop``,
-``strides``): the largest fraction of (6.81) that run rejects
-(:func:`~hopsim.studies.thumper_recovery.largest_rejected`), metrics
-``largest::scale`` and ``largest::NAME`` of its run.
+``thumper-nominal``) and ``[[thumper-hzd.largest]]`` tables (``label``,
+``outer_loop``, ``strides``, optional ``within_limits``): the largest
+fraction of (6.81) such runs reject
+(:func:`~hopsim.studies.thumper_recovery.largest_rejected`; with
+``within_limits`` true a run counts only with both torques within the motor
+limits), metrics ``LABEL::scale`` and ``LABEL::NAME`` of that run.
 
 Metrics for the ``[[compare]]`` rows: ``LABEL::NAME`` with NAME one of
 :func:`~hopsim.studies.thumper_recovery.measure`'s (``strides``,
@@ -40,12 +42,13 @@ if TYPE_CHECKING:
 
 OPTIONS = ("run", "figures", "orbit", "largest")
 RUN_KEYS = ("label", "outer_loop", "scale", "strides")
-LARGEST_KEYS = ("outer_loop", "strides")
+LARGEST_KEYS = ("label", "outer_loop", "strides")  # and optionally within_limits
 
 
 def check(options: dict[str, Any], where: str, model: type) -> None:
     """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥
-    1; a stored orbit; the largest search with outer_loop and strides ≥ 1."""
+    1; a stored orbit; every largest search with a label, outer_loop and
+    strides ≥ 1 (within_limits optional)."""
     unknown = sorted(set(options) - set(OPTIONS))
     if unknown or not options.get("run"):
         raise ParameterError(f"{where}: unknown {unknown} or no [[thumper-hzd.run]]; "
@@ -56,10 +59,15 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
     if options.get("orbit", orbit.NAME) not in rec.ORBITS:
         raise ParameterError(f"{where}: orbit must be one of {rec.ORBITS}, "
                              f"got {options['orbit']!r}")  # fmt: skip
-    big = options.get("largest")
-    if big is not None and (set(big) != set(LARGEST_KEYS) or int(big["strides"]) < 1):
-        raise ParameterError(f"{where}: [thumper-hzd.largest] has {LARGEST_KEYS} "
-                             f"(strides >= 1): {big}")  # fmt: skip
+    for big in options.get("largest", []):
+        if (
+            not set(LARGEST_KEYS) <= set(big) <= {*LARGEST_KEYS, "within_limits"}
+            or int(big["strides"]) < 1
+        ):
+            raise ParameterError(
+                f"{where}: a [[thumper-hzd.largest]] has {LARGEST_KEYS} (strides >= 1), "
+                f"optionally within_limits; got {big}"
+            )
 
 
 def orbit_metrics(r: dict[str, Any]) -> dict[str, float]:
@@ -101,18 +109,18 @@ def run(
         metrics.update({f"{r['label']}::{k}": v for k, v in recovery.metrics.items()})
         table.append({**r, "outcome": recovery.traj.outcome.reason,
                       **{k: finite_or_none(v) for k, v in recovery.metrics.items()}})  # fmt: skip
-    largest = None
-    if "largest" in opt:
-        big = opt["largest"]
-        log.info("the largest fraction of (6.81) rejected (bisection, %d strides a run)",
-                 int(big["strides"]))  # fmt: skip
-        scale, found = rec.largest_rejected(nom, bool(big["outer_loop"]), int(big["strides"]))
-        largest = {"outer_loop": bool(big["outer_loop"]), "scale": scale,
-                   **({} if found is None else
-                      {k: finite_or_none(v) for k, v in found.metrics.items()})}  # fmt: skip
-        metrics["largest::scale"] = scale
-        if found is not None:
-            metrics.update({f"largest::{k}": v for k, v in found.metrics.items()})
+    largest = []
+    for big in opt.get("largest", []):
+        label, limits = big["label"], bool(big.get("within_limits", False))
+        log.info("%s: the largest fraction of (6.81) rejected (bisection, %d strides a run)",
+                 label, int(big["strides"]))  # fmt: skip
+        scale, found = rec.largest_rejected(nom, bool(big["outer_loop"]), int(big["strides"]),
+                                            within_limits=limits)  # fmt: skip
+        found_metrics = {} if found is None else found.metrics
+        largest.append({**big, "within_limits": limits, "scale": scale,
+                        **{k: finite_or_none(v) for k, v in found_metrics.items()}})  # fmt: skip
+        metrics[f"{label}::scale"] = scale
+        metrics.update({f"{label}::{k}": v for k, v in found_metrics.items()})
     written = ["summary.json"]
     if figures and opt.get("figures", True):
         from ..viz import thumper as fig
@@ -136,7 +144,8 @@ def run(
             "outer loop": "dlqr with Q = I, R = I on the touchdown section (TD⁺, 7 coordinates; "
             "P: x_f⁻, 8)",
             "largest": "bisection on the fraction s of (6.81) in [0, 1], six halvings: the "
-            "largest s whose run completes its strides with both errors converged",
+            "largest s whose run completes its strides with both errors converged (and, "
+            "within_limits, both torques within the motor limits)",
         },
         "multipliers": {
             "ours_fixed_beta": [float(v) for v in nom.outer.fixed_beta_multipliers],
@@ -174,11 +183,9 @@ def show(summary: dict[str, Any]) -> list[str]:
             f"{_num(r['max_friction_ratio'])}, {_num(r['max_abs_u_LA'])}, "
             f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, {r['outcome']}"
         )
-    big = summary.get("largest")
-    if big is not None:
-        loop = "outer loop" if big["outer_loop"] else "beta fixed"
+    for big in summary.get("largest", []):
         lines.append(
-            f"  largest fraction of (6.81) rejected ({loop}): "
+            f"  {big['label']}: largest fraction of (6.81) rejected "
             f"{big['scale']:.3g}; max |u_LA| {_num(big.get('max_abs_u_LA'))}, "
             f"|u_LS| {_num(big.get('max_abs_u_LS'))} N m, "
             f"max |F^T|/F^N {_num(big.get('max_friction_ratio'))}"

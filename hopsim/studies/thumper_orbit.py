@@ -65,28 +65,36 @@ Levenberg–Marquardt then stops on a point where the noise happens to
 cancel P(x) − x, and iterating the map from it drifts away, by 1e-5 on one
 such point), which rtol 1e-12 lowers to ≈ 1e-10; and Newton's steps of
 1e-5 times the section scales see the smooth map. ``--out`` writes the
-record elsewhere than the stored orbit's file. ``--tie-compression``
-adds :func:`compression_tie` (θ̄_mLS^min at the stride's maximum
+record elsewhere than the stored orbit's file. ``--tie compression``
+(``--tie flight``: :func:`flight_tie`, ℓ^max at 0.9 of the flight distance) adds
+:func:`compression_tie` (θ̄_mLS^min at the stride's maximum
 compression, P's meaning in (6.54)): left free, the relaxed problem shrank
 θ̄_mLS^min − θ̄^min to 0.011 rad (``data/thumper-seed3.json``, made from
 ``data/thumper-seed2.json`` by ``--stages 1.23:0.7:- --max-iter 1500``), so
 that the touchdown correction (6.61)–(6.63) stops the motor within a few
 milliseconds and a quarter of (6.81) already fails. ``--samples`` sets the
-samples the constraints read (81). Its orbit, ``data/thumper-continuation.json``
-(``--method continuation --start hopsim/studies/data/thumper-seed3.json
---stages 1.23:0.7:- --tie-compression --max-iter 1500 --out
-hopsim/studies/data/thumper-continuation.json``, 403 s), runs at 1.26 m/s
-with the friction cone met on the design's samples inside stance, F^N ≥
-22.6 N, |u_LA| ≤ 31.8 N m, |u_LS| ≤ 25.7 N m, periodic to 9e-10, θ̄_mLS^min
-0.177 rad above θ̄^min; its stop still pulls in flight (−0.79 N m), its pitch
-range is 0.47 rad, and with β fixed it is unstable (|λ| = 1.27, a complex
-pair), so it is not the stored orbit: the outer loop (6.73) stabilises it
-(largest |λ| 0.83), scenario ``thumper-fast-orbit``. Between the design's
+samples the constraints read (81); ``--headroom H`` keeps the fraction H
+of each motor's limit free (:func:`torque_limits`). Its orbit,
+``data/thumper-continuation.json`` (``--method continuation --start
+hopsim/studies/data/thumper-seed4.json --stages 1.23:0.7:- --tie compression
+flight --headroom 0.2 --max-iter 1500 --out
+hopsim/studies/data/thumper-continuation.json``, 622 s; seed4's note gives
+the runs that made it from seed3), runs at 1.29 m/s with the friction cone
+met on the design's samples inside stance, F^N ≥ 8.8 N, |u_LA| ≤ 25.4 N m,
+|u_LS| ≤ 27.1 N m, periodic to 1.2e-9, both ties met; its stop still pulls
+in flight (−3.5 N m), its pitch range is 0.49 rad, and with β fixed it is
+unstable (|λ| = 1.10, a complex pair; four multipliers exactly zero), so it
+is not the stored orbit: the outer loop (6.73) stabilises it (|λ| 0.45,
+0.45, 0.33, four zeros), scenario ``thumper-fast-orbit``. What the ties
+and the headroom bought, on the same perturbation (6.81) with the outer
+loop (largest fraction rejected, bisection, 60 strides): the compression
+tie alone 0.28 (|λ| 0.83, 31 strides to 1 %), both ties 0.59 (|λ| 0.47,
+but with the orbit at the torque limit only 0.03 within it), both with the
+headroom 0.66, and 0.22 within both torque limits. Between the design's
 samples, in the first 3 ms after touchdown, the ground reaction leaves the
-cone (ratio up to 2, every 1 ms); the same stages on 321 samples (from it,
-549 s) leave it only in the first 0.6 ms, at 1.26 m/s, but with the stop
-pulling by 3.9 N m and an outer loop converging more slowly (|λ| 0.87, β
-fixed 1.03): not stored.
+cone (ratio up to 2, every 1 ms); the compression-tied stages on 321
+samples leave it only in the first 0.6 ms, but with an outer loop
+converging more slowly (|λ| 0.87): not stored.
 
 The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
 same residual in stages from START, as its note says) is a valid stride, not
@@ -256,6 +264,45 @@ def compression_tie() -> Constraint:
     return Constraint("compression tie", "eq", fun)
 
 
+FLIGHT_FRACTION = 0.9  # ℓ^max / the orbit's flight distance (flight_tie)
+
+
+def flight_tie(fraction: float = FLIGHT_FRACTION) -> Constraint:
+    """ℓ^max = ``fraction`` × the stride's flight distance x_cm^f− − x_cm^f+,
+    ×10. P (Remarks 6.3, 6.11) takes ℓ^max at the nominal flight distance, so
+    that s_f reaches 1 at the orbit's touchdown and the toe lands at β_f
+    relative to the COM; we end the swing a tenth of the flight earlier (the
+    outputs then hold their end values, :func:`~hopsim.control.compliant_hzd.
+    outputs.flight_outputs`), because with ``fraction`` 1 the hold begins
+    exactly at the orbit's touchdown and the return map has a kink there
+    (central differences across it gave a multiplier of 0.02 where the
+    deadbeat inner loop gives 0, and Newton stalled at 2e-8). Left free,
+    ℓ^max exceeds the flight (0.288 m against 0.219 m on
+    data/thumper-seed3.json): the leg is still swinging at touchdown and the
+    outer loop's β_f weighs only b_6(s_f) = s_f⁶ ≈ 0.2 of the toe's place."""
+
+    def fun(st) -> np.ndarray:
+        return np.array([10.0 * (st.values["l_max"] - fraction * flight_distance(st))])
+
+    return Constraint("flight tie", "eq", fun)
+
+
+TIES = {"compression": compression_tie, "flight": flight_tie}  # continuation --tie
+
+
+def torque_limits(headroom: float = 0.0) -> tuple[Constraint, Constraint]:
+    """1 − |u|/((1 − ``headroom``) u_max) ≥ 0 for both motors (P §6.6: 32.781
+    and 62.130 N m): with a headroom the orbit keeps that fraction of each
+    motor for the recovery from a perturbation (an orbit at the limit has
+    none: thumper-fast-orbit)."""
+    limits = Thumper().params
+    return tuple(
+        Constraint(f"{u} limit", "ineq",
+                   lambda st, u=u, top=top: 1.0 - np.abs(st.samples[u]) / ((1.0 - headroom) * top))
+        for u, top in (("u_LA", limits.u_LA_max), ("u_LS", limits.u_LS_max))
+    )  # fmt: skip
+
+
 def _constraints(mu: float) -> tuple[Constraint, ...]:
     """The ties and bounds of the module docstring, each scaled to order one
     (the weight of mg ≈ 294 N for forces, the motor limits for torques)."""
@@ -271,8 +318,7 @@ def _constraints(mu: float) -> tuple[Constraint, ...]:
         Constraint("ties", "eq", ties),
         Constraint("F_N >= 0", "ineq", lambda st: st.samples["F_N"] / WEIGHT),
         friction_cone(),
-        Constraint("u_LA limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LA"]) / 32.781),
-        Constraint("u_LS limit", "ineq", lambda st: 1.0 - np.abs(st.samples["u_LS"]) / 62.130),
+        *torque_limits(),
         stop_pushes(),
         gait(),
         pitch_range(),
@@ -380,15 +426,15 @@ def lifts_off_in_sd(st: Stride) -> np.ndarray:
 IMPOSABLE = ("gait", "friction cone", "stop pushes", "pitch range")  # lsq --impose
 
 
-def goal_a(mu: float) -> tuple[Constraint, ...]:
+def goal_a(mu: float, headroom: float = 0.0) -> tuple[Constraint, ...]:
     """The constraints of a valid stride (goal A of the orbit search): F^N ≥ 0,
-    the motor torque limits and lift-off in sd; the others of
-    :func:`_constraints` are reported, not imposed."""
+    the motor torque limits (:func:`torque_limits` with ``headroom``) and
+    lift-off in sd; the others of :func:`_constraints` are reported, not
+    imposed."""
     named = {c.name: c for c in _constraints(mu)}
     return (
         named["F_N >= 0"],
-        named["u_LA limit"],
-        named["u_LS limit"],
+        *torque_limits(headroom),
         Constraint("lift-off in sd", "ineq", lifts_off_in_sd),
     )
 
@@ -654,14 +700,16 @@ def continuation(
     max_nfev: int = 600,
     weight: float = 10.0,
     rtol: float = 1e-12,
-    tie_compression: bool = False,
+    ties: tuple[str, ...] = (),
+    headroom: float = 0.0,
     n_samples: int = 81,
 ) -> LsqResult:
     """Continuation in the gait's targets: for each stage (speed, friction
     coefficient, stop floor), :func:`relaxed` on goal A, the gait constraint
     with that speed, the friction cone with that coefficient and the stop's
-    torque ≥ that floor (None: not imposed), and with ``tie_compression``
-    :func:`compression_tie`, from the last stage's orbit,
+    torque ≥ that floor (None: not imposed), and the ``ties`` named (keys of
+    :data:`TIES`: :func:`compression_tie`, :func:`flight_tie`), with ``headroom``
+    of the torque limits kept free (:func:`torque_limits`), from the last stage's orbit,
     then :func:`periodic_point`; strides at ``rtol`` (1e-12: finite
     differences of 1e-7 see the map, not the integration's noise). The last
     point is closed by :func:`newton_point` at the record's tolerance
@@ -673,11 +721,11 @@ def continuation(
     mu = Thumper().mu
     values = dict(start)
     for speed, friction, floor, pitch in stages:
-        imposed = (*goal_a(mu), gait(speed))
+        imposed = (*goal_a(mu, headroom), gait(speed))
         imposed += () if friction is None else (friction_cone(friction),)
         imposed += () if floor is None else (stop_pushes(floor),)
         imposed += () if pitch is None else (pitch_range(pitch),)
-        imposed += (compression_tie(),) if tie_compression else ()
+        imposed += tuple(TIES[name]() for name in ties)
         values = relaxed(design, values, imposed, weight=weight, max_nfev=max_nfev)
         values, per = periodic_point(design, values)
         st = _stride(design, values)
@@ -714,8 +762,11 @@ def main(argv: list[str] | None = None) -> int:
         default=[stage(t) for t in STAGES],
         help="continuation: SPEED:FRICTION:FLOOR[:PITCH] per stage ('-': not imposed)",
     )
-    ap.add_argument("--tie-compression", action="store_true",
-                    help="continuation: impose θ̄_mLS^min = θ at maximum compression")  # fmt: skip
+    ap.add_argument("--tie", nargs="*", default=[], choices=tuple(TIES),
+                    help="continuation: tie θ̄_mLS^min to the maximum compression "
+                    "(compression), ℓ^max to the flight distance (flight)")  # fmt: skip
+    ap.add_argument("--headroom", type=float, default=0.0,
+                    help="continuation: the fraction of each motor's limit kept free")  # fmt: skip
     ap.add_argument(
         "--samples",
         type=int,
@@ -732,7 +783,7 @@ def main(argv: list[str] | None = None) -> int:
         result = lsq({**START, **(start or {})}, args.max_iter, tuple(args.impose), args.weight)
     elif args.method == "continuation":
         result = continuation({**START, **(start or {})}, tuple(args.stages), args.max_iter,
-                              args.weight, tie_compression=args.tie_compression,
+                              args.weight, ties=tuple(args.tie), headroom=args.headroom,
                               n_samples=args.samples)  # fmt: skip
     else:
         result = optimise(problem(start), "SLSQP", max_iter=args.max_iter, tol=args.tol)

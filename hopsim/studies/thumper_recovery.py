@@ -204,15 +204,24 @@ def multiplier_metrics(nom: Nominal) -> dict[str, float]:
     return out
 
 
-def rejected(rec_: Recovery) -> bool:
-    """The run completed its strides and both touchdown errors converged."""
-    return bool(rec_.metrics["completed"]) and math.isfinite(rec_.metrics["strides"])
+def rejected(rec_: Recovery, within_limits: bool = False) -> bool:
+    """The run completed its strides and both touchdown errors converged;
+    with ``within_limits``, also both motor torques stayed within their
+    limits (P §6.6) throughout."""
+    m = rec_.metrics
+    if not (bool(m["completed"]) and math.isfinite(m["strides"])):
+        return False
+    limits = Thumper().params
+    return not within_limits or (
+        m["max_abs_u_LA"] <= limits.u_LA_max and m["max_abs_u_LS"] <= limits.u_LS_max
+    )
 
 
 def largest_rejected(
-    nom: Nominal, outer_loop: bool, strides: int, steps: int = 6
+    nom: Nominal, outer_loop: bool, strides: int, steps: int = 6, within_limits: bool = False
 ) -> tuple[float, Recovery | None]:
-    """The largest fraction s of (6.81) whose run :func:`rejected`, by
+    """The largest fraction s of (6.81) whose run :func:`rejected` (with
+    ``within_limits``: the torques within the motor limits too), by
     bisection on [0, 1] in ``steps`` halvings (s = 1 if the whole of it is),
     and that run (None if no fraction tried was): a measure of the closed
     loop's reach along P's perturbation, which our stand-in orbits do not
@@ -224,13 +233,13 @@ def largest_rejected(
 
     best: tuple[float, Recovery | None] = (0.0, None)
     whole = attempt(1.0)  # the perturbation (6.81) itself
-    if rejected(whole):
+    if rejected(whole, within_limits):
         return 1.0, whole
     lo, hi = 0.0, 1.0
     for _ in range(steps):
         mid = 0.5 * (lo + hi)
         r = attempt(mid)
-        if rejected(r):
+        if rejected(r, within_limits):
             lo, best = mid, (mid, r)
         else:
             hi = mid
