@@ -1,7 +1,9 @@
 """Thumper under the compliant HZD controller on its stored nominal orbit
-(:mod:`.thumper_orbit`): the multipliers (6.80) with β fixed and with the
-outer loop (:mod:`.thumper_outer_loop`), and the recovery from the
-perturbation (6.81), Poulakakis (2009) §6.7, Figs. 6.12–6.16.
+or the continuation's (:mod:`.thumper_orbit`, :data:`ORBITS`): the
+multipliers (6.80) with β fixed and with the outer loop
+(:mod:`.thumper_outer_loop`), the recovery from the perturbation (6.81),
+Poulakakis (2009) §6.7, Figs. 6.12–6.16, and the largest fraction of it
+rejected (:func:`largest_rejected`).
 
 **The perturbation** (6.81) is P's, on the state just before a touchdown of
 the orbit, x_f⁻: +2° on q_LA, q_LS and q_Tor, +10°/s on their rates, +0.1 m/s
@@ -204,11 +206,11 @@ def multiplier_metrics(nom: Nominal) -> dict[str, float]:
     return out
 
 
-def rejected(rec_: Recovery, within_limits: bool = False) -> bool:
+def rejected(run: Recovery, within_limits: bool = False) -> bool:
     """The run completed its strides and both touchdown errors converged;
     with ``within_limits``, also both motor torques stayed within their
     limits (P §6.6) throughout."""
-    m = rec_.metrics
+    m = run.metrics
     if not (bool(m["completed"]) and math.isfinite(m["strides"])):
         return False
     limits = Thumper().params
