@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 
 from .frame import fig_legend, new_figure, run_data, shade_phase, stance_handle
 from .style import DPI
@@ -81,6 +82,7 @@ def plot_touchdown_errors(errors: dict[str, dict[str, np.ndarray]], title: str) 
     ax_p.set_ylabel(r"$\delta q_{Tor}$ at touchdown [deg]")
     ax_s.set_ylabel(r"$\delta \dot x_{cm}$ at touchdown [m/s]")
     ax_s.set_xlabel("touchdown after the perturbation")
+    ax_s.xaxis.set_major_locator(MaxNLocator(integer=True))
     for ax in (ax_p, ax_s):
         ax.axhline(0.0, lw=0.6, color="0.3")
         ax.grid(alpha=0.3, lw=0.5)
