@@ -90,7 +90,11 @@ and the headroom bought, on the same perturbation (6.81) with the outer
 loop (largest fraction rejected, bisection, 60 strides): the compression
 tie alone 0.28 (|λ| 0.83, 31 strides to 1 %), both ties 0.59 (|λ| 0.47,
 but with the orbit at the torque limit only 0.03 within it), both with the
-headroom 0.66, and 0.22 within both torque limits. Between the design's
+headroom 0.66, and 0.22 within both torque limits. Moving the stop's floor
+from there (``--stages 1.23:0.7:-2.0``, 47 s) reaches a stop torque of
+−1.97 N m and a pitch range of 0.44 rad, but the outer loop then rejects
+only 0.03 of (6.81) (|λ| 0.60 with it, 1.33 without): not stored; the next
+step, to −1.0 N m, lifts off before the end of injection. Between the design's
 samples, in the first 3 ms after touchdown, the ground reaction leaves the
 cone (ratio up to 2, every 1 ms); the compression-tied stages on 321
 samples leave it only in the first 0.6 ms, but with an outer loop
