@@ -198,3 +198,5 @@ def test_torque_limits_keep_the_headroom(start):
         u = start.samples
         np.testing.assert_allclose(la.fun(start), 1.0 - np.abs(u["u_LA"]) / ((1 - h) * 32.781))
         np.testing.assert_allclose(ls.fun(start), 1.0 - np.abs(u["u_LS"]) / ((1 - h) * 62.130))
+    with pytest.raises(Exception, match=r"headroom is a fraction in \[0, 1\)"):
+        orbit.torque_limits(1.0)

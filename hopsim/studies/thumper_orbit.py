@@ -257,8 +257,8 @@ def compression_tie() -> Constraint:
     nominal value in (6.54)), ×10: without it the relaxed problem may shrink
     θ̄_mLS^min − θ̄^min, the span of the touchdown correction (6.61)–(6.63),
     until the correction stops the motor within a few milliseconds off the
-    orbit (0.011 rad on data/thumper-continuation.json: −363 N m on u_LS at
-    the touchdown after (6.81))."""
+    orbit (0.011 rad on data/thumper-seed3.json: −363 N m on u_LS at the
+    touchdown after (6.81))."""
 
     def fun(st) -> np.ndarray:
         s = st.samples
@@ -299,6 +299,8 @@ def torque_limits(headroom: float = 0.0) -> tuple[Constraint, Constraint]:
     and 62.130 N m): with a headroom the orbit keeps that fraction of each
     motor for the recovery from a perturbation (an orbit at the limit has
     none: thumper-fast-orbit)."""
+    if not 0.0 <= headroom < 1.0:
+        raise ParameterError(f"the torque headroom is a fraction in [0, 1), got {headroom}")
     limits = Thumper().params
     return tuple(
         Constraint(f"{u} limit", "ineq",
@@ -768,7 +770,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--tie", nargs="*", default=[], choices=tuple(TIES),
                     help="continuation: tie θ̄_mLS^min to the maximum compression "
-                    "(compression), ℓ^max to the flight distance (flight)")  # fmt: skip
+                    "(compression), ℓ^max to 0.9 of the flight distance (flight)")  # fmt: skip
     ap.add_argument("--headroom", type=float, default=0.0,
                     help="continuation: the fraction of each motor's limit kept free")  # fmt: skip
     ap.add_argument(
