@@ -162,8 +162,8 @@ def test_continuation_orbit_is_fast_and_inside_the_cone():
     docstring): one stride returns to its point to 1e-8 (1.2e-9 where it was
     made), at a mean speed ≥ 1.25 m/s (P: > 1.2), |F^T| ≤ 0.7 F^N inside
     stance, F^N > 0, both torques within 80 % of their limits (the headroom
-    0.2, met to the hinge margin), lift-off in sd, both ties met to 1e-8
-    (×10 in the constraints): θ̄_mLS^min at the maximum compression (its
+    0.2, met to the hinge margin), lift-off in sd, both ties met to 1e-7
+    (1e-6 in the constraints, which scale by 10): θ̄_mLS^min at the maximum compression (its
     seed3 is 0.17 rad off) and ℓ^max at 0.9 of the flight distance; the stop
     still pulls in flight, and with β fixed a complex pair of multipliers
     lies outside the unit circle while four vanish (the outer loop's:

@@ -632,8 +632,8 @@ def margins(st: Stride) -> dict[str, float]:
     for c in (*_constraints(Thumper().mu), Constraint("lift-off in sd", "ineq", lifts_off_in_sd)):
         g = np.atleast_1d(c.fun(st))
         out[c.name] = float(np.max(np.abs(g)) if c.kind == "eq" else np.min(g))
-    gait = np.atleast_1d(next(c for c in _constraints(Thumper().mu) if c.name == "gait").fun(st))
-    out["clearance (10 m)"], out["speed - 1.25 m/s"] = float(gait[0]), float(gait[1])
+    g = gait().fun(st)
+    out["clearance (10 m)"], out["speed - 1.25 m/s"] = float(g[0]), float(g[1])
     return out
 
 
@@ -693,10 +693,10 @@ def stage(text: str) -> tuple[float, float | None, float | None, float | None]:
     return speed, friction, floor, pitch
 
 
-# the stage that makes data/thumper-continuation.json from data/thumper-seed2.json
-# (the seed's note gives the stages that made it from the stored orbit; run in
-# one go from there, all at rtol 1e-12 with 1000 evaluations a stage, they end
-# 2e-2 from periodic)
+# the stage of every step from data/thumper-seed2.json to data/thumper-continuation.json
+# (seed2's note gives the stages that made it from the stored orbit; run in one go
+# from there, all at rtol 1e-12 with 1000 evaluations a stage, they end 2e-2 from
+# periodic; seed3's and seed4's notes give the steps after seed2)
 STAGES = ("1.23:0.7:-",)
 
 
