@@ -21,6 +21,14 @@ package has it: the first run of a command compiles hopsim's modules, the
 others load them (with bytecode switched off every process would compile
 them again, ~45 ms of CPU here).
 
+Why the sweep's 1 → 2 worker ratio stays near 1.6 on two cores: every process
+first spends S ≈ 1.1 s of its own (importing numpy, numba and pyarrow, ~0.7 s;
+loading its two kernels, ~0.4 s, most of it numba's first-use set-up, which
+imports scipy.linalg for its BLAS check), then writes the chunks and the
+results (~0.3 s, the sweep's own process only). The workers do their set-up
+while the sweep's process does its own, so only the W ≈ 5 s of stepping
+halves: (S + W) / (S + W / 2) ≈ 1.65 at best (2026-12-25: medians 1.59–1.63).
+
     python bench/bench_cold_start.py [--scenario slip-stable ...] [--no-runs] [--no-sweep]
 """
 
@@ -75,17 +83,19 @@ def run_once(scenario: str, cache: Path, out: Path) -> dict:
     }
 
 
-# ``hopsim ...`` that reports, on exit, the CPU seconds of its own process and of
-# its worker processes (reaped by then): a shared machine's load stretches wall
-# times, but not how the work splits between the processes.
+# ``hopsim ...`` as the console command runs it (:func:`hopsim.cli.run`, which
+# exits without the final garbage collection), reporting on exit the CPU seconds
+# of its own process and of its worker processes (reaped by then): a shared
+# machine's load stretches wall times, but not how the work splits between the
+# processes.
 CPU_REPORT = """
 import atexit, resource, sys
 def report():
     own, kids = (resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
     print(f"cpu {own.ru_utime + own.ru_stime} {kids.ru_utime + kids.ru_stime}", file=sys.stderr)
 atexit.register(report)
-from hopsim.cli import main
-sys.exit(main(sys.argv[1:]))
+from hopsim.cli import run
+run()
 """
 
 

@@ -26,8 +26,6 @@ import sys
 import time
 from collections.abc import Callable
 
-import numpy as np
-
 from .cli_args import assignment
 from .params import ParameterError
 
@@ -132,10 +130,8 @@ def _clean(obj):
         return {str(k): _clean(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [_clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
+    if hasattr(obj, "tolist"):  # a NumPy array or scalar (numpy is not imported here)
         return _clean(obj.tolist())
-    if isinstance(obj, np.generic):
-        obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
@@ -146,6 +142,8 @@ def _print(obj: dict) -> None:
 
 
 def _events(model, section: str, x) -> dict:
+    import numpy as np
+
     from .store.atlas import derive_point
 
     d = derive_point(model, section, np.asarray(x, dtype=float))
@@ -265,7 +263,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
     out["metadata"] = str(path.with_suffix(".json"))
     z = fam.values("z_c") if "z_c" in fam.coords else None
     if z is not None:
-        k = int(np.argmax(z))
+        k = max(range(len(z)), key=lambda i: z[i])  # the first of the highest, as argmax
         out["max_apex_height"] = {"z_c": float(z[k]), **fam.gait(k).named()}
     if not args.no_figures:
         from .viz.gaits import save_family_figures

@@ -197,13 +197,15 @@ def test_console_script_exit_code():
     assert proc.returncode == 0 and "slip-stable" in proc.stdout
 
 
-def test_list_imports_no_model_numba_or_scipy():
+def test_list_imports_no_model_numpy_numba_or_scipy():
     """``hopsim list`` reads the scenario files only: a fresh process lists
-    every scenario without importing the models, numba, scipy or matplotlib."""
+    every scenario without importing the models, numpy, numba, scipy or
+    matplotlib (numpy alone is 0.08 s of a 0.15 s listing; a sweep's worker
+    processes start once the command line is read, so they start sooner too)."""
     code = (
         "import sys; from hopsim.cli import main; main(['list']); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in "
-        "('numba', 'scipy', 'matplotlib') or m.startswith('hopsim.models')))"
+        "('numpy', 'numba', 'scipy', 'matplotlib') or m.startswith('hopsim.models')))"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     *listed, imported = proc.stdout.splitlines()

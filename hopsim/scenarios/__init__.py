@@ -47,12 +47,12 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from ..claims import Compare
 from ..params import ParameterError
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from ..models.base import Model
     from ..runs.kind import Kind
 
@@ -114,6 +114,8 @@ class Scenario:
         computed now: it may search a gait) or ``[initial]``."""
         if not self.start:
             return model.state(**self.initial)
+        import numpy as np  # not at module level: ``hopsim list`` reads scenarios without it
+
         method, args = self._start_call(model)
         return np.asarray(method(**args), dtype=float)
 
