@@ -19,7 +19,14 @@ compiled cost is 12 evaluations a step of the phase's generated equations
 the phase's multipliers (stop torque, ground reaction: one evaluation each).
 The reference calls the same compiled vector field, so a cheaper evaluation
 speeds both paths; their ratio is bounded by about (12 × 10 µs) / (12 × 0.3
-µs + the guards) ≈ 30.
+µs + the guards) ≈ 30. Where the compiled stride's time goes (``perf record``
+of 40 000 calls, 2026-12-25): 14 % in numba's reference-count atomics (each
+compiled function that takes arrays and calls others counts references to
+them on entry and exit; inlining ``dynamics`` took one level off, 10 %
+faster; numba's private ``_nrt=False`` on the vector field and the generated
+equations gave nothing more measurable), 10 % in sin/cos, ~15 % in Python
+around the call (boxing the two state arrays it returns, and the garbage
+collections those allocations trigger).
 
     python bench/bench_thumper_stride.py [--strides 20]
 """
