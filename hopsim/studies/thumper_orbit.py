@@ -98,7 +98,15 @@ step, to −1.0 N m, lifts off before the end of injection. Between the design's
 samples, in the first 3 ms after touchdown, the ground reaction leaves the
 cone (ratio up to 2, every 1 ms); the compression-tied stages on 321
 samples leave it only in the first 0.6 ms, but with an outer loop
-converging more slowly (|λ| 0.87): not stored.
+converging more slowly (|λ| 0.87): not stored. Two more continuations from
+the fast orbit, both ties and the headroom kept, trade its reach for what
+they gain (largest fraction of (6.81) rejected with the outer loop, and
+within both torque limits): the pitch range imposed (``--stages
+1.23:0.7:-:0.42 1.23:0.7:-:0.35``, 974 s) ends at 0.34 rad (20° peak to
+peak every 1 ms), but with |λ| 1.39 for β fixed and only 0.016 of (6.81)
+rejected; ℓ^max at 0.85 of the flight (so that a shorter flight still lands
+with the swing done; 475 s) rejects 0.53, 0.16 within the limits; the step
+straight to 0.75 does not close (max |P(x) − x| 0.09). Neither is stored.
 
 The stored orbit (``lsq`` from ``data/thumper-seed.json``, itself made by the
 same residual in stages from START, as its note says) is a valid stride, not

@@ -13,6 +13,22 @@ structure predicts (P_NOTES H7): the inner loop is deadbeat, so with β fixed
 A has rank ≤ 3 (at least four zero multipliers on our section, five on P's);
 with the outer loop A − B K has rank ≤ 6 (at least one zero here, two on
 P's).
+
+Why the whole of (6.81) is out of reach on the fast orbit
+(``thumper-continuation``; 2026-12-25): the linearisation predicts the next
+touchdown point to a few per cent at 0.01 of (6.81) (with the outer loop and
+with β fixed), but at the whole of it the motor's rate q̇_mLS at the next
+touchdown is 40 times the linear prediction, and 23 ms into that stance
+the ground would have to pull on the toe (F^N < 0).
+The outer loop's first correction is what carries the first stride off:
+β moves by (0.16, 0.07, 0.06) rad and the stride lands 13.7° off in pitch
+and 0.54 m/s in speed, against 1.4° and 0.31 m/s with β fixed (which then
+loses contact within three strides). Other weights barely move the reach
+(the largest fraction rejected, 60 strides, and within both torque
+limits): Q = I, R = I 0.66 and 0.22; Q by the inverse squares of (6.81)'s
+own sizes (Bryson's rule) 0.70 and 0.25; R = 10 I 0.66–0.70; the gain K
+scaled by 0.7, 0.5 or 0.3 rejects less (the first stride ends with the
+maximum compression after β_s,set, or F^N turns negative in stance).
 """
 
 from __future__ import annotations
