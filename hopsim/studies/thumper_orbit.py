@@ -113,7 +113,7 @@ same residual in stages from START, as its note says) is a valid stride, not
 P's optimum: periodic to 5e-10 where it was made (3.4e-9 on another CPU
 with newer numpy, scipy and numba, whose last digits differ; there the lsq
 command, which reads finite differences at that level, ends on another
-point), lift-off in sd, F^N ≥ 35 N in stance,
+point), lift-off in sd, F^N ≥ 35 N on its 81 samples in stance (6.7 N every 1 ms),
 |u_LA| ≤ 31.8 N m (the 3 % margin), |u_LS| ≤ 14.3 N m, T = 0.364 s; its
 speed (1.04 m/s), pitch range (0.40 rad), friction cone (inside stance) and
 the hard stop's sign in flight are not met. Imposing the gait constraint too
