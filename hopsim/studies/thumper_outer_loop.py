@@ -26,9 +26,10 @@ and 0.54 m/s in speed, against 1.4° and 0.31 m/s with β fixed (which then
 loses contact within three strides). Other weights barely move the reach
 (the largest fraction rejected, 60 strides, and within both torque
 limits): Q = I, R = I 0.66 and 0.22; Q by the inverse squares of (6.81)'s
-own sizes (Bryson's rule) 0.70 and 0.25; R = 10 I 0.66–0.70; the gain K
-scaled by 0.7, 0.5 or 0.3 rejects less (the first stride ends with the
-maximum compression after β_s,set, or F^N turns negative in stance).
+own sizes (Bryson's rule) 0.70 and 0.25; R = 10 I 0.66–0.70; with the gain
+K scaled by 0.7, 0.5 or 0.3, 0.66 of (6.81) is no longer rejected (F^N
+turns negative in stance; from the whole with 0.5 K or 0.3 K, the maximum
+compression comes after β_s,set).
 """
 
 from __future__ import annotations
