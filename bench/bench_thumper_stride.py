@@ -20,13 +20,15 @@ the phase's multipliers (stop torque, ground reaction: one evaluation each).
 The reference calls the same compiled vector field, so a cheaper evaluation
 speeds both paths; their ratio is bounded by about (12 × 10 µs) / (12 × 0.3
 µs + the guards) ≈ 30. Where the compiled stride's time goes (``perf record``
-of 40 000 calls, 2026-12-25): 14 % in numba's reference-count atomics (each
-compiled function that takes arrays and calls others counts references to
-them on entry and exit; inlining ``dynamics`` took one level off, 10 %
-faster; numba's private ``_nrt=False`` on the vector field and the generated
-equations gave nothing more measurable), 10 % in sin/cos, ~15 % in Python
-around the call (boxing the two state arrays it returns, and the garbage
-collections those allocations trigger).
+of 300 000 calls of the stride map, 2026-12-25): 27 % in numba's
+reference-count atomics, 12 % in sin/cos, a few per cent in Python around
+the call. The compiled kernel's IR shows the atomics at its call sites: the
+stage state's work array and p are counted around every call of the vector
+field and the guards, which the pruning pass cannot remove across a call. So
+numba's private ``_nrt=False`` on the callees gave nothing measurable;
+inlining ``dynamics`` into ``vector_field`` took one level off (10 %
+faster); inlining the vector field and the generated equations into the
+kernel too took about 9 CPU minutes to compile and ran no faster.
 
     python bench/bench_thumper_stride.py [--strides 20]
 """

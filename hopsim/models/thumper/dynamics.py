@@ -229,10 +229,9 @@ def split(y):
 @njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """ẏ of flight or stance with inputs u = (u_LA, u_LS); record slots held.
-    Inlined into its callers: a compiled function that takes arrays and calls
-    others counts references to them on entry and exit (atomic operations),
-    and one call level fewer makes a passive stride 10 % faster
-    (bench/bench_thumper_stride.py)."""
+    Inlined into its callers: numba counts references to the arrays around
+    each call of a compiled function (atomic operations), and one call level
+    fewer makes a passive stride 10 % faster (bench/bench_thumper_stride.py)."""
     q, qd = state_q(y)
     m = phase_motion(mode, q, qd, p, u)
     for i in range(N_Q):
