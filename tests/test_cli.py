@@ -200,8 +200,9 @@ def test_console_script_exit_code():
 def test_list_imports_no_model_numpy_numba_or_scipy():
     """``hopsim list`` reads the scenario files only: a fresh process lists
     every scenario without importing the models, numpy, numba, scipy or
-    matplotlib (numpy alone is 0.08 s of a 0.15 s listing; a sweep's worker
-    processes start once the command line is read, so they start sooner too)."""
+    matplotlib (numpy alone would add 0.08 s to the 0.15 s of a listing; a
+    sweep's worker processes start once the command line is read, so they
+    start sooner too)."""
     code = (
         "import sys; from hopsim.cli import main; main(['list']); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in "
