@@ -263,7 +263,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
     out["metadata"] = str(path.with_suffix(".json"))
     z = fam.values("z_c") if "z_c" in fam.coords else None
     if z is not None:
-        k = max(range(len(z)), key=lambda i: z[i])  # the first of the highest, as argmax
+        k = int(z.argmax())
         out["max_apex_height"] = {"z_c": float(z[k]), **fam.gait(k).named()}
     if not args.no_figures:
         from .viz.gaits import save_family_figures

@@ -162,6 +162,7 @@ FRICTION = 0.7  # P §6.6
 GAINS = {"K_P": 100.0, "K_V": 20.0, "eps": 1.0}  # THUMPER.md §5 (SI)
 SECTION = ("q_LA", "q_LS", "q_Tor", "q_LAd", "q_LSd", "q_mLSd", "q_Tord")
 SET_FRACTION = 0.7  # (6.71)
+N_SAMPLES = 81  # samples of a stride the constraints read (--samples)
 # guards the design checks as constraints (or, the stop's release, leaves
 # open: the stored orbit's stop pulls in flight), not as ends of a stride
 DISABLE = ("stop_releases", "contact_lost", "friction_cone")
@@ -371,7 +372,7 @@ def _bounds(name: str, value: float) -> tuple[float, float]:
     return value - 0.6, value + 0.6
 
 
-def problem(start: dict[str, float] | None = None, n_samples: int = 81) -> OrbitProblem:
+def problem(start: dict[str, float] | None = None, n_samples: int = N_SAMPLES) -> OrbitProblem:
     """(6.77)–(6.78) for the compliant HZD controller (module docstring)."""
     s = {**START, **(start or {})}
     outer = {*OUTER_GAIN, *OUTER_X_BAR}  # the outer loop's: zero (β fixed) on the design
@@ -716,7 +717,7 @@ def continuation(
     rtol: float = 1e-12,
     ties: tuple[str, ...] = (),
     headroom: float = 0.0,
-    n_samples: int = 81,
+    n_samples: int = N_SAMPLES,
 ) -> LsqResult:
     """Continuation in the gait's targets: for each stage (speed, friction
     coefficient, stop floor), :func:`relaxed` on goal A, the gait constraint
@@ -778,13 +779,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--tie", nargs="*", default=[], choices=tuple(TIES),
                     help="continuation: tie θ̄_mLS^min to the maximum compression "
-                    "(compression), ℓ^max to 0.9 of the flight distance (flight)")  # fmt: skip
+                    f"(compression), ℓ^max to {FLIGHT_FRACTION} of the flight distance "
+                    "(flight)")  # fmt: skip
     ap.add_argument("--headroom", type=float, default=0.0,
                     help="continuation: the fraction of each motor's limit kept free")  # fmt: skip
     ap.add_argument(
         "--samples",
         type=int,
-        default=81,
+        default=N_SAMPLES,
         help="continuation: samples of a stride the constraints are checked on",
     )
     ap.add_argument("--out", help="the record's path (default: the stored orbit's)")
