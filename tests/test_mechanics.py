@@ -235,6 +235,79 @@ def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
     np.testing.assert_allclose(mod.mass_position(qn, p), [1.3 * np.cos(0.4), 1.3 * np.sin(0.4)])
 
 
+def _double_pendulum(simplify: str, T_extra=0):
+    """A double pendulum in absolute angles (links of length l and mass m at
+    their ends), as a spec with the given ``simplify``."""
+    from hopsim.mechanics.generate import LagrangianSpec
+
+    a, b = q = sp.symbols("a b", real=True)
+    qd = sp.symbols("ad bd", real=True)
+    p1 = (ell * sp.sin(a), -ell * sp.cos(a))
+    p2 = (p1[0] + ell * sp.sin(b), p1[1] - ell * sp.cos(b))
+
+    def speed2(pt):
+        return sum(sum(sp.diff(c, v) * r for v, r in zip(q, qd, strict=True)) ** 2 for c in pt)
+
+    return LagrangianSpec(
+        name="double_pendulum",
+        source="test",
+        spec="tests.test_mechanics",
+        q=q,
+        qd=qd,
+        params=(m, ell, g),
+        T=m * (speed2(p1) + speed2(p2)) / 2 + T_extra,
+        V=m * g * (p1[1] + p2[1]),
+        points={"tip": p2},
+        module="double_pendulum_eqs",
+        simplify=simplify,
+    )
+
+
+def test_product_to_sum_gives_the_same_equations_in_coordinate_angles(tmp_path, monkeypatch):
+    """``simplify="product_to_sum"``: M as sums of sinusoids (M_12 = m l²
+    cos(a − b), no product of sinusoids left), h from M by the Christoffel
+    symbols equal to the Lagrangian h, and emitted code that calls sin and cos
+    of the coordinates alone, with the accelerations of euler_lagrange."""
+    import importlib
+
+    from hopsim.mechanics.generate import derive, emit
+
+    plain, short = (derive(_double_pendulum(s)) for s in ("none", "product_to_sum"))
+    a, b = sp.symbols("a b", real=True)
+    assert sp.simplify(short.M[0, 1] - m * ell**2 * sp.cos(a - b)) == 0
+    assert short.M[0, 0] == 2 * m * ell**2 and short.M[1, 1] == m * ell**2
+    assert is_zero(sp.expand_trig(short.h - plain.h))
+    spec = _double_pendulum("product_to_sum")
+    text = emit(spec)
+    assert "math.cos(a)" in text and "math.sin(b)" in text
+    assert "math.cos(a - b)" not in text and "math.sin(a - b)" not in text
+    (tmp_path / "double_pendulum_eqs.py").write_text(text)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    mod = importlib.import_module("double_pendulum_eqs")
+    form = euler_lagrange(list(spec.q), spec.T, spec.V, qd=list(spec.qd))
+    rhs = lambdify_rhs(form, [m, ell, g])
+    p = np.array([1.2, 0.7, 9.81])
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        qn, qdn = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        np.testing.assert_allclose(
+            mod.accelerations(qn, qdn, p, ()), rhs(qn, qdn, p), rtol=1e-12, atol=1e-12
+        )
+
+
+def test_simplify_misuse_is_an_error():
+    """A ``simplify`` the generator does not know, and ``product_to_sum`` on a
+    kinetic energy that is not a quadratic form in the rates (a term linear in
+    them, as in a rotating frame), are errors that say what to use."""
+    from hopsim.mechanics.generate import derive
+
+    with pytest.raises(ValueError, match="simplify must be one of none, trigsimp, product_to_sum"):
+        _double_pendulum("fast")
+    ad = sp.Symbol("ad", real=True)
+    with pytest.raises(ValueError, match=r"T quadratic in the rates.*use simplify='none'"):
+        derive(_double_pendulum("product_to_sum", T_extra=m * ell**2 * ad))
+
+
 def test_acceleration_jacobians_match_central_differences():
     """∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂u of the ASLIP's generated stance (what the
     variational equations need, solved numerically from the symbolic partials)

@@ -13,8 +13,11 @@ simplification,
     B(q)      = ∂Q/∂u
     p(q), J(q) = ∂p/∂q, J̇q̇ = (∂(J q̇)/∂q) q̇     for every point p
 
-(with ``trigsimp=True`` M and h simplified entry by entry, for small models
-whose entries collapse) and :func:`emit` writes them, after common-subexpression elimination
+(the spec's ``simplify``: ``"trigsimp"`` simplifies M and h entry by entry, for
+small models whose entries collapse; ``"product_to_sum"`` writes M as sums of
+sinusoids, derives h from it by the Christoffel symbols and emits every
+sinusoid of an angle sum by the addition formulas, for chains whose trigsimp
+takes minutes) and :func:`emit` writes them, after common-subexpression elimination
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
@@ -45,8 +48,10 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
+from sympy.simplify.fu import TR8
 
 from .lagrange import LagrangianSpec
 from .specs import SPECS
@@ -76,8 +81,12 @@ def derive(spec: LagrangianSpec) -> Derived:
             for i in range(n)
         ]
     )
-    if spec.trigsimp:  # opt-in, entry by entry (module docstring: no blanket simplification)
+    if spec.simplify == "trigsimp":  # opt-in, entry by entry (no blanket simplification)
         M, h = M.applyfunc(sp.trigsimp), h.applyfunc(sp.trigsimp)
+    elif spec.simplify == "product_to_sum":
+        M = M.applyfunc(_sum_of_sinusoids)
+        h = _bias_of(M, spec)
+        _check_quadratic(spec, M)
     Q = sp.Matrix(list(spec.Q)) if spec.Q else sp.zeros(n, 0)
     B = Q.jacobian(list(spec.inputs)) if spec.inputs else sp.zeros(n, 0)
     if spec.inputs and (Q - B * sp.Matrix(list(spec.inputs))).expand() != sp.zeros(n, 1):
@@ -90,6 +99,69 @@ def derive(spec: LagrangianSpec) -> Derived:
         dJqd = (J * qdv).jacobian(q) * qdv
         points[name] = (pos, J, dJqd)
     return Derived(M=M, h=h, B=B, T=spec.T, V=spec.V, points=points)
+
+
+def _sum_of_sinusoids(e: sp.Expr) -> sp.Expr:
+    """``e``, a polynomial in sines and cosines, as Σ c_k sin/cos(a_k): every
+    product of sines and cosines turned into a sum (sympy's ``TR8``), then
+    collected by sinusoid with each coefficient factored. A mass-matrix entry
+    of a chain in absolute angles collapses so to a few terms in the relative
+    angles."""
+    e = sp.expand(TR8(sp.expand(e)))
+    terms = sp.collect(e, sorted(e.atoms(sp.sin, sp.cos), key=str), evaluate=False)
+    return sum((sp.factor(c) * s for s, c in terms.items()), sp.S.Zero)
+
+
+def _bias_of(M: sp.Matrix, spec: LagrangianSpec) -> sp.Matrix:
+    """h = C(q, q̇) q̇ + G(q) from M by the Christoffel symbols,
+    h_i = Σ_jk (∂M_ik/∂q_j − ½ ∂M_jk/∂q_i) q̇_j q̇_k + ∂V/∂q_i: the h of
+    :func:`derive` for a kinetic energy T = ½ q̇ᵀ M q̇ (:func:`_check_quadratic`),
+    as short as M."""
+    q, qd = list(spec.q), list(spec.qd)
+    n = len(q)
+    half = sp.Rational(1, 2)
+    return sp.Matrix(
+        [
+            sum(
+                (sp.diff(M[i, k], q[j]) - half * sp.diff(M[j, k], q[i])) * qd[j] * qd[k]
+                for j in range(n)
+                for k in range(n)
+            )
+            + _sum_of_sinusoids(sp.diff(spec.V, q[i]))
+            for i in range(n)
+        ]
+    )
+
+
+def _check_quadratic(spec: LagrangianSpec, M: sp.Matrix, samples: int = 3) -> None:
+    """T = ½ q̇ᵀ M q̇ at random states and parameters (relative 1e-10), so that
+    :func:`_bias_of` holds: a T with terms linear in q̇ or explicit in t
+    (moving frames) needs ``simplify="none"``."""
+    rng = np.random.default_rng(0)
+    args = (*spec.q, *spec.qd, *spec.params)
+    qdv = sp.Matrix(list(spec.qd))
+    T = sp.lambdify(args, spec.T, modules="math")
+    T_M = sp.lambdify(args, (qdv.T * M * qdv)[0, 0] / 2, modules="math")
+    for _ in range(samples):
+        x = rng.uniform(0.5, 1.5, len(args))
+        a, b = T(*x), T_M(*x)
+        if not abs(a - b) <= 1e-10 * max(abs(a), 1.0):
+            raise ValueError(
+                f"{spec.name}: simplify='product_to_sum' needs T = ½ q̇ᵀ M q̇ (T quadratic in "
+                f"the rates, not explicit in time); T = {a:.6g} but ½ q̇ᵀ M q̇ = {b:.6g} at "
+                "a random state: use simplify='none'"
+            )
+
+
+def _in_coordinate_angles(e: sp.Expr) -> sp.Expr:
+    """``e`` with every sine and cosine of a sum or multiple of coordinates
+    expanded by the addition formulas into those of the coordinates
+    themselves, so that a function calls sin and cos once per coordinate and
+    the common-subexpression pass shares the products (a call of sin costs
+    about as much as twenty multiplications)."""
+    e = sp.sympify(e)
+    compound = [a for a in e.atoms(sp.sin, sp.cos) if not a.args[0].is_Symbol]
+    return e.xreplace({a: sp.expand_trig(a) for a in compound})
 
 
 # ------------------------------------------------------------------ code emission
@@ -118,6 +190,8 @@ def _function(
     a float (shape ()) or a tuple (shape "tuple": no allocation). With ``tail``
     the expressions are bound to the names ``e0``, ``e1``, ... and the tail's
     lines compute and return the result. Only the symbols used are read."""
+    if spec.simplify == "product_to_sum":
+        exprs = [_in_coordinate_angles(e) for e in exprs]
     used = set().union(*(sp.sympify(e).free_symbols for e in exprs)) if exprs else set()
     subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
     names = ", ".join(arg for arg, _ in args)

@@ -150,6 +150,9 @@ def lambdify_rhs(
     return rhs
 
 
+SIMPLIFY = ("none", "trigsimp", "product_to_sum")  # LagrangianSpec.simplify
+
+
 @dataclass(frozen=True)
 class LagrangianSpec:
     """A planar model's Lagrangian, inputs and points: what
@@ -179,12 +182,17 @@ class LagrangianSpec:
     # points whose velocity and acceleration are also emitted fused with the
     # accelerations, as <name>_motion(q, qd, p, u) (a stance right-hand side)
     motion_points: tuple[str, ...] = ()
-    # simplify M and h entry by entry with sympy's trigsimp (sin² + cos² and
-    # angle sums collapse: a small model's right-hand side gets much shorter;
-    # off by default, a large model's entries take long)
-    trigsimp: bool = False
+    # how M and h are simplified (SIMPLIFY; hopsim.mechanics.generate.derive): "none";
+    # "trigsimp", sympy's trigsimp entry by entry (a small model's right-hand
+    # side gets much shorter; a large model's entries take minutes); or
+    # "product_to_sum", M as sums of sines and cosines with h from it (seconds)
+    simplify: str = "none"
 
     def __post_init__(self) -> None:
+        if self.simplify not in SIMPLIFY:
+            raise ValueError(
+                f"{self.name}: simplify must be one of {', '.join(SIMPLIFY)}, got {self.simplify!r}"
+            )
         unknown = [pt for pt in self.motion_points if pt not in self.points]
         if unknown:
             raise ValueError(

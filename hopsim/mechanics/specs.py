@@ -50,7 +50,7 @@ def aslip() -> LagrangianSpec:
         module="hopsim.models.generated.aslip_eqs",
         variational=True,
         motion_points=("com",),
-        trigsimp=True,  # M and h reduce to P's (3.7) form
+        simplify="trigsimp",  # M and h reduce to P's (3.7) form
     )
 
 
@@ -160,6 +160,7 @@ def thumper() -> LagrangianSpec:
         Q=b["Q"],
         points=b["points"],
         module="hopsim.models.generated.thumper_eqs",
+        simplify="product_to_sum",
         energies=b["energies"],
     )
 
@@ -188,6 +189,7 @@ def thumper_flight() -> LagrangianSpec:
         inputs=b["inputs"],
         Q=(n_la_u_la, mu1 / mu2 * u_ls, sp.S.Zero, sp.S.Zero, sp.S.Zero),
         module="hopsim.models.generated.thumper_flight_eqs",
+        simplify="product_to_sum",
     )
 
 
@@ -219,6 +221,7 @@ def thumper_stance() -> LagrangianSpec:
         Q=b["Q"][:4],
         points={"com": com},
         module="hopsim.models.generated.thumper_stance_eqs",
+        simplify="product_to_sum",
         motion_points=("com",),
     )
 
