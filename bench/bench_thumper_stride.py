@@ -7,28 +7,39 @@ hard-stop impact (5.77), rtol = 1e-11, atol = 1e-12 on all paths: the
 compiled stride map (the jitted section map to the hard stop, no event log,
 as a ReturnMap calls it), the same through :func:`hopsim.simulate` (its
 Python set-up and event log included), and scipy's solve_ivp through the
-reference engine. The three are called in turn on every start (a slow spell
-of a shared machine hits all alike); the table gives the median time per
-stride and the ratios; the results go to bench/results/thumper_stride.json.
+reference engine. Two timings, both medians or bests over the same starts:
+single calls, the three paths called in turn on every start (a slow spell of
+a shared machine hits all alike, but every compiled call then starts with the
+caches a scipy call left: about 15 µs of a stride's ~55 µs), and the 20
+starts back to back, as a fixed-point search or a sweep calls a stride map
+(best of 5 rounds, the paths in turn). The table gives the time per stride
+and the ratios; the results go to bench/results/thumper_stride.json.
 
 Why the ratio is far below the SLIP's (~170×): the stride takes only ~17
-DOP853 steps (3 in the smooth flight), so scipy's cost is its per-step
-overhead (~130 µs a step: ~10 µs of its Python per evaluation), while the
-compiled cost is 12 evaluations a step of the phase's generated equations
-(4 or 5 DOF in reduced coordinates, ~0.3 µs each) plus the guards that need
-the phase's multipliers (stop torque, ground reaction: one evaluation each).
-The reference calls the same compiled vector field, so a cheaper evaluation
-speeds both paths; their ratio is bounded by about (12 × 10 µs) / (12 × 0.3
-µs + the guards) ≈ 30. Where the compiled stride's time goes (``perf record``
-of 300 000 calls of the stride map, 2026-12-25): 27 % in numba's
-reference-count atomics, 12 % in sin/cos, a few per cent in Python around
-the call. The compiled kernel's IR shows the atomics at its call sites: the
-stage state's work array and p are counted around every call of the vector
-field and the guards, which the pruning pass cannot remove across a call. So
-numba's private ``_nrt=False`` on the callees gave nothing measurable;
-inlining ``dynamics`` into ``vector_field`` took one level off (10 %
-faster); inlining the vector field and the generated equations into the
-kernel too took about 9 CPU minutes to compile and ran no faster.
+DOP853 steps (3 in the smooth flight) and ~240 evaluations of the vector
+field, so scipy's cost is its per-step overhead (~130 µs a step: ~10 µs of
+its Python per evaluation), while the compiled cost is those evaluations of
+the phase's generated equations (4 or 5 DOF in reduced coordinates, ~50–70
+ns each) plus ~190 guard values, two of them per stance step a full
+evaluation (the ground reaction). The reference calls the same compiled
+vector field, so a cheaper evaluation speeds both paths. What made the
+compiled stride cheaper (``perf record`` of 100 000 calls, 2026-12-25):
+
+* the equations (``simplify="product_to_sum"`` in their specs,
+  :mod:`hopsim.mechanics.generate`): M as sums of sinusoids, h from it, sin
+  and cos of the coordinates only: a flight evaluation ~130 → ~50 ns, a
+  stance one ~105 → ~70 ns;
+* no reference counting in the vector field and the guards
+  (:data:`hopsim.models.thumper.dynamics.NO_REFCOUNT`): numba's atomic
+  increments and decrements around their calls took 24 % of a stride, 7 %
+  are left (the kernel's own arrays);
+* ``dynamics`` inlined into ``vector_field``: 10 %.
+
+Now sin and cos take 17 % (three angles an evaluation in stance), Python
+around the call ~3 µs. Tried and not kept: the guards' and the stepper's
+helpers in the kernel without reference counting (nothing measurable),
+inlining the vector field and the equations into the kernel (about 9 CPU
+minutes to compile, no faster).
 
     python bench/bench_thumper_stride.py [--strides 20]
 """
@@ -42,7 +53,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from bench_return_map import ATOL, RTOL, interleaved_medians, machine
+from bench_return_map import ATOL, RTOL, best_per_point, interleaved_medians, machine
 
 from hopsim import simulate
 from hopsim.hybrid.compiled import build_section_map
@@ -85,15 +96,28 @@ def main() -> None:
     }
     for fn in paths.values():  # compile outside the timing
         fn(starts[0])
-    medians = dict(zip(paths, interleaved_medians(list(paths.values()), starts), strict=True))
+    fns = list(paths.values())
+    single = dict(zip(paths, interleaved_medians(fns, starts), strict=True))
+
+    def batch(fn):
+        return lambda: [fn(y) for y in starts]
+
+    in_turn = dict(
+        zip(paths, best_per_point([batch(fn) for fn in fns], len(starts), 5), strict=True)
+    )
     ends = {name: np.array([fn(y) for y in starts]) for name, fn in paths.items()}
-    t_map, t_sim, t_ref = medians.values()
+    t_map, t_sim, t_ref = single.values()
+    b_map, b_sim, b_ref = in_turn.values()
     y_map, y_sim, y_ref = ends.values()
     diff = float(np.max(np.abs(y_sim - y_ref)))
     assert np.array_equal(y_map, y_sim), "the stride map and simulate() must agree bit for bit"
     print(f"thumper passive stride to the hard stop, {args.strides} strides each")
-    for name, t in medians.items():
-        print(f"{name:<45} {t * 1e6:10.1f} µs   {t_ref / t:5.1f}× faster than scipy")
+    print(f"{'path':<45} {'single calls':>22} {'the starts in a loop':>26}")
+    for name in paths:
+        t, b = single[name], in_turn[name]
+        print(
+            f"{name:<45} {t * 1e6:8.1f} µs {t_ref / t:6.1f}× {b * 1e6:12.1f} µs {b_ref / b:6.1f}×"
+        )
     print(f"max |Δ state at the hard stop| compiled vs scipy {diff:.2e}")
     result = {
         "benchmark": "thumper passive stride to the hard stop",
@@ -104,9 +128,12 @@ def main() -> None:
         "strides": args.strides,
         "rtol": RTOL,
         "atol": ATOL,
-        "median_us": {name: t * 1e6 for name, t in medians.items()},
+        "median_us": {name: t * 1e6 for name, t in single.items()},
         "ratio_reference_over_stride_map": t_ref / t_map,
         "ratio_reference_over_simulate": t_ref / t_sim,
+        "in_a_loop_best_of_5_us": {name: t * 1e6 for name, t in in_turn.items()},
+        "in_a_loop_ratio_reference_over_stride_map": b_ref / b_map,
+        "in_a_loop_ratio_reference_over_simulate": b_ref / b_sim,
         "max_state_difference": diff,
     }
     args.out.mkdir(parents=True, exist_ok=True)

@@ -75,6 +75,13 @@ assert flight_eqs.PARAMETERS == stance_eqs.PARAMETERS == eqs.PARAMETERS
 
 FLIGHT, STANCE = 0, 1
 NO_INPUT = (0.0, 0.0)
+# numba's option _nrt=False compiles a function without reference counting.
+# The vector field and the guards take arrays and pass them on to compiled
+# functions, and numba otherwise increments and decrements the arrays'
+# reference counts (atomic operations) around those calls: a quarter of a
+# passive stride's time (bench/bench_thumper_stride.py). A function so compiled
+# cannot create an array (numba refuses to compile one that does).
+NO_REFCOUNT = {"_nrt": False}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -229,9 +236,8 @@ def split(y):
 @njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """ẏ of flight or stance with inputs u = (u_LA, u_LS); record slots held.
-    Inlined into its callers: numba counts references to the arrays around
-    each call of a compiled function (atomic operations), and one call level
-    fewer makes a passive stride 10 % faster (bench/bench_thumper_stride.py)."""
+    Inlined into its callers (one call level fewer: a passive stride 10 %
+    faster, bench/bench_thumper_stride.py)."""
     q, qd = state_q(y)
     m = phase_motion(mode, q, qd, p, u)
     for i in range(N_Q):
@@ -241,7 +247,7 @@ def dynamics(mode, t, y, p, u, dy):
         dy[i] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def vector_field(mode, t, y, p, dy):
     """The passive Thumper: :func:`dynamics` with u = 0."""
     dynamics(mode, t, y, p, NO_INPUT, dy)
@@ -277,11 +283,18 @@ STOP_MARGIN = 1e-9  # N m: a force-free flight (λ = 0 up to rounding) keeps the
 
 
 @njit(cache=True, error_model="numpy")
+def height(toe, q, p):
+    """The toe's height (``toe`` true) or the hip's: the generated positions
+    create arrays, so the guards (:data:`NO_REFCOUNT`) call them through here."""
+    return (eqs.toe_position(q, p) if toe else eqs.hip_position(q, p))[1]
+
+
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def actuated_guard(k, t, y, p, u):
     """Guard values with inputs u = (u_LA, u_LS); see the model's GUARDS."""
     q, qd = state_q(y)
     if k == TOUCHDOWN:
-        return eqs.toe_position(q, p)[1]
+        return height(True, q, p)
     if k == COM_GROUND:
         return q[Y_CM]
     if k in (TORSO_FLIGHT, TORSO_STANCE):
@@ -295,7 +308,7 @@ def actuated_guard(k, t, y, p, u):
     if k == STOPPER:  # θ_B reaches 0 from below
         return spring_deflection(q, p)
     if k == HIP_GROUND:
-        return eqs.hip_position(q, p)[1]
+        return height(False, q, p)
     if k == IMPULSE_PULLS:  # Remark 5.5: F↑N > 0
         return y[CHK_N]
     if k == IMPULSE_SLIPS:  # Remark 5.5: |F↑T| ≤ μ_s F↑N
@@ -310,7 +323,7 @@ def actuated_guard(k, t, y, p, u):
     return p[P_MU_S] * f_n - abs(f_t)  # FRICTION_CONE, (5.59)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def guard(k, t, y, p):
     """Guard values of the passive Thumper."""
     return actuated_guard(k, t, y, p, NO_INPUT)
