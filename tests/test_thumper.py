@@ -336,3 +336,29 @@ def test_reduced_mass_matrices_5_20_5_47(model, p):
     qdd, _ = dyn.constrained(dyn.FLIGHT, q, qd_f, p, tuple(u))
     D_f = Y_f.T @ M @ Y_f
     np.testing.assert_allclose(qdd, Y_f @ np.linalg.solve(D_f, Y_f.T @ rhs), rtol=1e-9, atol=1e-9)
+
+
+def test_guards_without_reference_counting_compile_first_on_a_fresh_machine(tmp_path):
+    """The guards and the vector field are compiled without reference counting
+    (dyn.NO_REFCOUNT), and the compiled functions they call inherit that
+    unless they set their own: the toe's and the hip's heights create arrays.
+    In a process with an empty numba cache the guards are compiled first, as
+    a kernel on a fresh machine compiles them, and give the generated heights."""
+    import os
+    import subprocess
+    import sys
+
+    code = """
+from hopsim.models.thumper import Thumper
+from hopsim.models.thumper import dynamics as dyn
+m = Thumper(); p = m.pack(); y = m.state(); dy = y.copy()
+values = (dyn.guard(dyn.TOUCHDOWN, 0.0, y, p), dyn.guard(dyn.HIP_GROUND, 0.0, y, p))
+dyn.vector_field(dyn.FLIGHT, 0.0, y, p, dy)
+from hopsim.models.generated import thumper_eqs as eqs
+q = y[:dyn.N_Q]
+assert values == (eqs.toe_position(q, p)[1], eqs.hip_position(q, p)[1]), values
+assert (dy[:dyn.N_Q] == y[dyn.N_Q:2 * dyn.N_Q]).all()
+"""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "HOPSIM_CACHE_DIR": str(tmp_path)}
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]

@@ -80,8 +80,11 @@ NO_INPUT = (0.0, 0.0)
 # functions, and numba otherwise increments and decrements the arrays'
 # reference counts (atomic operations) around those calls: a quarter of a
 # passive stride's time (bench/bench_thumper_stride.py). A function so compiled
-# cannot create an array (numba refuses to compile one that does).
+# cannot create an array (numba refuses to compile one that does), and the
+# compiled functions it calls inherit the setting unless they set their own:
+# one that creates arrays says REFCOUNT.
 NO_REFCOUNT = {"_nrt": False}
+REFCOUNT = {"_nrt": True}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -282,7 +285,7 @@ def ground_reaction(y, p, u):
 STOP_MARGIN = 1e-9  # N m: a force-free flight (λ = 0 up to rounding) keeps the stop
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **REFCOUNT)
 def height(toe, q, p):
     """The toe's height (``toe`` true) or the hip's: the generated positions
     create arrays, so the guards (:data:`NO_REFCOUNT`) call them through here."""
