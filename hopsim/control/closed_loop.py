@@ -52,6 +52,8 @@ def _closed_module(plant: Model, ctrl: Controller, at: tuple[int, ...]):
             "CTRL_GUARD": fns.guard,
             "AT": at,
             "GUARD_MODE": np.array([phase[g.phase] for g in _guards(plant, ctrl)], np.int64),
+            "GUARD_INPUT": np.array([g.uses_input for g in plant.system.guards], np.bool_),
+            "NO_INPUT": (0.0,) * len(ctrl.input_names),
             "N_G": len(plant.system.guards),
             "N_U": len(ctrl.input_names),
             "N_Z": len(ctrl.discrete_names),

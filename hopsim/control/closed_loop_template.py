@@ -6,9 +6,11 @@ plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``), ``ACT_GUARD``
 (``actuated_guard(k, t, y, p, u)``) and ``RESET``, the controller's ``LAW``,
 ``RATES``, ``UPDATE`` and ``CTRL_GUARD`` (:mod:`hopsim.control.base`), ``AT``
 (its layout resolved on the plant, :mod:`hopsim.control.layout`),
-``GUARD_MODE`` (the phase each guard watches), ``N_G`` (the plant's guards;
-the controller's own follow them), ``N_U`` (inputs), ``N_Z`` (discrete
-states, the last entries of ``p`` in a run) and ``CACHE``.
+``GUARD_MODE`` (the phase each guard watches), ``GUARD_INPUT`` (whether a
+plant's guard depends on the inputs, :attr:`hopsim.hybrid.system.Guard.uses_input`),
+``NO_INPUT`` (u = 0), ``N_G`` (the plant's guards; the controller's own follow
+them), ``N_U`` (inputs), ``N_Z`` (discrete states, the last entries of ``p``
+in a run) and ``CACHE``.
 """
 
 import numpy as np
@@ -17,7 +19,8 @@ from numba import njit
 # --- bindings (placeholders; rendering replaces this block)
 DYN = ACT_GUARD = RESET = LAW = RATES = UPDATE = CTRL_GUARD = None
 AT = (0,)
-GUARD_MODE = None
+NO_INPUT = (0.0,)
+GUARD_MODE = GUARD_INPUT = None
 N_G = N_U = N_Z = 0
 CACHE = False
 # --- end of bindings
@@ -34,9 +37,12 @@ def vector_field(mode, t, y, p, dy):
 @njit(cache=CACHE)
 def guard(k, t, y, p):
     """Guard ``k``: a plant's with the inputs of the phase it watches (the
-    ground force depends on them), else the controller's own."""
+    ground force depends on them; the law is not evaluated for a guard that
+    does not), else the controller's own."""
     if k >= N_G:
         return CTRL_GUARD(k - N_G, t, y, p, AT)
+    if not GUARD_INPUT[k]:
+        return ACT_GUARD(k, t, y, p, NO_INPUT)
     return ACT_GUARD(k, t, y, p, LAW(GUARD_MODE[k], t, y, p, AT))
 
 

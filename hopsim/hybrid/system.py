@@ -92,7 +92,9 @@ class Guard:
     starts (e.g. the foot below the ground at the start of flight), the run ends
     with this status instead of running on. ``remedy``: what to try when this
     guard ends a run (default: the remedy of its status), so a model declares
-    the outcome of each of its endings with the guard itself.
+    the outcome of each of its endings with the guard itself. ``uses_input``:
+    whether the value depends on the inputs u (a ground force does, a height
+    does not); a closed loop evaluates its law for the guards that do alone.
     """
 
     name: str
@@ -104,6 +106,7 @@ class Guard:
     start_violation: Status | None = None
     description: str = ""
     remedy: str = ""
+    uses_input: bool = True
 
     @classmethod
     def fall(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import ClassVar
 
 import numpy as np
@@ -29,7 +30,7 @@ def _check(name: str, phase: str, outcome: Status, description: str) -> Guard:
                  description=description)  # fmt: skip
 
 
-GUARDS = (  # order = the indices of dynamics.actuated_guard
+_GUARDS = (  # order = the indices of dynamics.actuated_guard
     Guard("touchdown", "flight", -1, "stance", description="toe height reaches 0"),
     Guard.fall("com_ground", "flight", -1, "COM below ground", at_start=True),
     Guard.fall("torso_flight", "flight", -1, "torso pitched past horizontal", at_start=True),
@@ -76,6 +77,10 @@ GUARDS = (  # order = the indices of dynamics.actuated_guard
     ),
 )
 
+# the guards whose values depend on the inputs u: the stop's torque in flight,
+# the ground force in stance (a closed loop evaluates its law for these alone)
+INPUT_GUARDS = ("stop_releases", "contact_lost", "friction_cone")
+GUARDS = tuple(replace(g, uses_input=g.name in INPUT_GUARDS) for g in _GUARDS)
 SYSTEM = HybridSystem(
     name="thumper",
     state_names=dyn.STATE_NAMES,
