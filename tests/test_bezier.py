@@ -63,3 +63,11 @@ def test_end_points_a2_a3():
 
 def test_constant_polynomial():
     assert bezier(np.array([0.3]), 0.4) == (0.3, 0.0, 0.0)
+
+
+def test_bezier_of_a_tuple_equals_that_of_the_array():
+    """A controller's law passes its coefficients as a tuple (no array to
+    create): the same numbers as from the array."""
+    alpha = np.array([0.9, 0.83, 0.77, 0.768, 0.77, 0.833, 0.9])
+    for s in (0.0, 0.3, 1.0, 1.02):
+        assert bezier(tuple(alpha), s) == bezier(alpha, s)

@@ -36,26 +36,31 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
+from ...models.thumper.dynamics import NO_REFCOUNT, REFCOUNT
 from ..bezier import bezier
-from .slots import CORRECTION, M_ORDER, PH, SC, Q, S, Z
+from .slots import M_ORDER, PH, SC, Q, S, Z
 
 I_LA, I_LS, I_MLS, I_TOR, I_X = 0, 1, 2, 3, 4  # positions in q_e (the generated order)
+assert M_ORDER == 6  # the coefficient tuples below have seven entries
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def configuration(y, at):
-    """(q, q̇) of Thumper, q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm, y_cm), read by name."""
-    q = np.empty(6)
-    qd = np.empty(6)
-    q[0], q[1], q[2] = y[at[S.q_LA]], y[at[S.q_LS]], y[at[S.q_mLS]]
-    q[3], q[4], q[5] = y[at[S.q_Tor]], y[at[S.x_cm]], y[at[S.y_cm]]
-    qd[0], qd[1], qd[2] = y[at[S.q_LAd]], y[at[S.q_LSd]], y[at[S.q_mLSd]]
-    qd[3], qd[4], qd[5] = y[at[S.q_Tord]], y[at[S.x_cmd]], y[at[S.y_cmd]]
+    """(q, q̇) of Thumper as tuples, q_e = (q_LA, q_LS, q_mLS, q_Tor, x_cm,
+    y_cm), read by name."""
+    q = (y[at[S.q_LA]], y[at[S.q_LS]], y[at[S.q_mLS]], y[at[S.q_Tor]], y[at[S.x_cm]], y[at[S.y_cm]])
+    qd = (
+        y[at[S.q_LAd]],
+        y[at[S.q_LSd]],
+        y[at[S.q_mLSd]],
+        y[at[S.q_Tord]],
+        y[at[S.x_cmd]],
+        y[at[S.y_cmd]],
+    )
     return q, qd
 
 
@@ -69,30 +74,29 @@ def leg_angle(q):
 def polynomial(a, s):
     """(h, h', h'') of the power series Σ a_k s^k (the correction (6.53))."""
     h = d1 = d2 = 0.0
-    for k in range(a.shape[0] - 1, -1, -1):
+    for k in range(len(a) - 1, -1, -1):
         d2 = d2 * s + 2.0 * d1
         d1 = d1 * s + h
         h = h * s + a[k]
     return h, d1, d2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def torso_constraint(theta, p, at):
     """(h, dh/dθ, d²h/dθ²) of the torso constraint (6.4), (6.6), (6.10)."""
-    c = np.empty(M_ORDER + 1)
-    c[0], c[1] = p[at[Z.alpha_Tor0]], p[at[Z.alpha_Tor1]]
-    c[2], c[3] = p[at[Q.alpha_Tor2]], p[at[Q.alpha_Tor3]]
-    c[4:] = p[at[Z.beta_Tor_lqr]]
+    beta = p[at[Z.beta_Tor_lqr]]
+    c = (p[at[Z.alpha_Tor0]], p[at[Z.alpha_Tor1]], p[at[Q.alpha_Tor2]], p[at[Q.alpha_Tor3]],
+         beta, beta, beta)  # fmt: skip
     lo = p[at[Z.theta_Tor_min]]
     span = p[at[Z.beta_set]] - lo
     s = (theta - lo) / span
     if s > 1.0:
-        return c[M_ORDER], 0.0, 0.0
+        return beta, 0.0, 0.0
     b, b1, b2 = bezier(c, s)
     return b, b1 / span, b2 / (span * span)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def motor_constraint(theta, p, at):
     """(h, dh/dθ, d²h/dθ²) of the motor constraint: (6.51)–(6.54) in
     compression, (6.7)–(6.10) afterwards (module docstring)."""
@@ -102,9 +106,7 @@ def motor_constraint(theta, p, at):
             return hold, 0.0, 0.0
         lo = p[at[Q.theta_min_bar]]
         span = p[at[Q.theta_mLS_min_bar]] - lo
-        a = np.empty(len(CORRECTION))
-        a[0], a[1], a[2] = p[at[Z.corr0]], p[at[Z.corr1]], p[at[Z.corr2]]
-        a[3], a[4] = p[at[Z.corr3]], p[at[Z.corr4]]
+        a = (p[at[Z.corr0]], p[at[Z.corr1]], p[at[Z.corr2]], p[at[Z.corr3]], p[at[Z.corr4]])
         h, h1, h2 = polynomial(a, (theta - lo) / span)
         return hold + h, h1 / span, h2 / (span * span)
     lo = p[at[Z.theta_mLS_min]]
@@ -115,83 +117,67 @@ def motor_constraint(theta, p, at):
     beta = p[at[Z.beta_mLS_lqr]]
     if s > 1.0:
         return beta, 0.0, 0.0
-    c = np.empty(M_ORDER + 1)
-    c[0] = c[1] = c[2] = hold
-    c[3] = p[at[Q.alpha_mLS3]]
-    c[4:] = beta
-    b, b1, b2 = bezier(c, s)
+    b, b1, b2 = bezier((hold, hold, hold, p[at[Q.alpha_mLS3]], beta, beta, beta), s)
     return b, b1 / span, b2 / (span * span)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def stance_outputs(q, qd, p, at):
-    """(y, ẏ, W, c) of the stance outputs (6.2) (6.51 in compression)."""
+    """(y, ẏ, W, c) of the stance outputs (6.2) (6.51 in compression), each a
+    tuple (W by rows: ÿ_i = W_i · q̈ + c_i)."""
     theta = leg_angle(q)
     thetad = qd[I_LA] + qd[I_TOR]
-    out = np.empty(2)
-    rate = np.empty(2)
-    W = np.zeros((2, 6))
-    c = np.empty(2)
-    for i in range(2):
-        slot = I_TOR if i == 0 else I_MLS
-        h, h1, h2 = torso_constraint(theta, p, at) if i == 0 else motor_constraint(theta, p, at)
-        out[i] = q[slot] - h
-        rate[i] = qd[slot] - h1 * thetad
-        W[i, slot] = 1.0
-        W[i, I_LA] -= h1
-        W[i, I_TOR] -= h1
-        c[i] = -h2 * thetad * thetad
-    return out, rate, W, c
+    h, h1, h2 = torso_constraint(theta, p, at)  # on q_Tor
+    g, g1, g2 = motor_constraint(theta, p, at)  # on q_mLS
+    return (
+        (q[I_TOR] - h, q[I_MLS] - g),
+        (qd[I_TOR] - h1 * thetad, qd[I_MLS] - g1 * thetad),
+        ((-h1, 0.0, 0.0, 1.0 - h1, 0.0, 0.0), (-g1, 0.0, 1.0, -g1, 0.0, 0.0)),
+        (-h2 * thetad * thetad, -g2 * thetad * thetad),
+    )
 
 
-@njit(cache=True, error_model="numpy")
-def flight_coefficients(p, at):
-    """The Bézier coefficients of the flight constraints (6.16)."""
-    toe = np.empty(M_ORDER + 1)
-    shape = np.empty(M_ORDER + 1)
-    toe[0], toe[1] = p[at[Z.alpha_f01]], p[at[Z.alpha_f11]]
-    toe[2], toe[3] = p[at[Q.alpha_f21]], p[at[Q.alpha_f31]]
-    toe[4], toe[5] = p[at[Q.alpha_f41]], p[at[Q.alpha_f51]]
-    toe[6] = p[at[Z.beta_f_lqr]]
-    shape[0], shape[1] = p[at[Z.alpha_f02]], p[at[Z.alpha_f12]]
-    shape[2], shape[3] = p[at[Q.alpha_f22]], p[at[Q.alpha_f32]]
-    shape[4], shape[5] = p[at[Q.alpha_f42]], p[at[Q.alpha_f52]]
-    shape[6] = p[at[Q.alpha_f62]]
-    return toe, shape
+@njit(cache=True, error_model="numpy", **REFCOUNT)
+def toe_row(q, qd, p):
+    """(p_toe^h, ∂p_toe^h/∂q as a tuple, (J̇ q̇)^h, ṗ_toe^h): the generated
+    toe kinematics create arrays, so the flight outputs read them here."""
+    J = eqs.toe_jacobian(q, p)[0]
+    return (
+        eqs.toe_position(q, p)[0],
+        (J[0], J[1], J[2], J[3], J[4], J[5]),
+        eqs.toe_bias(q, qd, p)[0],
+        eqs.toe_velocity(q, qd, p)[0],
+    )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def flight_outputs(q, qd, p, at):
-    """(y, ẏ, W, c) of the flight outputs (6.14)–(6.17)."""
+    """(y, ẏ, W, c) of the flight outputs (6.14)–(6.17), as
+    :func:`stance_outputs`."""
     l_max = p[at[Q.l_max]]
     s = (q[I_X] - p[at[Z.x_cm_f]]) / l_max
     sd = qd[I_X] / l_max
     if s > 1.0:  # a late touchdown: the constraints hold their end values
         s, sd = 1.0, 0.0
-    toe_c, shape_c = flight_coefficients(p, at)
-    toe = eqs.toe_position(q, p)
-    J = eqs.toe_jacobian(q, p)
-    jb = eqs.toe_bias(q, qd, p)
-    b, b1, b2 = bezier(toe_c, s)
-    out = np.empty(2)
-    rate = np.empty(2)
-    W = np.zeros((2, 6))
-    c = np.empty(2)
-    out[0] = toe[0] - q[I_X] - b
-    rate[0] = eqs.toe_velocity(q, qd, p)[0] - qd[I_X] - b1 * sd
-    W[0] = J[0]
-    W[0, I_X] -= 1.0 + b1 / l_max
-    c[0] = jb[0] - b2 * sd * sd
-    b, b1, b2 = bezier(shape_c, s)
-    out[1] = q[I_LS] - b
-    rate[1] = qd[I_LS] - b1 * sd
-    W[1, I_LS] = 1.0
-    W[1, I_X] = -b1 / l_max
-    c[1] = -b2 * sd * sd
-    return out, rate, W, c
+    toe = (p[at[Z.alpha_f01]], p[at[Z.alpha_f11]], p[at[Q.alpha_f21]], p[at[Q.alpha_f31]],
+           p[at[Q.alpha_f41]], p[at[Q.alpha_f51]], p[at[Z.beta_f_lqr]])  # fmt: skip
+    shape = (p[at[Z.alpha_f02]], p[at[Z.alpha_f12]], p[at[Q.alpha_f22]], p[at[Q.alpha_f32]],
+             p[at[Q.alpha_f42]], p[at[Q.alpha_f52]], p[at[Q.alpha_f62]])  # fmt: skip
+    x_toe, J, jb, v_toe = toe_row(q, qd, p)
+    b, b1, b2 = bezier(toe, s)
+    d, d1, d2 = bezier(shape, s)
+    return (
+        (x_toe - q[I_X] - b, q[I_LS] - d),
+        (v_toe - qd[I_X] - b1 * sd, qd[I_LS] - d1 * sd),
+        (
+            (J[0], J[1], J[2], J[3], J[4] - 1.0 - b1 / l_max, J[5]),
+            (0.0, 1.0, 0.0, 0.0, -d1 / l_max, 0.0),
+        ),
+        (jb - b2 * sd * sd, -d2 * sd * sd),
+    )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def outputs(mode, q, qd, p, at):
     """(y, ẏ, W, c) of the phase ``mode``'s outputs."""
     if mode == at[PH.stance]:
@@ -199,7 +185,7 @@ def outputs(mode, q, qd, p, at):
     return flight_outputs(q, qd, p, at)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def law(mode, t, y, p, at):
     """(u_LA, u_LS) of (6.28)–(6.29) (module docstring)."""
     q, qd = configuration(y, at)
@@ -210,13 +196,15 @@ def law(mode, t, y, p, at):
     g2 = tdyn.phase_motion(m, q, qd, p, (0.0, 1.0))
     eps = p[at[Q.eps]]
     kp, kv = p[at[Q.K_P]] / (eps * eps), p[at[Q.K_V]] / eps
-    r = -kp * out - kv * rate - c
-    a1 = np.zeros(2)
-    a2 = np.zeros(2)
-    for i in range(2):
-        for j in range(6):
-            r[i] -= W[i, j] * f0[j]
-            a1[i] += W[i, j] * (g1[j] - f0[j])
-            a2[i] += W[i, j] * (g2[j] - f0[j])
-    det = a1[0] * a2[1] - a2[0] * a1[1]
-    return ((a2[1] * r[0] - a2[0] * r[1]) / det, (a1[0] * r[1] - a1[1] * r[0]) / det)
+    r0 = -kp * out[0] - kv * rate[0] - c[0]
+    r1 = -kp * out[1] - kv * rate[1] - c[1]
+    a10 = a11 = a20 = a21 = 0.0  # W G, column by column
+    for j in range(6):
+        r0 -= W[0][j] * f0[j]
+        r1 -= W[1][j] * f0[j]
+        a10 += W[0][j] * (g1[j] - f0[j])
+        a11 += W[1][j] * (g1[j] - f0[j])
+        a20 += W[0][j] * (g2[j] - f0[j])
+        a21 += W[1][j] * (g2[j] - f0[j])
+    det = a10 * a21 - a20 * a11
+    return ((a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det)
