@@ -225,6 +225,12 @@ def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
     np.testing.assert_allclose(
         mod.accelerations(qn, qdn, p, np.array([0.3])), rhs(qn, qdn, [*p, 0.3]), rtol=1e-13
     )
+    # q̈ at u = 0 and its response to the input, from one factor of M
+    affine = np.array(mod.accelerations_affine(qn, qdn, p))
+    np.testing.assert_allclose(
+        affine[:2] + 0.3 * affine[2:], mod.accelerations(qn, qdn, p, np.array([0.3])), rtol=1e-14
+    )
+    np.testing.assert_allclose(affine[2:], [1 / 1.5, 0.0], rtol=1e-14)  # M⁻¹ B = (1/m, 0)
     # the point's acceleration J q̈ + J̇ q̇ is ballistic plus the force along r
     acc = mod.accelerations(qn, qdn, p, np.array([0.0]))
     a = mod.mass_jacobian(qn, p) @ acc + mod.mass_bias(qn, qdn, p)

@@ -362,3 +362,29 @@ assert (dy[:dyn.N_Q] == y[dyn.N_Q:2 * dyn.N_Q]).all()
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "HOPSIM_CACHE_DIR": str(tmp_path)}
     run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-2000:]
+
+
+@pytest.mark.parametrize("mode", [dyn.FLIGHT, dyn.STANCE])
+def test_phase_response_is_the_affine_part_of_the_phase_motion(model, p, mode):
+    """q̈ is affine in u: phase_response's (q̈(0), ∂q̈/∂u_LA, ∂q̈/∂u_LS), from one
+    factor of the phase's mass matrix, against phase_motion at u = 0, e1, e2
+    and at a random u (flight: the spring locked, so q_mLS = μ q_LS)."""
+    for _ in range(5):
+        q, qd = random_state(model, p)
+        if mode == dyn.FLIGHT:
+            q[dyn.Q_MLS], qd[dyn.Q_MLS] = model.mu * q[dyn.Q_LS], model.mu * qd[dyn.Q_LS]
+        q, qd = tuple(q), tuple(qd)
+        f0, g1, g2 = dyn.phase_response(mode, q, qd, p)
+        at = [
+            np.array(dyn.phase_motion(mode, q, qd, p, u)[:N])
+            for u in ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
+        ]
+        scale = 1.0 + np.abs(at[0]).max()
+        np.testing.assert_allclose(f0, at[0], rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(g1, at[1] - at[0], rtol=0, atol=1e-11 * scale)
+        np.testing.assert_allclose(g2, at[2] - at[0], rtol=0, atol=1e-11 * scale)
+        u = RNG.uniform(-30.0, 30.0, 2)
+        affine = np.array(f0) + u[0] * np.array(g1) + u[1] * np.array(g2)
+        np.testing.assert_allclose(
+            affine, dyn.phase_motion(mode, q, qd, p, tuple(u))[:N], rtol=0, atol=1e-11 * scale
+        )

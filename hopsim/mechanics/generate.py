@@ -21,7 +21,10 @@ takes minutes) and :func:`emit` writes them, after common-subexpression eliminat
 (``sympy.cse``), as module-level ``@njit`` functions of ``(q, qd, p)`` into a
 module that imports only ``math``, ``numpy`` and ``numba``. Accelerations are
 solved numerically there: M and B u − h are evaluated and M is factored
-(unrolled L D Lᵀ) at run time, with no symbolic inverse and no allocation.
+(unrolled L D Lᵀ) at run time, with no symbolic inverse and no allocation;
+``accelerations_affine`` (and ``<point>_motion_affine`` for the spec's
+``motion_points``) gives q̈ at u = 0 and its response to each input from
+one factor.
 With ``variational=True`` the partials the variational equations need come
 with them: the forcing's
 Jacobians with the accelerations held (∂(B u − h)/∂q − (∂M/∂q) q̈ and
@@ -221,23 +224,16 @@ def _function(
     return "\n".join(lines)
 
 
-def _ldl_solve(n: int, zero: frozenset[tuple[int, int]] = frozenset()) -> list[str]:
-    """Unrolled M a = r for symmetric positive-definite M by M = L D Lᵀ (L unit
-    lower triangular), computed numerically with one reciprocal per pivot (no
-    square roots, n divisions: the short dependency chain keeps a stance
-    right-hand side cheap). ``zero``: entries (i, j), i > j, of M that are
-    identically zero; L's entries that stay zero through the factorisation
-    are left out, so no term waits on a pivot it does not need. The lower
-    triangle of M is e0 ... (row by row), then r. The lines end with a0 ...
-    a(n−1) bound, without a return."""
+def _ldl_factor(n: int, zero: frozenset[tuple[int, int]]) -> tuple[list[str], set]:
+    """The factor lines of :func:`_ldl_solve` and the structurally nonzero
+    entries of L below the diagonal."""
     m = {}
     k = 0
     for i in range(n):
         for j in range(i + 1):
             m[i, j] = f"e{k}"
             k += 1
-    r = [f"e{k + i}" for i in range(n)]
-    nz: set[tuple[int, int]] = set()  # structurally nonzero entries of L below the diagonal
+    nz: set[tuple[int, int]] = set()
     out = []
     for i in range(n):  # w_ij = L_ij d_j, c_ij = L_ij, v_i = 1 / d_i
         for j in range(i):
@@ -249,13 +245,34 @@ def _ldl_solve(n: int, zero: frozenset[tuple[int, int]] = frozenset()) -> list[s
             out.append(f"c{i}{j} = w{i}{j} * v{j}")
         acc = " - ".join([m[i, i]] + [f"w{i}{t} * c{i}{t}" for t in range(i) if (i, t) in nz])
         out.append(f"v{i} = 1.0 / ({acc})")
+    return out, nz
+
+
+def _ldl_substitute(n: int, nz: set, r: list[str], tag: str = "") -> list[str]:
+    """The solve of L D Lᵀ a = r (the right-hand side's names ``r``) on the
+    factor of :func:`_ldl_factor`, binding z{i}{tag} and a{i}{tag}."""
+    out = []
     for i in range(n):  # L z = r
-        acc = " - ".join([r[i]] + [f"c{i}{t} * z{t}" for t in range(i) if (i, t) in nz])
-        out.append(f"z{i} = {acc}")
+        acc = " - ".join([r[i]] + [f"c{i}{t} * z{t}{tag}" for t in range(i) if (i, t) in nz])
+        out.append(f"z{i}{tag} = {acc}")
     for i in reversed(range(n)):  # D Lᵀ a = z
-        back = [f"c{t}{i} * a{t}" for t in range(i + 1, n) if (t, i) in nz]
-        out.append(f"a{i} = " + " - ".join([f"z{i} * v{i}", *back]))
+        back = [f"c{t}{i} * a{t}{tag}" for t in range(i + 1, n) if (t, i) in nz]
+        out.append(f"a{i}{tag} = " + " - ".join([f"z{i}{tag} * v{i}", *back]))
     return out
+
+
+def _ldl_solve(n: int, zero: frozenset[tuple[int, int]] = frozenset()) -> list[str]:
+    """Unrolled M a = r for symmetric positive-definite M by M = L D Lᵀ (L unit
+    lower triangular), computed numerically with one reciprocal per pivot (no
+    square roots, n divisions: the short dependency chain keeps a stance
+    right-hand side cheap). ``zero``: entries (i, j), i > j, of M that are
+    identically zero; L's entries that stay zero through the factorisation
+    are left out, so no term waits on a pivot it does not need. The lower
+    triangle of M is e0 ... (row by row), then r. The lines end with a0 ...
+    a(n−1) bound, without a return."""
+    factor, nz = _ldl_factor(n, zero)
+    r = [f"e{n * (n + 1) // 2 + i}" for i in range(n)]
+    return [*factor, *_ldl_substitute(n, nz, r)]
 
 
 def _accelerations_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
@@ -263,16 +280,44 @@ def _accelerations_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
     return [*_ldl_solve(n, zero), f"return ({', '.join(f'a{i}' for i in range(n))},)"]
 
 
+def _point_acceleration(n: int, first: int, tag: str = "") -> list[str]:
+    """A point's J q̈ (J row by row from e{first}) for q̈ = a{i}{tag}."""
+    return [" + ".join(f"e{first + r * n + i} * a{i}{tag}" for i in range(n)) for r in range(2)]
+
+
 def _motion_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
     """:func:`_ldl_solve`, then a point's J q̈ + J̇ q̇ from the next
     expressions (J q̇, J row by row, J̇ q̇), returning (q̈, J q̇, J q̈ + J̇ q̇)."""
     e = n * (n + 1) // 2 + n  # past M's lower triangle and the right-hand side
-    acc = [
-        " + ".join([f"e{e + 2 + 2 * n + r}"] + [f"e{e + 2 + r * n + j} * a{j}" for j in range(n)])
-        for r in range(2)
-    ]
+    jqdd = _point_acceleration(n, e + 2)
+    acc = [f"e{e + 2 + 2 * n + r} + {jqdd[r]}" for r in range(2)]
     qdd = ", ".join(f"a{i}" for i in range(n))
     return [*_ldl_solve(n, zero), f"return ({qdd}, e{e}, e{e + 1}, {acc[0]}, {acc[1]},)"]
+
+
+def _affine_tail(n: int, k: int, zero: frozenset[tuple[int, int]], point: bool) -> list[str]:
+    """One factor of M, solved for −h and for each column of B: q̈ at u = 0
+    and its response to each input, ∂q̈/∂u_j = M⁻¹ B e_j (q̈ is affine in u).
+    The expressions: M's lower triangle, −h, B column by column, then (with
+    ``point``) the point's J row by row and J̇ q̇, whose J q̈ + J̇ q̇ at u = 0
+    and J ∂q̈/∂u_j follow each."""
+    factor, nz = _ldl_factor(n, zero)
+    e = n * (n + 1) // 2
+    lines = [*factor, *_ldl_substitute(n, nz, [f"e{e + i}" for i in range(n)])]
+    for j in range(k):
+        column = [f"e{e + n + j * n + i}" for i in range(n)]
+        lines += _ldl_substitute(n, nz, column, f"_{j}")
+    first = e + n + k * n  # the point's J, then J̇ q̇
+    values = [f"a{i}" for i in range(n)]
+    if point:
+        values += [
+            f"e{first + 2 * n + r} + {t}" for r, t in enumerate(_point_acceleration(n, first))
+        ]
+    for j in range(k):
+        values += [f"a{i}_{j}" for i in range(n)]
+        if point:
+            values += _point_acceleration(n, first, f"_{j}")
+    return [*lines, f"return ({', '.join(values)},)"]
 
 
 def _acceleration_derivatives(
@@ -502,6 +547,36 @@ POINTS = {tuple(spec.points)!r}
                 "tuple",
                 (Q, QD, P, U),
                 tail=_motion_tail(n, zero),
+            )
+        )
+    columns = [d.B[i, j] for j in range(k) for i in range(n)]  # B column by column
+    if k:
+        funcs.append(
+            _function(
+                spec,
+                "accelerations_affine",
+                "(q̈ at u = 0, then ∂q̈/∂u_j = M⁻¹ B e_j for each input j), a tuple: q̈\n"
+                "    is affine in u, so one factor of M serves 1 + k right-hand sides\n"
+                "    (an input–output linearising law needs them all).",
+                lower + list(-d.h) + columns,
+                "tuple",
+                (Q, QD, P),
+                tail=_affine_tail(n, k, zero, point=False),
+            )
+        )
+    for name in spec.motion_points if k else ():
+        _, J, dJqd = d.points[name]
+        funcs.append(
+            _function(
+                spec,
+                f"{name}_motion_affine",
+                f"(q̈ and {name}'s J q̈ + J̇ q̇ at u = 0, then for each input j ∂q̈/∂u_j and\n"
+                f"    J ∂q̈/∂u_j), a tuple: :func:`accelerations_affine` with {name}'s\n"
+                "    acceleration.",
+                lower + list(-d.h) + columns + list(J) + list(dJqd),
+                "tuple",
+                (Q, QD, P),
+                tail=_affine_tail(n, k, zero, point=True),
             )
         )
     if spec.variational:

@@ -2,8 +2,8 @@
 input–output linearisation, Poulakakis (2009) §6.2–6.3.
 
 Every output is y = q_c − h^d(σ(q)) with σ a scalar phase variable, so with
-q̈ of the plant's constrained dynamics (:func:`hopsim.models.thumper.dynamics.phase_motion`,
-affine in u: q̈ = f0 + G u, evaluated at u = 0, e1, e2)
+q̈ of the plant's constrained dynamics, affine in u: q̈ = f0 + G u
+(:func:`hopsim.models.thumper.dynamics.phase_response` gives f0 and G)
 
     ÿ = W q̈ + c,   W = ∂q_c/∂q − h^d' ∂σ/∂q,   c = (J̇ q̇ of q_c) − h^d'' σ̇²,
 
@@ -191,9 +191,7 @@ def law(mode, t, y, p, at):
     q, qd = configuration(y, at)
     m = tdyn.STANCE if mode == at[PH.stance] else tdyn.FLIGHT
     out, rate, W, c = outputs(mode, q, qd, p, at)
-    f0 = tdyn.phase_motion(m, q, qd, p, (0.0, 0.0))
-    g1 = tdyn.phase_motion(m, q, qd, p, (1.0, 0.0))
-    g2 = tdyn.phase_motion(m, q, qd, p, (0.0, 1.0))
+    f0, g1, g2 = tdyn.phase_response(m, q, qd, p)
     eps = p[at[Q.eps]]
     kp, kv = p[at[Q.K_P]] / (eps * eps), p[at[Q.K_V]] / eps
     r0 = -kp * out[0] - kv * rate[0] - c[0]
@@ -202,9 +200,9 @@ def law(mode, t, y, p, at):
     for j in range(6):
         r0 -= W[0][j] * f0[j]
         r1 -= W[1][j] * f0[j]
-        a10 += W[0][j] * (g1[j] - f0[j])
-        a11 += W[1][j] * (g1[j] - f0[j])
-        a20 += W[0][j] * (g2[j] - f0[j])
-        a21 += W[1][j] * (g2[j] - f0[j])
+        a10 += W[0][j] * g1[j]
+        a11 += W[1][j] * g1[j]
+        a20 += W[0][j] * g2[j]
+        a21 += W[1][j] * g2[j]
     det = a10 * a21 - a20 * a11
     return ((a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det)

@@ -457,6 +457,168 @@ def com_motion(q, qd, p, u):
 
 
 @njit(cache=True, error_model="numpy")
+def accelerations_affine(q, qd, p):
+    """(q̈ at u = 0, then ∂q̈/∂u_j = M⁻¹ B e_j for each input j), a tuple: q̈
+    is affine in u, so one factor of M serves 1 + k right-hand sides
+    (an input–output linearising law needs them all)."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    m = p[0]
+    J = p[1]
+    L = p[2]
+    g = p[3]
+    x0 = l**2
+    x1 = L*math.cos(phi)
+    x2 = math.sin(phi)
+    x3 = L*x2
+    x4 = l*m
+    x5 = 2*l
+    x6 = l*phid**2
+    x7 = thetad**2
+    x8 = phid*thetad*x5
+    x9 = phi + theta
+    x10 = 2*ld
+    x11 = phid*x10
+    x12 = thetad*x10
+    x13 = g*math.sin(x9)
+    e0 = m
+    e1 = 0
+    e2 = m*x0
+    e3 = m*x1
+    e4 = x4*(l - x3)
+    e5 = J + m*(L**2 + x0 - x3*x5)
+    e6 = -m*(L*x2*x7 + g*math.cos(x9) - l*x7 - x6 - x8)
+    e7 = -x4*(x1*x7 + x11 + x12 - x13)
+    e8 = -m*(L*g*math.cos(theta) + 2*l*ld*phid + 2*l*ld*thetad - l*x13 - x1*x6 - x1*x8 - x11*x3 - x12*x3)
+    e9 = 1
+    e10 = 0
+    e11 = 0
+    e12 = 0
+    e13 = 1
+    e14 = 0
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    w20 = e3
+    c20 = w20 * v0
+    w21 = e4
+    c21 = w21 * v1
+    v2 = 1.0 / (e5 - w20 * c20 - w21 * c21)
+    z0 = e6
+    z1 = e7
+    z2 = e8 - c20 * z0 - c21 * z1
+    a2 = z2 * v2
+    a1 = z1 * v1 - c21 * a2
+    a0 = z0 * v0 - c20 * a2
+    z0_0 = e9
+    z1_0 = e10
+    z2_0 = e11 - c20 * z0_0 - c21 * z1_0
+    a2_0 = z2_0 * v2
+    a1_0 = z1_0 * v1 - c21 * a2_0
+    a0_0 = z0_0 * v0 - c20 * a2_0
+    z0_1 = e12
+    z1_1 = e13
+    z2_1 = e14 - c20 * z0_1 - c21 * z1_1
+    a2_1 = z2_1 * v2
+    a1_1 = z1_1 * v1 - c21 * a2_1
+    a0_1 = z0_1 * v0 - c20 * a2_1
+    return (a0, a1, a2, a0_0, a1_0, a2_0, a0_1, a1_1, a2_1,)
+
+
+@njit(cache=True, error_model="numpy")
+def com_motion_affine(q, qd, p):
+    """(q̈ and com's J q̈ + J̇ q̇ at u = 0, then for each input j ∂q̈/∂u_j and
+    J ∂q̈/∂u_j), a tuple: :func:`accelerations_affine` with com's
+    acceleration."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    m = p[0]
+    J = p[1]
+    L = p[2]
+    g = p[3]
+    x0 = l**2
+    x1 = L*math.cos(phi)
+    x2 = math.sin(phi)
+    x3 = L*x2
+    x4 = l*m
+    x5 = 2*l
+    x6 = l*phid**2
+    x7 = thetad**2
+    x8 = phid*thetad*x5
+    x9 = phi + theta
+    x10 = math.cos(x9)
+    x11 = 2*ld
+    x12 = phid*x11
+    x13 = thetad*x11
+    x14 = math.sin(x9)
+    x15 = g*x14
+    x16 = math.cos(theta)
+    x17 = l*x10
+    x18 = -L*math.sin(theta) - x17
+    x19 = l*x14
+    x20 = -x19
+    x21 = L*x16 + x20
+    x22 = -ld*x10 + phid*x19
+    x23 = ld*x14 + phid*x17
+    e0 = m
+    e1 = 0
+    e2 = m*x0
+    e3 = m*x1
+    e4 = x4*(l - x3)
+    e5 = J + m*(L**2 + x0 - x3*x5)
+    e6 = -m*(L*x2*x7 + g*x10 - l*x7 - x6 - x8)
+    e7 = -x4*(x1*x7 + x12 + x13 - x15)
+    e8 = -m*(L*g*x16 + 2*l*ld*phid + 2*l*ld*thetad - l*x15 - x1*x6 - x1*x8 - x12*x3 - x13*x3)
+    e9 = 1
+    e10 = 0
+    e11 = 0
+    e12 = 0
+    e13 = 1
+    e14 = 0
+    e15 = -x14
+    e16 = -x17
+    e17 = x18
+    e18 = x10
+    e19 = x20
+    e20 = x21
+    e21 = ld*(-phid*x10 - thetad*x10) + phid*(thetad*x19 + x22) + thetad*(-thetad*x21 + x22)
+    e22 = ld*(-phid*x14 - thetad*x14) + phid*(-thetad*x17 - x23) + thetad*(thetad*x18 - x23)
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    w20 = e3
+    c20 = w20 * v0
+    w21 = e4
+    c21 = w21 * v1
+    v2 = 1.0 / (e5 - w20 * c20 - w21 * c21)
+    z0 = e6
+    z1 = e7
+    z2 = e8 - c20 * z0 - c21 * z1
+    a2 = z2 * v2
+    a1 = z1 * v1 - c21 * a2
+    a0 = z0 * v0 - c20 * a2
+    z0_0 = e9
+    z1_0 = e10
+    z2_0 = e11 - c20 * z0_0 - c21 * z1_0
+    a2_0 = z2_0 * v2
+    a1_0 = z1_0 * v1 - c21 * a2_0
+    a0_0 = z0_0 * v0 - c20 * a2_0
+    z0_1 = e12
+    z1_1 = e13
+    z2_1 = e14 - c20 * z0_1 - c21 * z1_1
+    a2_1 = z2_1 * v2
+    a1_1 = z1_1 * v1 - c21 * a2_1
+    a0_1 = z0_1 * v0 - c20 * a2_1
+    return (a0, a1, a2, e21 + e15 * a0 + e16 * a1 + e17 * a2, e22 + e18 * a0 + e19 * a1 + e20 * a2, a0_0, a1_0, a2_0, e15 * a0_0 + e16 * a1_0 + e17 * a2_0, e18 * a0_0 + e19 * a1_0 + e20 * a2_0, a0_1, a1_1, a2_1, e15 * a0_1 + e16 * a1_1 + e17 * a2_1, e18 * a0_1 + e19 * a1_1 + e20 * a2_1,)
+
+
+@njit(cache=True, error_model="numpy")
 def com_velocity_partials(q, qd, p):
     """∂(J q̇)/∂q of com."""
     l = q[0]

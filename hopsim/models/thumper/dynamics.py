@@ -188,6 +188,35 @@ def phase_motion(mode, q, qd, p, u):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def phase_response(mode, q, qd, p):
+    """(q̈ at u = 0, ∂q̈/∂u_LA, ∂q̈/∂u_LS) of the phase ``mode``, each the six
+    of q_e as in :func:`phase_motion` (q̈ is affine in u): one factor of the
+    phase's mass matrix for the three (the generated ``accelerations_affine``
+    and ``com_motion_affine``), where three calls of :func:`phase_motion`
+    would factor it three times."""
+    if mode == FLIGHT:
+        mu = p[P_MU1] / p[P_MU2]
+        r = flight_eqs.accelerations_affine(
+            (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM]),
+            (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM]),
+            p,
+        )
+        return (
+            (r[0], r[1], mu * r[1], r[2], r[3], r[4]),
+            (r[5], r[6], mu * r[6], r[7], r[8], r[9]),
+            (r[10], r[11], mu * r[11], r[12], r[13], r[14]),
+        )
+    r = stance_eqs.com_motion_affine(
+        (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR]), (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR]), p
+    )
+    return (
+        (r[0], r[1], r[2], r[3], r[4], r[5]),
+        (r[6], r[7], r[8], r[9], r[10], r[11]),
+        (r[12], r[13], r[14], r[15], r[16], r[17]),
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def state_q(y):
     """(q, q̇) of a state as tuples (no array views)."""
     return (y[0], y[1], y[2], y[3], y[4], y[5]), (y[6], y[7], y[8], y[9], y[10], y[11])
