@@ -325,6 +325,46 @@ def accelerations(q, qd, p, u):
 
 
 @njit(cache=True, error_model="numpy")
+def accelerations_affine(q, qd, p):
+    """(q̈ at u = 0, then ∂q̈/∂u_j = M⁻¹ B e_j for each input j), a tuple: q̈
+    is affine in u, so one factor of M serves 1 + k right-hand sides
+    (an input–output linearising law needs them all)."""
+    m = p[0]
+    J = p[1]
+    g = p[3]
+    gamma = p[4]
+    x0 = g*m
+    e0 = m
+    e1 = 0
+    e2 = m
+    e3 = 0
+    e4 = 0
+    e5 = J
+    e6 = x0*math.sin(gamma)
+    e7 = -x0*math.cos(gamma)
+    e8 = 0
+    e9 = 0
+    e10 = 0
+    e11 = 1
+    v0 = 1.0 / (e0)
+    v1 = 1.0 / (e2)
+    v2 = 1.0 / (e5)
+    z0 = e6
+    z1 = e7
+    z2 = e8
+    a2 = z2 * v2
+    a1 = z1 * v1
+    a0 = z0 * v0
+    z0_0 = e9
+    z1_0 = e10
+    z2_0 = e11
+    a2_0 = z2_0 * v2
+    a1_0 = z1_0 * v1
+    a0_0 = z0_0 * v0
+    return (a0, a1, a2, a0_0, a1_0, a2_0,)
+
+
+@njit(cache=True, error_model="numpy")
 def stance_constrained(q, qd, p, u):
     """(q̈, λ) with foot held: [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇),
     M q̈ + h = B u + Eᵀ λ; λ the force on each held point, (x, y) per point.
