@@ -29,7 +29,17 @@ limits): Q = I, R = I 0.66 and 0.22; Q by the inverse squares of (6.81)'s
 own sizes (Bryson's rule) 0.70 and 0.25; R = 10 I 0.66–0.70; with the gain
 K scaled by 0.7, 0.5 or 0.3, 0.66 of (6.81) is no longer rejected (F^N
 turns negative in stance; from the whole with 0.5 K or 0.3 K, the maximum
-compression comes after β_s,set).
+compression comes after β_s,set). A sweep of R over diag(r1, r2, r3),
+each r in (0.3, 3, 30) (27 designs, 34 s): 0.66–0.70 and 0.19–0.22. What
+binds within the limits is u_LA, not the outer loop's weights: on 0.5 of
+(6.81) it peaks at 81 N m (limit 32.8) 30–50 ms into the second stance,
+swinging to −71 N m within 15 ms, while the torso follows its stance
+constraint from the touchdown state to the new β_s,Tor; at 0.2 of (6.81)
+it is 31 N m with the outer loop and 98 N m with β fixed (which then loses
+contact), against 25.5 N m on the orbit. An orbit with more of the motors'
+limits free (``--headroom 0.35`` from the fast orbit, 174 s: |u_LA| ≤ 20.7
+N m, |u_LS| ≤ 28.1 N m, 1.26 m/s) moves the reach within the limits from
+0.22 to 0.25 only (0.63 with any torque): not stored.
 """
 
 from __future__ import annotations
