@@ -58,30 +58,36 @@ def test_a_guard_declares_the_remedy_of_its_ending():
     assert plain.remedy_for(Status.FELL) == REMEDY[Status.FELL]
 
 
-@pytest.mark.parametrize("name", sorted(MODELS))
-def test_a_guard_declared_without_inputs_does_not_read_them(name):
+WITHOUT_INPUTS = [
+    (name, g.name)
+    for name in sorted(MODELS)
+    for g in MODELS[name].system.guards
+    if not g.uses_input
+]
+
+
+@pytest.mark.parametrize(("name", "guard"), WITHOUT_INPUTS)
+def test_a_guard_declared_without_inputs_does_not_read_them(name, guard):
     """A guard declared ``uses_input=False`` (a closed loop then evaluates it
     with u = 0, without its law) has the same value under random inputs at
     the model's default state."""
     import numpy as np
 
     cls = MODELS[name]
-    free = [k for k, g in enumerate(cls.system.guards) if not g.uses_input]
-    if not free:
-        pytest.skip(f"{name}: every guard may depend on the inputs (the default)")
+    k = cls.system.guard_index(guard)
     model = cls()
     y, p = model.state(), model.pack()
     rng = np.random.default_rng(0)
-    for k in free:
-        at_zero = cls.actuated_guard(k, 0.0, y, p, (0.0,) * len(cls.input_names))
-        for _ in range(3):
-            u = tuple(50.0 * rng.standard_normal(len(cls.input_names)))
-            assert cls.actuated_guard(k, 0.0, y, p, u) == at_zero, cls.system.guards[k].name
+    at_zero = cls.actuated_guard(k, 0.0, y, p, (0.0,) * len(cls.input_names))
+    for _ in range(3):
+        u = tuple(50.0 * rng.standard_normal(len(cls.input_names)))
+        assert cls.actuated_guard(k, 0.0, y, p, u) == at_zero
 
 
 def test_the_inputs_change_the_guards_declared_with_them():
     """Thumper's guards on the ground force and the stop's torque are declared
-    with the inputs, and do change with them (so the test above has teeth)."""
+    with the inputs, and do change with them (so the test above has teeth);
+    the others are declared without."""
     import numpy as np
 
     from hopsim.models.thumper import Thumper
@@ -96,5 +102,5 @@ def test_the_inputs_change_the_guards_declared_with_them():
         assert model.system.guards[k].uses_input
         values = {dyn.actuated_guard(k, 0.0, y, p, u) for u in ((0.0, 0.0), (5.0, -3.0))}
         assert len(values) == 2, name
-    assert not model.system.guards[model.system.guard_index("touchdown")].uses_input
+    assert ("thumper", "touchdown") in WITHOUT_INPUTS
     assert np.isfinite(dyn.actuated_guard(dyn.TOUCHDOWN, 0.0, flight, p, (5.0, -3.0)))
