@@ -76,20 +76,21 @@ def derive(spec: LagrangianSpec) -> Derived:
     n = len(q)
     dT = [sp.diff(spec.T, v) for v in qd]  # generalized momenta ∂T/∂q̇
     M = sp.Matrix(n, n, lambda i, j: sp.diff(dT[i], qd[j]))
-    h = sp.Matrix(
-        [
-            sum(sp.diff(dT[i], q[j]) * qd[j] for j in range(n))
-            - sp.diff(spec.T, q[i])
-            + sp.diff(spec.V, q[i])
-            for i in range(n)
-        ]
-    )
+    if spec.simplify == "product_to_sum":  # h from the simplified M, not from T
+        M = M.applyfunc(_sum_of_sinusoids)
+        _check_quadratic(spec, M)
+        h = _bias_of(M, spec)
+    else:
+        h = sp.Matrix(
+            [
+                sum(sp.diff(dT[i], q[j]) * qd[j] for j in range(n))
+                - sp.diff(spec.T, q[i])
+                + sp.diff(spec.V, q[i])
+                for i in range(n)
+            ]
+        )
     if spec.simplify == "trigsimp":  # opt-in, entry by entry (no blanket simplification)
         M, h = M.applyfunc(sp.trigsimp), h.applyfunc(sp.trigsimp)
-    elif spec.simplify == "product_to_sum":
-        M = M.applyfunc(_sum_of_sinusoids)
-        h = _bias_of(M, spec)
-        _check_quadratic(spec, M)
     Q = sp.Matrix(list(spec.Q)) if spec.Q else sp.zeros(n, 0)
     B = Q.jacobian(list(spec.inputs)) if spec.inputs else sp.zeros(n, 0)
     if spec.inputs and (Q - B * sp.Matrix(list(spec.inputs))).expand() != sp.zeros(n, 1):
