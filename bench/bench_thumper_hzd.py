@@ -45,7 +45,6 @@ from pathlib import Path
 import numpy as np
 from bench_return_map import machine
 
-from hopsim import simulate
 from hopsim.analysis.orbit_optimisation import lift_at_event
 from hopsim.studies import thumper_recovery as rec
 
@@ -62,10 +61,7 @@ def main() -> None:
     y0, z0 = lift_at_event(loop, loop.sections()["touchdown"], nom.x_bar)
 
     def run(backend: str):
-        return simulate(loop, y0, z0=z0, phase="stance", stop_at="touchdown",
-                        stop_count=args.strides, t_end=60.0, dt_sample=0.0, rtol=rec.RTOL,
-                        atol=rec.ATOL, disable=rec.DISABLE, check_start=False,
-                        backend=backend)  # fmt: skip
+        return rec.run_from(loop, y0, z0, args.strides, 0.0, backend)
 
     best, ends = {}, {}
     for backend in ("compiled", "reference"):

@@ -99,11 +99,19 @@ def nominal(name: str = orbit.NAME) -> Nominal:
 def _run(loop, x: np.ndarray, touchdowns: int, dt_sample: float) -> Trajectory:
     """Strides of ``loop`` from the touchdown point ``x`` until the
     ``touchdowns``-th touchdown."""
-    sec = loop.sections()["touchdown"]
-    y0, z0 = lift_at_event(loop, sec, x)
+    y0, z0 = lift_at_event(loop, loop.sections()["touchdown"], x)
+    return run_from(loop, y0, z0, touchdowns, dt_sample)
+
+
+def run_from(
+    loop, y0: np.ndarray, z0, touchdowns: int, dt_sample: float, backend: str = "compiled"
+) -> Trajectory:
+    """Strides of ``loop`` from the lifted touchdown state ``y0`` (discrete
+    states ``z0``) until the ``touchdowns``-th touchdown, at the studies'
+    tolerances, on the engine ``backend``."""
     return simulate(loop, y0, z0=z0, phase="stance", stop_at="touchdown", stop_count=touchdowns,
                     t_end=60.0, dt_sample=dt_sample, rtol=RTOL, atol=ATOL, disable=DISABLE,
-                    check_start=False)  # fmt: skip
+                    check_start=False, backend=backend)  # fmt: skip
 
 
 def perturbed_point(nom: Nominal, delta: dict[str, float] = PERTURBATION) -> np.ndarray:

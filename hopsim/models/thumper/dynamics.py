@@ -156,6 +156,20 @@ def kkt_solve(M, rhs, E, e_rhs):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def flight_coordinates(q):
+    """q_f = (q_LA, q_LS, q_Tor, x_cm, y_cm) of q_e (or of its rates): the
+    flight's reduced coordinates, q_mLS = μ q_LS left out (5.18)."""
+    return q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def stance_coordinates(q):
+    """q_s = (q_LA, q_LS, q_mLS, q_Tor) of q_e (or of its rates): the
+    stance's reduced coordinates, the COM given by the pinned toe (5.36)."""
+    return q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def phase_motion(mode, q, qd, p, u):
     """(q̈_LA, q̈_LS, q̈_mLS, q̈_Tor, ẍ_cm, ÿ_cm, λ0, λ1) of the phase ``mode``,
     the multiplier system of the module docstring solved through each phase's
@@ -171,17 +185,14 @@ def phase_motion(mode, q, qd, p, u):
     if mode == FLIGHT:
         mu = p[P_MU1] / p[P_MU2]
         a_la, a_ls, a_tor, a_x, a_y = flight_eqs.accelerations(
-            (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM]),
-            (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM]),
-            p,
-            u,
+            flight_coordinates(q), flight_coordinates(qd), p, u
         )
         a_mls = mu * a_ls
         theta_b = p[P_MU1] * q[Q_LS] - p[P_MU2] * q[Q_MLS]  # (5.4)
         stop = p[P_J_MLS] * a_mls - p[P_MU2] * p[P_K_T] * theta_b - u[1]
         return a_la, a_ls, a_mls, a_tor, a_x, a_y, stop, 0.0
     a_la, a_ls, a_mls, a_tor, _, _, a_x, a_y = stance_eqs.com_motion(
-        (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR]), (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR]), p, u
+        stance_coordinates(q), stance_coordinates(qd), p, u
     )
     m = p[P_M_TOR] + p[P_M_TH] + p[P_M_SH]
     return a_la, a_ls, a_mls, a_tor, a_x, a_y, m * a_x, m * (a_y + p[P_G])
@@ -196,19 +207,13 @@ def phase_response(mode, q, qd, p):
     would factor it three times."""
     if mode == FLIGHT:
         mu = p[P_MU1] / p[P_MU2]
-        r = flight_eqs.accelerations_affine(
-            (q[Q_LA], q[Q_LS], q[Q_TOR], q[X_CM], q[Y_CM]),
-            (qd[Q_LA], qd[Q_LS], qd[Q_TOR], qd[X_CM], qd[Y_CM]),
-            p,
-        )
+        r = flight_eqs.accelerations_affine(flight_coordinates(q), flight_coordinates(qd), p)
         return (
             (r[0], r[1], mu * r[1], r[2], r[3], r[4]),
             (r[5], r[6], mu * r[6], r[7], r[8], r[9]),
             (r[10], r[11], mu * r[11], r[12], r[13], r[14]),
         )
-    r = stance_eqs.com_motion_affine(
-        (q[Q_LA], q[Q_LS], q[Q_MLS], q[Q_TOR]), (qd[Q_LA], qd[Q_LS], qd[Q_MLS], qd[Q_TOR]), p
-    )
+    r = stance_eqs.com_motion_affine(stance_coordinates(q), stance_coordinates(qd), p)
     return (
         (r[0], r[1], r[2], r[3], r[4], r[5]),
         (r[6], r[7], r[8], r[9], r[10], r[11]),
