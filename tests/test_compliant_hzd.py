@@ -113,6 +113,49 @@ def test_motor_held_in_compression_after_the_correction(stride):
     assert abs(si.y_after[dyn.N_Q + dyn.Q_MLS]) < 1e-8
 
 
+LOOP_SAT = close_loop(PLANT, CompliantHZD(**design(), saturate=1.0))
+
+
+@pytest.mark.parametrize("phase", ["stance", "flight"])
+def test_saturated_law_holds_u_la_at_its_limit_and_keeps_the_motor_output(stride, phase):
+    """Our extension (outputs.saturated): with the limits above the law's
+    torques it gives P's law; with u_LA_max at half of |u_LA| it gives
+    ±u_LA_max and the u_LS that keeps ÿ = v on the motor output (q_mLS in
+    stance, q_LS in flight), and the torso output loses it; u_LS beyond
+    its limit is clipped."""
+    at, mode = LOOP.layout, LOOP.system.phase_index(phase)
+    la_max, ls_max = (slots.L.plant.u_LA_max, slots.L.plant.u_LS_max)
+    checked = 0
+    for y, z, m in zip(stride.y[::25], stride.z[::25], stride.mode[::25], strict=True):
+        if m != mode:
+            continue
+        p, p_sat = (np.concatenate([lp.pack(), z]) for lp in (LOOP, LOOP_SAT))
+        u = out.law(mode, 0.0, y, p, at)
+        assert out.law(mode, 0.0, y, p_sat, at) == u  # the limits are far
+        p_sat[at[la_max]] = 0.5 * abs(u[0])
+        u_la, u_ls = out.law(mode, 0.0, y, p_sat, at)
+        assert u_la == math.copysign(0.5 * abs(u[0]), u[0])
+        q, qd = y[:6], y[6:12]
+        o, r, W, c = out.outputs(mode, q, qd, p, at)
+        plant_mode = dyn.STANCE if phase == "stance" else dyn.FLIGHT
+        f0, g1, g2 = dyn.phase_response(plant_mode, tuple(q), tuple(qd), PLANT.pack())
+        kp, kv = 100.0, 20.0  # the design's K_P/ε², K_V/ε
+        qdd = np.asarray(f0) + u_la * np.asarray(g1) + u_ls * np.asarray(g2)
+        acc = [np.asarray(W[i]) @ qdd + c[i] for i in (0, 1)]
+        assert acc[1] == pytest.approx(-kp * o[1] - kv * r[1], abs=1e-6 * (1.0 + abs(acc[1])))
+        assert abs(acc[0] - (-kp * o[0] - kv * r[0])) > 1e-3
+        p_sat[at[ls_max]] = 0.5 * abs(u_ls)
+        assert out.law(mode, 0.0, y, p_sat, at) == (u_la, math.copysign(0.5 * abs(u_ls), u_ls))
+        checked += 1
+    assert checked >= 3
+
+
+def test_saturate_is_zero_or_one():
+    with pytest.raises(ParameterError, match="saturate is 0"):
+        CompliantHZD(**design(), saturate=0.5)
+    assert CompliantHZD(**design()).with_saturation().params["saturate"] == 1.0
+
+
 def test_impacts_in_closed_loop(stride):
     """Toe at rest after touchdown (5.62); across the hard stop v_cm unchanged
     (5.87) and θ̇_B⁺ = 0; kinetic energy never increases at an impact."""

@@ -54,12 +54,16 @@ EXPLAINED_ROWS = {
         "largest |λ| with the outer loop (6.80)",
         "largest fraction of (6.81) the outer loop rejects (1 = the whole)",
         "largest fraction of (6.81) rejected within both motor limits (1 = the whole)",
+        "largest fraction of (6.81) rejected with the motors saturated at their limits "
+        "(ours; 1 = the whole)",
     },
     "thumper-recovery": {
         "(6.81): the outer loop runs 30 strides (1 = yes)",
         "half (6.81): largest |F^T|/F^N inside stance (Fig. 6.15: within the 0.7 cone)",
         "half (6.81): peak |u_LA| [N m] (Fig. 6.16: within 32.781 N m)",
         "half (6.81): torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",
+        "largest fraction of (6.81) rejected within both motor limits (1 = the whole)",
+        "the same with the motors saturated at their limits (ours; 1 = the whole)",
     },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {

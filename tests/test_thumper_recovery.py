@@ -62,6 +62,23 @@ def test_the_outer_loop_rejects_half_of_6_81_and_beta_fixed_does_not(nom):
     assert "Remark 5.5" in fixed.traj.outcome.reason
 
 
+def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limits():
+    """On the fast orbit, half of (6.81) with the outer loop needs 81 N m of
+    u_LA (limit 32.781); with the motors saturated the same run converges
+    too (within 1 % after a finite number of strides) with u_LA held at its
+    limit on some samples and never beyond, and F^N > 0 throughout."""
+    fast = rec.nominal("thumper-continuation")
+    limits = Thumper().params
+    plain = rec.recover(fast, True, 30, delta=HALF).metrics
+    assert plain["max_abs_u_LA"] > 2.0 * limits.u_LA_max and plain["at_limit_fraction"] > 0.0
+    run = rec.recover(fast, True, 30, delta=HALF, saturate=True)
+    assert run.traj.outcome.ok, run.traj.outcome.reason
+    m = run.metrics
+    assert math.isfinite(m["strides"]) and m["strides"] <= 30 and m["min_F_N"] > 0.0
+    assert m["max_abs_u_LA"] == limits.u_LA_max and m["max_abs_u_LS"] <= limits.u_LS_max
+    assert 0.0 < m["at_limit_fraction"] < 0.05
+
+
 def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
     """P_NOTES H7 on the stored orbit: rank 3 with β fixed (four zeros on our
     seven coordinates) and with the outer loop, which lowers the largest |λ|."""
@@ -81,11 +98,19 @@ def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
           "orbit": "thumper-fast"}, "orbit must be one of"),
         ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
           "largest": [{"outer_loop": True}]}, "a [[thumper-hzd.largest]] has"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3,
+                   "saturated": True}]}, "optionally saturate"),
     ],
 )  # fmt: skip
 def test_kind_refuses_a_malformed_table(options, message):
     with pytest.raises(ParameterError, match=message.replace("[", r"\[").replace("]", r"\]")):
         check(options, "thumper-x", Thumper)
+
+
+def test_kind_takes_saturate_on_runs_and_searches():
+    run = {"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3, "saturate": True}
+    big = {"label": "b", "outer_loop": True, "strides": 3, "saturate": True}
+    check({"run": [run], "largest": [big]}, "thumper-x", Thumper)
 
 
 def test_an_orbit_not_stored_is_refused():
@@ -101,7 +126,7 @@ def test_largest_rejected_bisects_on_the_fraction(monkeypatch, edge, expected):
     1 when the whole is, and 0 with no run when none it tried is."""
     tried = []
 
-    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3):
+    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3, saturate=False):
         s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
         tried.append(s)
         ok = s <= edge
@@ -120,7 +145,7 @@ def test_largest_rejected_within_limits_also_reads_the_torques(monkeypatch):
     fraction s) passes its limit from s = 32.781/80 ≈ 0.41 on, so the search
     ends just below that instead of at the whole."""
 
-    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3):
+    def fake(nom, outer_loop, strides, delta, dt_sample=1e-3, saturate=False):
         s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
         return rec.Recovery(None, {}, {"completed": 1.0, "strides": 3.0,
                                        "max_abs_u_LA": 80.0 * s, "max_abs_u_LS": 10.0})  # fmt: skip

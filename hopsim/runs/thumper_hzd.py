@@ -5,12 +5,14 @@ controller on its stored nominal orbit (Poulakakis (2009) §6.6–6.7, Figs.
 
 The ``[thumper-hzd]`` table: ``[[thumper-hzd.run]]`` tables, each a
 ``label``, ``outer_loop`` (true: the LQR of (6.73); false: β fixed),
-``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself) and
-``strides``; optional ``figures`` (false: none), ``orbit`` (one of
+``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself),
+``strides`` and optionally ``saturate`` (true: the motors saturated at their
+limits, :func:`hopsim.control.compliant_hzd.outputs.saturated`); optional
+``figures`` (false: none), ``orbit`` (one of
 :data:`~hopsim.studies.thumper_recovery.ORBITS`, default the stored orbit
 ``thumper-nominal``) and ``[[thumper-hzd.largest]]`` tables (``label``,
-``outer_loop``, ``strides``, optional ``within_limits``): the largest
-fraction of (6.81) such runs reject
+``outer_loop``, ``strides``, optional ``within_limits`` and ``saturate``):
+the largest fraction of (6.81) such runs reject
 (:func:`~hopsim.studies.thumper_recovery.largest_rejected`; with
 ``within_limits`` true a run counts only with both torques within the motor
 limits), metrics ``LABEL::scale`` and ``LABEL::NAME`` of that run.
@@ -41,32 +43,37 @@ if TYPE_CHECKING:
     from ..scenarios import Scenario
 
 OPTIONS = ("run", "figures", "orbit", "largest")
-RUN_KEYS = ("label", "outer_loop", "scale", "strides")
-LARGEST_KEYS = ("label", "outer_loop", "strides")  # and optionally within_limits
+RUN_KEYS = ("label", "outer_loop", "scale", "strides")  # and optionally saturate
+LARGEST_KEYS = ("label", "outer_loop", "strides")  # and optionally within_limits, saturate
 
 
 def check(options: dict[str, Any], where: str, model: type) -> None:
     """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥
-    1; a stored orbit; every largest search with a label, outer_loop and
-    strides ≥ 1 (within_limits optional)."""
+    1 (saturate optional); a stored orbit; every largest search with a label,
+    outer_loop and strides ≥ 1 (within_limits and saturate optional)."""
     unknown = sorted(set(options) - set(OPTIONS))
     if unknown or not options.get("run"):
         raise ParameterError(f"{where}: unknown {unknown} or no [[thumper-hzd.run]]; "
                              f"known: {OPTIONS}")  # fmt: skip
     for r in options["run"]:
-        if set(r) != set(RUN_KEYS) or not float(r["scale"]) >= 0.0 or int(r["strides"]) < 1:
-            raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1): {r}")
+        if (
+            not set(RUN_KEYS) <= set(r) <= {*RUN_KEYS, "saturate"}
+            or not float(r["scale"]) >= 0.0
+            or int(r["strides"]) < 1
+        ):
+            raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1), "
+                                 f"optionally saturate; got {r}")  # fmt: skip
     if options.get("orbit", orbit.NAME) not in rec.ORBITS:
         raise ParameterError(f"{where}: orbit must be one of {rec.ORBITS}, "
                              f"got {options['orbit']!r}")  # fmt: skip
     for big in options.get("largest", []):
         if (
-            not set(LARGEST_KEYS) <= set(big) <= {*LARGEST_KEYS, "within_limits"}
+            not set(LARGEST_KEYS) <= set(big) <= {*LARGEST_KEYS, "within_limits", "saturate"}
             or int(big["strides"]) < 1
         ):
             raise ParameterError(
                 f"{where}: a [[thumper-hzd.largest]] has {LARGEST_KEYS} (strides >= 1), "
-                f"optionally within_limits; got {big}"
+                f"optionally within_limits and saturate; got {big}"
             )
 
 
@@ -103,7 +110,8 @@ def run(
         scale, strides = float(r["scale"]), int(r["strides"])
         delta = {k: scale * v for k, v in rec.PERTURBATION.items()}
         log.info("%s: %d strides", r["label"], strides)
-        recovery = rec.recover(nom, bool(r["outer_loop"]), strides, delta=delta)
+        recovery = rec.recover(nom, bool(r["outer_loop"]), strides, delta=delta,
+                               saturate=bool(r.get("saturate", False)))  # fmt: skip
         runs[r["label"]] = recovery.traj
         errors[r["label"]] = recovery.errors
         metrics.update({f"{r['label']}::{k}": v for k, v in recovery.metrics.items()})
@@ -115,7 +123,8 @@ def run(
         log.info("%s: the largest fraction of (6.81) rejected (bisection, %d strides a run)",
                  label, int(big["strides"]))  # fmt: skip
         scale, found = rec.largest_rejected(nom, bool(big["outer_loop"]), int(big["strides"]),
-                                            within_limits=limits)  # fmt: skip
+                                            within_limits=limits,
+                                            saturate=bool(big.get("saturate", False)))  # fmt: skip
         found_metrics = {} if found is None else found.metrics
         largest.append({**big, "within_limits": limits, "scale": scale,
                         **{k: finite_or_none(v) for k, v in found_metrics.items()}})  # fmt: skip
@@ -146,6 +155,9 @@ def run(
             "largest": "bisection on the fraction s of (6.81) in [0, 1], six halvings: the "
             "largest s whose run completes its strides with both errors converged (and, "
             "within_limits, both torques within the motor limits)",
+            "saturate": "our extension, P's law does not saturate: u_LA held at its limit and "
+            "u_LS solved again from the motor output's row (q_mLS keeps its linearisation), "
+            "then u_LS clipped to its limit",
         },
         "multipliers": {
             "ours_fixed_beta": [float(v) for v in nom.outer.fixed_beta_multipliers],
@@ -175,13 +187,14 @@ def show(summary: dict[str, Any]) -> list[str]:
         "  |λ| outer loop: " + ", ".join(f"{v:.3g}" for v in m["ours_outer_loop"]),
         "  P (6.80):       " + ", ".join(f"{v:g}" for v in m["P_6_80"]),
         "  run: strides, min F^N [N], max |F^T|/F^N, max |u_LA|, |u_LS| [N m], "
-        "pitch p-p [deg], outcome",
+        "pitch p-p [deg], samples at a limit, outcome",
     ]
     for r in summary["table"]:
         lines.append(
             f"    {r['label']}: {_num(r['strides'])}, {_num(r['min_F_N'])}, "
             f"{_num(r['max_friction_ratio'])}, {_num(r['max_abs_u_LA'])}, "
-            f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, {r['outcome']}"
+            f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, "
+            f"{_num(r.get('at_limit_fraction'), '.1%')}, {r['outcome']}"
         )
     for big in summary.get("largest", []):
         lines.append(

@@ -375,7 +375,8 @@ def _bounds(name: str, value: float) -> tuple[float, float]:
 def problem(start: dict[str, float] | None = None, n_samples: int = N_SAMPLES) -> OrbitProblem:
     """(6.77)–(6.78) for the compliant HZD controller (module docstring)."""
     s = {**START, **(start or {})}
-    outer = {*OUTER_GAIN, *OUTER_X_BAR}  # the outer loop's: zero (β fixed) on the design
+    # the outer loop's (zero: β fixed) and the saturation (off: P's law) are not designed
+    outer = {*OUTER_GAIN, *OUTER_X_BAR, "saturate"}
     ctrl = [n for n in CompliantHZD.param_names if n not in GAINS and n not in outer]
     params = [Variable(n, s[n], SCALES.get(n, 0.05), *_bounds(n, START[n])) for n in ctrl]
     coords = [

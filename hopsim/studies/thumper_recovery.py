@@ -20,9 +20,16 @@ their values at the perturbed touchdown (our reading of P's "converge").
 **Stance checks**: F^N and |F^T|/F^N over every stance sample (the ratio
 inside stance, not at its first and last samples, as the orbit design);
 the motor torques over the whole run; the torso pitch peak to peak
-(Fig. 6.14, P about 10°). The runs disable the stop's release and the
-friction cone as ends of a run, as the orbit design does (the stand-in
-orbit leaves both: :mod:`.thumper_orbit`); the contact guard stays on.
+(Fig. 6.14, P about 10°) and the fraction of samples with a motor at or
+beyond its limit. The runs disable the stop's release and the friction
+cone as ends of a run, as the orbit design does (the stand-in orbit leaves
+both: :mod:`.thumper_orbit`); the contact guard stays on.
+
+**Saturated motors** (``saturate``, our extension; P's law does not
+saturate): u_LA held at its limit with u_LS keeping the motor output's
+ÿ = v (:func:`hopsim.control.compliant_hzd.outputs.saturated`). On the
+fast orbit this moves the largest fraction of (6.81) rejected within both
+limits from 0.22 to 0.64, the same reach as without limits (0.66).
 """
 
 from __future__ import annotations
@@ -72,9 +79,14 @@ class Nominal:
     fixed: Any
     outer: OuterLoop
 
-    def loop(self, outer_loop: bool):
-        """The closed loop, with the outer loop or with β fixed."""
-        return close_loop(Thumper(), self.outer.controller) if outer_loop else self.fixed
+    def loop(self, outer_loop: bool, saturate: bool = False):
+        """The closed loop, with the outer loop or with β fixed; with
+        ``saturate``, the motors saturated at their limits
+        (:meth:`~hopsim.control.compliant_hzd.CompliantHZD.with_saturation`)."""
+        if not (outer_loop or saturate):
+            return self.fixed
+        controller = self.outer.controller if outer_loop else self.fixed.controller
+        return close_loop(Thumper(), controller.with_saturation(saturate))
 
 
 ORBITS = (orbit.NAME, "thumper-continuation")  # the orbits of data/ a run can start on
@@ -141,11 +153,11 @@ class Recovery:
 
 def recover(
     nom: Nominal, outer_loop: bool, strides: int, delta: dict[str, float] = PERTURBATION,
-    dt_sample: float = 1e-3,
+    dt_sample: float = 1e-3, saturate: bool = False,
 ) -> Recovery:  # fmt: skip
     """The run from :func:`perturbed_point` for ``strides`` strides and its
-    measures (module docstring)."""
-    loop = nom.loop(outer_loop)
+    measures (module docstring), with the motors saturated if ``saturate``."""
+    loop = nom.loop(outer_loop, saturate)
     tr = _run(loop, perturbed_point(nom, delta), strides + 1, dt_sample)
     errors = touchdown_errors(tr, nom.x_minus)
     return Recovery(tr, errors, measure(tr, errors, delta))
@@ -186,6 +198,8 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     inner[0] = inner[-1] = False
     ratio = np.abs(obs["F_T"][inner]) / obs["F_N"][inner]
     q_tor = tr.y[:, tr.state_names.index("q_Tor")]
+    limits = Thumper().params
+    at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
     return {
         "strides": k + 1.0,  # touchdowns after the perturbed one (NaN stays NaN)
         "completed": float(tr.outcome.ok),
@@ -196,6 +210,7 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "max_friction_ratio": float(np.max(ratio)) if ratio.size else math.nan,
         "max_abs_u_LA": float(np.max(np.abs(obs["u_LA"]))),
         "max_abs_u_LS": float(np.max(np.abs(obs["u_LS"]))),
+        "at_limit_fraction": float(np.mean(at_limit)),  # a motor at or beyond its limit
         "pitch_peak_to_peak_deg": float((np.max(q_tor) - np.min(q_tor)) / DEG),
     }
 
@@ -228,10 +243,16 @@ def rejected(run: Recovery, within_limits: bool = False) -> bool:
 
 
 def largest_rejected(
-    nom: Nominal, outer_loop: bool, strides: int, steps: int = 6, within_limits: bool = False
+    nom: Nominal,
+    outer_loop: bool,
+    strides: int,
+    steps: int = 6,
+    within_limits: bool = False,
+    saturate: bool = False,
 ) -> tuple[float, Recovery | None]:
     """The largest fraction s of (6.81) whose run :func:`rejected` (with
-    ``within_limits``: the torques within the motor limits too), by
+    ``within_limits``: the torques within the motor limits too; with
+    ``saturate``, the motors saturated, so they are), by
     bisection on [0, 1] in ``steps`` halvings (s = 1 if the whole of it is),
     and that run (None if no fraction tried was): a measure of the closed
     loop's reach along P's perturbation, which our stand-in orbits do not
@@ -239,7 +260,8 @@ def largest_rejected(
     from 0; the runs it makes are the evidence, not a proof of it."""
 
     def attempt(s: float) -> Recovery:
-        return recover(nom, outer_loop, strides, {k: s * v for k, v in PERTURBATION.items()})
+        delta = {k: s * v for k, v in PERTURBATION.items()}
+        return recover(nom, outer_loop, strides, delta, saturate=saturate)
 
     best: tuple[float, Recovery | None] = (0.0, None)
     whole = attempt(1.0)  # the perturbation (6.81) itself

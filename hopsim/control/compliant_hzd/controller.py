@@ -60,7 +60,8 @@ class CompliantHZD(Controller):
     (q_Tor, q_mLS) in stance and on (p_toe^h − x_cm, q_LS) in flight, events
     sc → si → sd → f, and the outer loop β_LQR = β̄_LQR − K (x − x̄) at
     touchdown; the gain K and x̄ default to zero (β fixed at β̄), and
-    :meth:`with_outer_loop` sets them from an event-based LQR design."""
+    :meth:`with_outer_loop` sets them from an event-based LQR design;
+    ``saturate`` defaults to 0 (P's law), :meth:`with_saturation`."""
 
     name = "compliant-hzd"
     title = "compliant hybrid zero dynamics (stance and flight virtual constraints)"
@@ -71,7 +72,14 @@ class CompliantHZD(Controller):
     functions = ControlFunctions(law, updates.update, acts_in_flight=True, guard=updates.guard)
 
     def __init__(self, **params: float) -> None:
-        super().__init__(**{**dict.fromkeys((*OUTER_GAIN, *OUTER_X_BAR), 0.0), **params})
+        defaults = {**dict.fromkeys((*OUTER_GAIN, *OUTER_X_BAR), 0.0), "saturate": 0.0}
+        super().__init__(**{**defaults, **params})
+
+    def with_saturation(self, saturate: bool = True) -> CompliantHZD:
+        """This design with the motors saturated at the plant's limits
+        (:func:`~hopsim.control.compliant_hzd.outputs.saturated`) or, with
+        ``saturate`` false, P's unsaturated law."""
+        return CompliantHZD(**{**self.params, "saturate": float(saturate)})
 
     def with_outer_loop(self, design: Any) -> CompliantHZD:
         """This design with the outer loop of ``design`` (an
@@ -95,6 +103,11 @@ class CompliantHZD(Controller):
 
     def validate(self) -> None:
         pr = self.params
+        if pr["saturate"] not in (0.0, 1.0):
+            raise ParameterError(
+                f"compliant-hzd: saturate is 0 (P's law) or 1 (the motors saturated at the "
+                f"plant's limits), got {pr['saturate']}"
+            )
         for n in ("K_P", "K_V", "eps", "l_max", "set_range"):
             if not pr[n] > 0.0:
                 raise ParameterError(f"compliant-hzd: {n} must be > 0, got {pr[n]}")

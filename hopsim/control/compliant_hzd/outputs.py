@@ -8,7 +8,8 @@ q̈ of the plant's constrained dynamics, affine in u: q̈ = f0 + G u
     ÿ = W q̈ + c,   W = ∂q_c/∂q − h^d' ∂σ/∂q,   c = (J̇ q̇ of q_c) − h^d'' σ̇²,
 
 and (6.28)–(6.29) give u from (W G) u = v − c − W f0 with
-v = −K_P/ε² y − K_V/ε ẏ: the output error obeys ÿ = v exactly.
+v = −K_P/ε² y − K_V/ε ẏ: the output error obeys ÿ = v exactly (unless
+the controller saturates the motors, :func:`saturated`).
 
 Stance (6.2)–(6.12): q_c = (q_Tor, q_mLS), θ = −3π/2 + q_LA + q_Tor (6.3).
 
@@ -42,7 +43,7 @@ from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
 from ...models.thumper.dynamics import NO_REFCOUNT, REFCOUNT
 from ..bezier import bezier
-from .slots import M_ORDER, PH, SC, Q, S, Z
+from .slots import M_ORDER, PH, PL, SC, Q, S, Z
 
 I_LA, I_LS, I_MLS, I_TOR, I_X = 0, 1, 2, 3, 4  # positions in q_e (the generated order)
 assert M_ORDER == 6  # the coefficient tuples below have seven entries
@@ -205,4 +206,23 @@ def law(mode, t, y, p, at):
         a20 += W[0][j] * g2[j]
         a21 += W[1][j] * g2[j]
     det = a10 * a21 - a20 * a11
-    return ((a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det)
+    u_la, u_ls = (a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det
+    if p[at[Q.saturate]] == 0.0:
+        return u_la, u_ls
+    return saturated(u_la, u_ls, a11, a21, r1, p[at[PL.u_LA_max]], p[at[PL.u_LS_max]])
+
+
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
+def saturated(u_la, u_ls, a11, a21, r1, u_la_max, u_ls_max):
+    """(u_LA, u_LS) within the motor limits (our extension; P's law does
+    not saturate): u_LA beyond ±u_LA_max is held at the limit and u_LS
+    solved again from the second output's row, a11 u_LA + a21 u_LS = r1, so
+    that q_mLS in stance (the spring's energy injection) and q_LS in flight
+    keep ÿ = v while the first output lags (the next phase entry's update
+    plans it from where it is); then u_LS is clipped to ±u_LS_max. On the
+    fast orbit this rejects 0.64 of (6.81) within both limits, clipping both
+    torques alone 0.41 (:mod:`hopsim.studies.thumper_recovery`)."""
+    if abs(u_la) > u_la_max:
+        u_la = math.copysign(u_la_max, u_la)
+        u_ls = (r1 - a11 * u_la) / a21
+    return u_la, min(max(u_ls, -u_ls_max), u_ls_max)

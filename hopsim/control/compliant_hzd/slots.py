@@ -8,7 +8,9 @@ held position in compression) and α_s,(3,2) on the motor — and β_s,Tor,
 β_s,mLS; the nominal θ̄^min, θ̄_mLS^min of the correction polynomial (6.54);
 ``set_range`` = 0.7 (θ̄^max − θ̄^min) of (6.71)–(6.72); the flight
 coefficients α_f,(2…5,1), β_f (6.16), α_f,(2…6,2) and ℓ^max (6.17); the
-gains K_P, K_V, ε of (6.29) (scalars, the same for both outputs).
+gains K_P, K_V, ε of (6.29) (scalars, the same for both outputs);
+``saturate`` (0: P's law; 1: the motors saturated at the plant's limits
+u_LA_max, u_LS_max, :func:`.outputs.saturated`, our extension).
 
 Discrete states (written only at events, :mod:`.updates`): the phase index κ
 of (6.19) (0 sc, 1 si, 2 sd, 3 f), θ_Tor^min (6.59), β_s,set (6.72),
@@ -44,6 +46,7 @@ OUTER_BETA = tuple(f"{b}_lqr" for b in OUTER_INPUTS)  # the values in force (dis
 
 LAYOUT = Layout(
     reads=(*COORDS, *RATES),
+    plant_params=("u_LA_max", "u_LS_max"),
     phases=("flight", "stance"),
     guards=("touchdown", "stopper", "max_compression", "injection_end"),
     params=(
@@ -63,6 +66,7 @@ LAYOUT = Layout(
         "K_P",
         "K_V",
         "eps",
+        "saturate",
         *OUTER_GAIN,
         *OUTER_X_BAR,
     ),
@@ -84,7 +88,7 @@ LAYOUT = Layout(
     ),
 )
 L = LAYOUT.slots
-S, Q, Z, G, PH = L.state, L.param, L.discrete, L.guard, L.phase
+S, Q, Z, G, PH, PL = L.state, L.param, L.discrete, L.guard, L.phase, L.plant
 # the outer loop's slots, consecutive in the layout (indices into ``at``)
 GAIN0, X_BAR0, BETA0 = (getattr(Q, OUTER_GAIN[0]), getattr(Q, OUTER_X_BAR[0]),
                         getattr(Z, OUTER_BETA[0]))  # fmt: skip
