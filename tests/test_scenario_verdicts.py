@@ -64,6 +64,7 @@ EXPLAINED_ROWS = {
         "half (6.81): torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",
         "largest fraction of (6.81) rejected within both motor limits (1 = the whole)",
         "the same with the motors saturated at their limits (ours; 1 = the whole)",
+        "the same with β fixed (ours; 1 = the whole)",
     },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {

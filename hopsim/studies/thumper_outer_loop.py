@@ -39,7 +39,14 @@ it is 31 N m with the outer loop and 98 N m with β fixed (which then loses
 contact), against 25.5 N m on the orbit. An orbit with more of the motors'
 limits free (``--headroom 0.35`` from the fast orbit, 174 s: |u_LA| ≤ 20.7
 N m, |u_LS| ≤ 28.1 N m, 1.26 m/s) moves the reach within the limits from
-0.22 to 0.25 only (0.63 with any torque): not stored.
+0.22 to 0.25 only (0.63 with any torque): not stored. Saturating the motors
+(``saturate``, 2026-12-25) brings the reach within the limits to 0.64 on
+the fast orbit and 0.33 on the stored one, where β fixed (stable there)
+reaches 0.66; bounding the outer loop's correction |β − β̄| (0.01–0.1, a
+trial) lowers it to 0.06–0.36. What stops the whole of (6.81) is the stance
+timing: with θ sweeping faster the injection ends while the COM still
+falls, and the next flight is too short for the leg's swing
+(``thumper-recovery``).
 """
 
 from __future__ import annotations
