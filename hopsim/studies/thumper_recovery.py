@@ -29,7 +29,13 @@ both: :mod:`.thumper_orbit`); the contact guard stays on.
 saturate): u_LA held at its limit with u_LS keeping the motor output's
 ÿ = v (:func:`hopsim.control.compliant_hzd.outputs.saturated`). On the
 fast orbit this moves the largest fraction of (6.81) rejected within both
-limits from 0.22 to 0.64, the same reach as without limits (0.66).
+limits from 0.22 to 0.64, the same reach as without limits (0.66). Tried
+and not kept (2026-12-25): the same projection along the second output's
+line enforcing also the friction cone and F^N ≥ 0 in stance, or the stop's
+torque ≥ 0 in flight (both affine in u): on the fast orbit itself, with
+either, the torso pitches past horizontal in the second stride (0.64 s):
+the orbits use what those constraints take, so they would have to be
+designed with them.
 """
 
 from __future__ import annotations
