@@ -26,10 +26,13 @@ one factor instead of three evaluations of the phase's motion (→ 1.45 ms).
 The generated equations with ``simplify="product_to_sum"`` and the plant's
 vector field and guards without reference counting, which made the passive
 stride 1.4 times cheaper, changed nothing measurable here before those.
-Left: the end of the correction polynomial (6.63) in compression is the one
+The end of the correction polynomial (6.63) in compression is the one
 place where the law is only C² and no event restarts the stepper; DOP853
 shrinks its steps there to ~1 µs and back (about 15 % of a stride's
-evaluations). A controller event at that angle would save them.
+evaluations). A controller event at that angle (a subphase guard θ −
+θ_corr_end in sc, no update) was tried: best of 30 runs 0.89–0.94 ms a
+stride against 0.88–0.97 ms without it (two runs each), the root finding
+and restart costing what the small steps did; not kept.
 
     python bench/bench_thumper_hzd.py [--strides 3] [--repeat 3]
 """
