@@ -65,6 +65,8 @@ EXPLAINED_ROWS = {
         "largest fraction of (6.81) rejected within both motor limits (1 = the whole)",
         "the same with the motors saturated at their limits (ours; 1 = the whole)",
         "the same with β fixed (ours; 1 = the whole)",
+        "half (6.81): largest |F^T|/F^N outside the first and last 5 % of each stance "
+        "(Fig. 6.15: within 0.7 except at the very start and end)",
     },
     # P does not print its dlqr weights, units or coordinate order (P_NOTES D3)
     "rtm-nominal": {

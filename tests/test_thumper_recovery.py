@@ -79,6 +79,26 @@ def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limit
     assert 0.0 < m["at_limit_fraction"] < 0.05
 
 
+def test_stance_position_runs_from_0_to_1_in_each_stance():
+    """Each stance sample's place in its own stance (the friction cone's
+    core, ``max_friction_ratio_core``, leaves out the first and last 5 %)."""
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0])
+    stance = np.array([1, 1, 1, 0, 0, 1, 1, 1, 1], dtype=bool)
+    pos = rec.stance_position(t, stance)
+    np.testing.assert_array_equal(pos[stance], [0.0, 0.5, 1.0, 0.0, 1 / 3, 2 / 3, 1.0])
+    assert np.isnan(pos[~stance]).all()
+    single = rec.stance_position(t[:3], np.array([0, 1, 0], dtype=bool))
+    assert np.isnan(single).all()  # a stance of one sample has no inside
+
+
+def test_the_orbit_meets_the_cone_outside_the_ends_of_stance(nom):
+    """P_NOTES H9 (Fig. 6.15: within 0.7 except at the very start and end of
+    stance): the stored orbit leaves the cone just after touchdown (inside
+    stance: above 0.7), not outside the first and last 5 % of each stance."""
+    m = rec.recover(nom, False, 3, delta=dict.fromkeys(rec.PERTURBATION, 0.0)).metrics
+    assert m["max_friction_ratio"] > 0.7 > m["max_friction_ratio_core"] > 0.3
+
+
 def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
     """P_NOTES H7 on the stored orbit: rank 3 with β fixed (four zeros on our
     seven coordinates) and with the outer loop, which lowers the largest |λ|."""

@@ -18,7 +18,10 @@ speed ẋ_cm just before each touchdown, minus the orbit's. The recovery
 their values at the perturbed touchdown (our reading of P's "converge").
 
 **Stance checks**: F^N and |F^T|/F^N over every stance sample (the ratio
-inside stance, not at its first and last samples, as the orbit design);
+inside stance, not at its first and last samples, as the orbit design; and
+``max_friction_ratio_core``, outside the first and last 5 % of each stance,
+:data:`CONE_EDGE`: P_NOTES H9 reads Fig. 6.15 as within 0.7 "except at the
+very start and end of stance", 9–11 ms of our stances);
 the motor torques over the whole run; the torso pitch peak to peak
 (Fig. 6.14, P about 10°) and the fraction of samples with a motor at or
 beyond its limit. The runs disable the stop's release and the friction
@@ -67,6 +70,7 @@ PERTURBATION = {  # (6.81), on x_f⁻
 }  # fmt: skip
 DISABLE = ("stop_releases", "friction_cone")  # checked as values, not ends of a run
 CONVERGED = 0.01  # 1 % of the error at the perturbed touchdown
+CONE_EDGE = 0.05  # P Fig. 6.15's "very start and end" of a stance: our reading, 5 % of it
 ZERO = 1e-3  # |λ| below it counts as zero (central differences leave ~1e-4)
 RTOL, ATOL = 1e-10, 1e-11
 P_MULTIPLIERS = (0.79, -0.09, -0.09, 0.01, 0.0, 0.0, 0.0, 0.0)  # (6.80)
@@ -187,6 +191,19 @@ def touchdown_errors(tr: Trajectory, x_ref: np.ndarray) -> dict[str, np.ndarray]
     return {"pitch": before[:, i] - x_ref[i], "speed": before[:, j] - x_ref[j]}
 
 
+def stance_position(t: np.ndarray, stance: np.ndarray) -> np.ndarray:
+    """Each sample's place in its stance, (t − t_start)/(t_end − t_start)
+    between the stance's first and last samples (NaN outside stance and in a
+    stance of one sample)."""
+    out = np.full(len(t), math.nan)
+    bounds = np.flatnonzero(np.diff(np.concatenate([[0], stance.astype(int), [0]])))
+    for first, stop in zip(bounds[::2], bounds[1::2], strict=True):  # stance = [first, stop)
+        span = t[stop - 1] - t[first]
+        if span > 0.0:
+            out[first:stop] = (t[first:stop] - t[first]) / span
+    return out
+
+
 def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -> dict[str, float]:
     """Errors at touchdown ``e`` (:func:`touchdown_errors`), recovery
     strides (NaN without a perturbation or without convergence), stance
@@ -203,6 +220,9 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     inner[edges] = inner[edges + 1] = False  # the first and last sample of each stance
     inner[0] = inner[-1] = False
     ratio = np.abs(obs["F_T"][inner]) / obs["F_N"][inner]
+    position = stance_position(tr.t, stance)
+    core = stance & (position > CONE_EDGE) & (position < 1.0 - CONE_EDGE)
+    core_ratio = np.abs(obs["F_T"][core]) / obs["F_N"][core]
     q_tor = tr.y[:, tr.state_names.index("q_Tor")]
     limits = Thumper().params
     at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
@@ -214,6 +234,7 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "speed_error_last": float(e["speed"][-1]) if len(e["speed"]) else math.nan,
         "min_F_N": float(np.min(obs["F_N"][stance])),
         "max_friction_ratio": float(np.max(ratio)) if ratio.size else math.nan,
+        "max_friction_ratio_core": float(np.max(core_ratio)) if core_ratio.size else math.nan,
         "max_abs_u_LA": float(np.max(np.abs(obs["u_LA"]))),
         "max_abs_u_LS": float(np.max(np.abs(obs["u_LS"]))),
         "at_limit_fraction": float(np.mean(at_limit)),  # a motor at or beyond its limit
