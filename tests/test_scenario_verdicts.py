@@ -57,6 +57,13 @@ EXPLAINED_ROWS = {
         "largest fraction of (6.81) rejected with the motors saturated at their limits "
         "(ours; 1 = the whole)",
     },
+    "thumper-fast-recovery": {  # the stand-in orbit: cone in the first stance, pitch range
+        "(6.81), saturated: largest |F^T|/F^N outside the first and last 5 % of each stance "
+        "(Fig. 6.15: within 0.7 except at the very start and end)",
+        "(6.81), saturated: torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",
+        "(6.81) unsaturated: peak |u_LA| [N m] (Fig. 6.16: within 32.781 N m)",
+        "largest |λ| with this outer loop (6.80)",
+    },
     "thumper-recovery": {
         "(6.81): the outer loop runs 30 strides (1 = yes)",
         "half (6.81): largest |F^T|/F^N inside stance (Fig. 6.15: within the 0.7 cone)",

@@ -79,6 +79,37 @@ def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limit
     assert 0.0 < m["at_limit_fraction"] < 0.05
 
 
+def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy():
+    """thumper-fast-recovery: on the fast orbit, the outer loop designed with
+    R = diag(1e5, 30, 1e5) (β_s,Tor and β_f all but fixed) and the motors
+    saturated: from the whole of (6.81) both errors are within 1 % after a
+    finite number of strides, with F^N > 0 and both torques within their
+    limits; with R = I the whole is not rejected."""
+    limits = Thumper().params
+    energy = rec.nominal("thumper-continuation", R=(1e5, 30.0, 1e5))
+    m = rec.recover(energy, True, 30, saturate=True).metrics
+    assert m["completed"] == 1.0 and math.isfinite(m["strides"]) and m["strides"] <= 20
+    assert m["min_F_N"] > 0.0
+    assert m["max_abs_u_LA"] <= limits.u_LA_max and m["max_abs_u_LS"] <= limits.u_LS_max
+    assert max(energy.outer.multipliers) < 1.0 and sum(energy.outer.multipliers < rec.ZERO) >= 1
+    plain = rec.recover(rec.nominal("thumper-continuation"), True, 30, saturate=True)
+    assert not rec.rejected(plain, within_limits=True)
+
+
+@pytest.mark.parametrize("R", [(1.0, 1.0), (1.0, -1.0, 1.0), (1.0, math.inf, 1.0)])
+def test_outer_loop_weights_must_be_three_positive_numbers(R):
+    with pytest.raises(ParameterError, match="three positive weights"):
+        rec.nominal("thumper-continuation", R=R)
+
+
+def test_a_run_pulling_on_the_ground_is_not_rejected():
+    """A stance that starts with the leg pulling (F^N < 0 on its first sample)
+    crosses no guard: rejected() reads the samples."""
+    run = rec.Recovery(None, {}, {"completed": 1.0, "strides": 3.0, "min_F_N": -5.0})
+    assert not rec.rejected(run)
+    assert rec.rejected(rec.Recovery(None, {}, {**run.metrics, "min_F_N": 0.0}))
+
+
 def test_stance_position_runs_from_0_to_1_in_each_stance():
     """Each stance sample's place in its own stance (the friction cone's
     core, ``max_friction_ratio_core``, leaves out the first and last 5 %)."""
@@ -120,6 +151,10 @@ def test_multipliers_rank_three_with_and_without_the_outer_loop(nom):
           "largest": [{"outer_loop": True}]}, "a [[thumper-hzd.largest]] has"),
         ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3,
                    "saturated": True}]}, "optionally saturate"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
+          "R": [1.0, 0.0, 1.0]}, "R is three positive weights"),
+        ({"run": [{"label": "a", "outer_loop": True, "scale": 1.0, "strides": 3}],
+          "R": [1.0, 1.0]}, "R is three positive weights"),
     ],
 )  # fmt: skip
 def test_kind_refuses_a_malformed_table(options, message):
@@ -150,7 +185,8 @@ def test_largest_rejected_bisects_on_the_fraction(monkeypatch, edge, expected):
         s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
         tried.append(s)
         ok = s <= edge
-        return rec.Recovery(None, {}, {"completed": float(ok), "strides": 3.0 if ok else math.nan})
+        return rec.Recovery(None, {}, {"completed": float(ok), "strides": 3.0 if ok else math.nan,
+                                       "min_F_N": 1.0})  # fmt: skip
 
     monkeypatch.setattr(rec, "recover", fake)
     scale, run = rec.largest_rejected(None, True, 30)
@@ -167,7 +203,7 @@ def test_largest_rejected_within_limits_also_reads_the_torques(monkeypatch):
 
     def fake(nom, outer_loop, strides, delta, dt_sample=1e-3, saturate=False):
         s = delta["q_LA"] / rec.PERTURBATION["q_LA"]
-        return rec.Recovery(None, {}, {"completed": 1.0, "strides": 3.0,
+        return rec.Recovery(None, {}, {"completed": 1.0, "strides": 3.0, "min_F_N": 1.0,
                                        "max_abs_u_LA": 80.0 * s, "max_abs_u_LS": 10.0})  # fmt: skip
 
     monkeypatch.setattr(rec, "recover", fake)

@@ -8,7 +8,8 @@ The ``[thumper-hzd]`` table: ``[[thumper-hzd.run]]`` tables, each a
 ``scale`` (the fraction of the perturbation (6.81); 0: the orbit itself),
 ``strides`` and optionally ``saturate`` (true: the motors saturated at their
 limits, :func:`hopsim.control.compliant_hzd.outputs.saturated`); optional
-``figures`` (false: none), ``orbit`` (one of
+``figures`` (false: none), ``R`` (the outer loop's dlqr weights on
+(β_s,Tor, β_s,mLS, β_f), default [1, 1, 1]), ``orbit`` (one of
 :data:`~hopsim.studies.thumper_recovery.ORBITS`, default the stored orbit
 ``thumper-nominal``) and ``[[thumper-hzd.largest]]`` tables (``label``,
 ``outer_loop``, ``strides``, optional ``within_limits`` and ``saturate``):
@@ -29,6 +30,7 @@ stored orbit's record: ``speed``, ``T``, ``clearance``, ``max_abs_u_LA``,
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -42,15 +44,16 @@ from .summary import Report, finite_or_none, log, rows_lines, write_summary
 if TYPE_CHECKING:
     from ..scenarios import Scenario
 
-OPTIONS = ("run", "figures", "orbit", "largest")
+OPTIONS = ("run", "figures", "orbit", "largest", "R")
 RUN_KEYS = ("label", "outer_loop", "scale", "strides")  # and optionally saturate
 LARGEST_KEYS = ("label", "outer_loop", "strides")  # and optionally within_limits, saturate
 
 
 def check(options: dict[str, Any], where: str, model: type) -> None:
     """Known options; every run with a label, outer_loop, scale ≥ 0, strides ≥
-    1 (saturate optional); a stored orbit; every largest search with a label,
-    outer_loop and strides ≥ 1 (within_limits and saturate optional)."""
+    1 (saturate optional); a stored orbit; R three positive weights; every
+    largest search with a label, outer_loop and strides ≥ 1 (within_limits
+    and saturate optional)."""
     unknown = sorted(set(options) - set(OPTIONS))
     if unknown or not options.get("run"):
         raise ParameterError(f"{where}: unknown {unknown} or no [[thumper-hzd.run]]; "
@@ -63,6 +66,14 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
         ):
             raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1), "
                                  f"optionally saturate; got {r}")  # fmt: skip
+    R = options.get("R", [1.0, 1.0, 1.0])
+    if not (
+        isinstance(R, list)
+        and len(R) == 3
+        and all(isinstance(r, int | float) and math.isfinite(r) and r > 0 for r in R)
+    ):
+        raise ParameterError(f"{where}: R is three positive weights of the outer loop's dlqr "
+                             f"on (beta_Tor, beta_mLS, beta_f), got {R!r}")  # fmt: skip
     if options.get("orbit", orbit.NAME) not in rec.ORBITS:
         raise ParameterError(f"{where}: orbit must be one of {rec.ORBITS}, "
                              f"got {options['orbit']!r}")  # fmt: skip
@@ -101,7 +112,8 @@ def run(
     opt = scenario.options
     name = opt.get("orbit", orbit.NAME)
     log.info("the orbit %s and its outer loop (dlqr on the linearised map)", name)
-    nom = rec.nominal(name)
+    R = tuple(float(r) for r in opt.get("R", (1.0, 1.0, 1.0)))
+    nom = rec.nominal(name, R=R)
     mult = rec.multiplier_metrics(nom)
     metrics: dict[str, float] = {**orbit_metrics(nom.record), **{f"multipliers::{k}": v
                                                         for k, v in mult.items()}}  # fmt: skip
@@ -150,8 +162,8 @@ def run(
             "and y_cm moved so that the toe is on the ground, then the touchdown impact",
             "strides": f"touchdowns after the perturbed one until the pitch and the speed errors "
             f"before touchdown stay within {rec.CONVERGED:.0%} of the perturbation's",
-            "outer loop": "dlqr with Q = I, R = I on the touchdown section (TD⁺, 7 coordinates; "
-            "P: x_f⁻, 8)",
+            "outer loop": f"dlqr with Q = I, R = diag{R} on the touchdown section (TD⁺, 7 "
+            "coordinates; P: x_f⁻, 8)",
             "largest": "bisection on the fraction s of (6.81) in [0, 1], six halvings: the "
             "largest s whose run completes its strides with both errors converged (and, "
             "within_limits, both torques within the motor limits)",

@@ -14,7 +14,16 @@ A has rank ≤ 3 (at least four zero multipliers on our section, five on P's);
 with the outer loop A − B K has rank ≤ 6 (at least one zero here, two on
 P's).
 
-Why the whole of (6.81) is out of reach on the fast orbit
+The weights: Q = I and R = I by default; :func:`hopsim.studies.thumper_recovery.weight_sweep`
+compares R = diag(r1, r2, r3) against (6.81). On the fast orbit, R =
+diag(1e5, 30, 1e5), which leaves the correction to β_s,mLS (the energy
+injected in stance) and all but fixes β_s,Tor and β_f, rejects the whole of
+(6.81) within both motor limits with the motors saturated (13 strides to 1
+%, |λ| 0.62, 0.61, 0.61 and four zeros; unsaturated in 15 strides with
+u_LA up to 57 N m): scenario ``thumper-fast-recovery``. On the stored
+orbit the best of those weights reach 0.78 of it (39 strides).
+
+Why the whole of (6.81) is out of reach on the fast orbit with R = I
 (``thumper-continuation``; 2026-12-25): the linearisation predicts the next
 touchdown point to a few per cent at 0.01 of (6.81) (with the outer loop and
 with β fixed), but at the whole of it the motor's rate q̇_mLS at the next

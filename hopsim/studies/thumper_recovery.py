@@ -112,19 +112,24 @@ class Nominal:
 ORBITS = (orbit.NAME, "thumper-continuation")  # the orbits of data/ a run can start on
 
 
-def nominal(name: str = orbit.NAME) -> Nominal:
+def nominal(name: str = orbit.NAME, R: tuple[float, float, float] | None = None) -> Nominal:
     """The orbit ``name`` of :data:`ORBITS` (default the stored one,
     ``thumper-nominal.json``), its x_f⁻ from one stride and its outer loop
-    (Q = I, R = I)."""
+    (Q = I; R = diag(``R``) on (β_s,Tor, β_s,mLS, β_f), default I)."""
     if name not in ORBITS:
         raise ParameterError(f"thumper: no orbit {name!r}; stored: {ORBITS}")
+    if R is not None and (len(R) != 3 or not all(math.isfinite(r) and r > 0.0 for r in R)):
+        raise ParameterError(
+            f"thumper: R is three positive weights on (beta_Tor, beta_mLS, beta_f), got {R}"
+        )
     record = json.loads((orbit.DATA / f"{name}.json").read_text())
     values = record["values"]
     x_bar = np.array([values[c] for c in orbit.SECTION])
     fixed = close_loop(Thumper(), CompliantHZD(**orbit.controller_values(values)))
     tr = _run(fixed, x_bar, 1, 0.0)
     x_minus = np.asarray(tr.events[-1].y_before[: len(Thumper().state_names)], dtype=float)
-    outer = design_outer_loop(values, x_bar, rtol=RTOL, atol=ATOL)
+    weights = None if R is None else np.diag(np.asarray(R, dtype=float))
+    outer = design_outer_loop(values, x_bar, R=weights, rtol=RTOL, atol=ATOL)
     return Nominal(record, x_bar, x_minus, fixed, outer)
 
 
@@ -267,11 +272,14 @@ def multiplier_metrics(nom: Nominal) -> dict[str, float]:
 
 
 def rejected(run: Recovery, within_limits: bool = False) -> bool:
-    """The run completed its strides and both touchdown errors converged;
-    with ``within_limits``, also both motor torques stayed within their
-    limits (P §6.6) throughout."""
+    """The run completed its strides, F^N ≥ 0 on every stance sample and both
+    touchdown errors converged; with ``within_limits``, also both motor
+    torques stayed within their limits (P §6.6) throughout. (The contact
+    guard ends a run where F^N crosses zero in stance, not one whose stance
+    starts with the leg pulling: the samples just after each touchdown
+    catch that.)"""
     m = run.metrics
-    if not (bool(m["completed"]) and math.isfinite(m["strides"])):
+    if not (bool(m["completed"]) and math.isfinite(m["strides"]) and m["min_F_N"] >= 0.0):
         return False
     limits = Thumper().params
     return not within_limits or (
@@ -313,3 +321,46 @@ def largest_rejected(
         else:
             hi = mid
     return best
+
+
+WEIGHTS = (0.3, 3.0, 30.0, 1e5)  # each r of R = diag(r1, r2, r3) in :func:`weight_sweep`
+
+
+def weight_sweep(
+    name: str, weights: tuple[float, ...] = WEIGHTS, strides: int = 60, saturate: bool = True
+) -> list[dict[str, Any]]:
+    """The outer loop's dlqr weights R = diag(r1, r2, r3) on (β_s,Tor,
+    β_s,mLS, β_f), every r from ``weights`` (Q = I), on the orbit ``name``:
+    for each, the largest fraction of (6.81) rejected within both motor
+    limits (:func:`largest_rejected`, the motors saturated if ``saturate``),
+    the strides that run needed and the largest |λ| with the outer loop;
+    best first. A weight of 1e5 all but fixes that β."""
+    rows = []
+    grid = [(a, b, c) for a in weights for b in weights for c in weights]
+    for i, R in enumerate(grid, 1):
+        nom = nominal(name, R=R)
+        scale, run = largest_rejected(nom, True, strides, within_limits=True, saturate=saturate)
+        rows.append({"R": R, "scale": scale, "outer_max": float(nom.outer.multipliers[0]),
+                     "strides": None if run is None else run.metrics["strides"]})  # fmt: skip
+        print(f"[{i}/{len(grid)}] R = diag{R}: {scale:.3f} of (6.81) rejected", flush=True)
+    return sorted(rows, key=lambda r: -r["scale"])
+
+
+def main(argv: list[str] | None = None) -> None:
+    """``python -m hopsim.studies.thumper_recovery ORBIT [--unsaturated]``:
+    the weight sweep on ORBIT, as a table."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description="the outer loop's dlqr weights against (6.81)")
+    ap.add_argument("orbit", choices=ORBITS)
+    ap.add_argument("--unsaturated", action="store_true", help="P's law, torques unbounded")
+    args = ap.parse_args(argv)
+    rows = weight_sweep(args.orbit, saturate=not args.unsaturated)
+    print(f"{'R':<28} {'fraction of (6.81)':>18} {'strides':>8} {'max |λ|':>8}")
+    for r in rows:
+        strides = "—" if r["strides"] is None else f"{r['strides']:.0f}"
+        print(f"{r['R']!s:<28} {r['scale']:18.3f} {strides:>8} {r['outer_max']:8.3f}")
+
+
+if __name__ == "__main__":
+    main()
