@@ -20,8 +20,11 @@ diag(1e5, 30, 1e5), which leaves the correction to β_s,mLS (the energy
 injected in stance) and all but fixes β_s,Tor and β_f, rejects the whole of
 (6.81) within both motor limits with the motors saturated (13 strides to 1
 %, |λ| 0.62, 0.61, 0.61 and four zeros; unsaturated in 15 strides with
-u_LA up to 57 N m): scenario ``thumper-fast-recovery``. On the stored
-orbit the best of those weights reach 0.78 of it (39 strides).
+u_LA up to 57 N m): scenario ``thumper-fast-recovery``. Near the edge:
+an LQR on β_s,mLS alone (the other two fixed) with the weight 10 or 30
+rejects the whole, with 3 or 100 only 0.86 or 0.41 of it; 1e4 in place of
+1e5 on the other two fails in the first stance. On the stored orbit the
+best of those weights reach 0.78 of it (39 strides).
 
 Why the whole of (6.81) is out of reach on the fast orbit with R = I
 (``thumper-continuation``; 2026-12-25): the linearisation predicts the next
