@@ -81,12 +81,12 @@ def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limit
 
 def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy():
     """thumper-fast-recovery: on the fast orbit, the outer loop designed with
-    R = diag(1e5, 30, 1e5) (β_s,Tor and β_f all but fixed) and the motors
+    R = diag(1e5, 20, 1e5) (β_s,Tor and β_f all but fixed) and the motors
     saturated: from the whole of (6.81) both errors are within 1 % after a
     finite number of strides, with F^N > 0 and both torques within their
     limits; with R = I the whole is not rejected."""
     limits = Thumper().params
-    energy = rec.nominal("thumper-continuation", R=(1e5, 30.0, 1e5))
+    energy = rec.nominal("thumper-continuation", R=(1e5, 20.0, 1e5))
     m = rec.recover(energy, True, 30, saturate=True).metrics
     assert m["completed"] == 1.0 and math.isfinite(m["strides"]) and m["strides"] <= 20
     assert m["min_F_N"] > 0.0

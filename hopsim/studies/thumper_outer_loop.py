@@ -16,11 +16,12 @@ P's).
 
 The weights: Q = I and R = I by default; :func:`hopsim.studies.thumper_recovery.weight_sweep`
 compares R = diag(r1, r2, r3) against (6.81). On the fast orbit, R =
-diag(1e5, 30, 1e5), which leaves the correction to β_s,mLS (the energy
+diag(1e5, r2, 1e5), which leaves the correction to β_s,mLS (the energy
 injected in stance) and all but fixes β_s,Tor and β_f, rejects the whole of
-(6.81) within both motor limits with the motors saturated (13 strides to 1
-%, |λ| 0.62, 0.61, 0.61 and four zeros; unsaturated in 15 strides with
-u_LA up to 57 N m): scenario ``thumper-fast-recovery``. Near the edge:
+(6.81) within both motor limits with the motors saturated for 7 ≤ r2 ≤ 70
+(not 5, 100); with r2 = 20, 13 strides to 1 %, |λ| 0.62, 0.56, 0.56 and
+four zeros, unsaturated 11 strides with u_LA up to 44 N m: scenario
+``thumper-fast-recovery``. Near the edge:
 an LQR on β_s,mLS alone (the other two fixed) with the weight 10 or 30
 rejects the whole, with 3 or 100 only 0.86 or 0.41 of it; 1e4 in place of
 1e5 on the other two fails in the first stance. On the stored orbit the
