@@ -96,6 +96,25 @@ def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy():
     assert not rec.rejected(plain, within_limits=True)
 
 
+def test_weight_sweep_reports_each_design_best_first(monkeypatch, capsys):
+    """weight_sweep on a two-weight grid (8 designs; the bisection replaced
+    by a stand-in that rejects more the larger the weight on β_s,mLS):
+    every R once, sorted by the fraction rejected, and the command's table."""
+    monkeypatch.setattr(
+        rec, "largest_rejected",
+        lambda nom, outer, strides, within_limits, saturate: (
+            0.1 * float(np.diag(nom.outer.design.R)[1]), None),
+    )  # fmt: skip
+    rows = rec.weight_sweep("thumper-continuation", weights=(1.0, 2.0))
+    assert len(rows) == 8 and len({r["R"] for r in rows}) == 8
+    assert [r["scale"] for r in rows] == sorted((r["scale"] for r in rows), reverse=True)
+    assert rows[0]["R"][1] == 2.0 and rows[0]["scale"] == pytest.approx(0.2)
+    assert all(r["outer_max"] < 1.0 for r in rows)
+    monkeypatch.setattr(rec, "weight_sweep", lambda name, saturate: rows)
+    rec.main(["thumper-continuation"])
+    assert "fraction of (6.81)" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize("R", [(1.0, 1.0), (1.0, -1.0, 1.0), (1.0, math.inf, 1.0)])
 def test_outer_loop_weights_must_be_three_positive_numbers(R):
     with pytest.raises(ParameterError, match="three positive weights"):
