@@ -105,13 +105,15 @@ def test_weight_sweep_reports_each_design_best_first(monkeypatch, capsys):
         lambda nom, outer, strides, within_limits, saturate: (
             0.1 * float(np.diag(nom.outer.design.R)[1]), None),
     )  # fmt: skip
-    rows = rec.weight_sweep("thumper-continuation", weights=(1.0, 2.0))
+    rows = rec.weight_sweep("thumper-continuation", weights=((1.0, 2.0),) * 3)
     assert len(rows) == 8 and len({r["R"] for r in rows}) == 8
     assert [r["scale"] for r in rows] == sorted((r["scale"] for r in rows), reverse=True)
     assert rows[0]["R"][1] == 2.0 and rows[0]["scale"] == pytest.approx(0.2)
     assert all(r["outer_max"] < 1.0 for r in rows)
-    monkeypatch.setattr(rec, "weight_sweep", lambda name, saturate: rows)
-    rec.main(["thumper-continuation"])
+    asked = []
+    monkeypatch.setattr(rec, "weight_sweep", lambda name, w, saturate: asked.append(w) or rows)
+    rec.main(["thumper-continuation", "--r1", "1e5", "--r2", "5", "20"])
+    assert asked == [((1e5,), (5.0, 20.0), rec.WEIGHTS)]
     assert "fraction of (6.81)" in capsys.readouterr().out
 
 

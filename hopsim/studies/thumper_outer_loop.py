@@ -19,7 +19,9 @@ compares R = diag(r1, r2, r3) against (6.81). On the fast orbit, R =
 diag(1e5, r2, 1e5), which leaves the correction to β_s,mLS (the energy
 injected in stance) and all but fixes β_s,Tor and β_f, rejects the whole of
 (6.81) within both motor limits with the motors saturated for 7 ≤ r2 ≤ 70
-(not 5, 100); with r2 = 20, 13 strides to 1 %, |λ| 0.62, 0.56, 0.56 and
+(0.97 of it for 5, 0.38 for 100: ``python -m
+hopsim.studies.thumper_recovery thumper-continuation --r1 1e5 --r2 3 5 7 10
+20 30 50 70 100 --r3 1e5``); with r2 = 20, 13 strides to 1 %, |λ| 0.62, 0.56, 0.56 and
 four zeros, unsaturated 11 strides with u_LA up to 44 N m: scenario
 ``thumper-fast-recovery``. Near the edge:
 an LQR on β_s,mLS alone (the other two fixed) with the weight 10 or 30

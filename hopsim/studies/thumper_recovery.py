@@ -327,16 +327,19 @@ WEIGHTS = (0.3, 3.0, 30.0, 1e5)  # each r of R = diag(r1, r2, r3) in :func:`weig
 
 
 def weight_sweep(
-    name: str, weights: tuple[float, ...] = WEIGHTS, strides: int = 60, saturate: bool = True
+    name: str,
+    weights: tuple[tuple[float, ...], ...] = (WEIGHTS, WEIGHTS, WEIGHTS),
+    strides: int = 60,
+    saturate: bool = True,
 ) -> list[dict[str, Any]]:
     """The outer loop's dlqr weights R = diag(r1, r2, r3) on (β_s,Tor,
-    β_s,mLS, β_f), every r from ``weights`` (Q = I), on the orbit ``name``:
-    for each, the largest fraction of (6.81) rejected within both motor
-    limits (:func:`largest_rejected`, the motors saturated if ``saturate``),
-    the strides that run needed and the largest |λ| with the outer loop;
-    best first. A weight of 1e5 all but fixes that β."""
+    β_s,mLS, β_f), each r_i from ``weights[i]`` (Q = I), on the orbit
+    ``name``: for each, the largest fraction of (6.81) rejected within both
+    motor limits (:func:`largest_rejected`, the motors saturated if
+    ``saturate``), the strides that run needed and the largest |λ| with the
+    outer loop; best first. A weight of 1e5 all but fixes that β."""
     rows = []
-    grid = [(a, b, c) for a in weights for b in weights for c in weights]
+    grid = [(a, b, c) for a in weights[0] for b in weights[1] for c in weights[2]]
     for i, R in enumerate(grid, 1):
         nom = nominal(name, R=R)
         scale, run = largest_rejected(nom, True, strides, within_limits=True, saturate=saturate)
@@ -347,15 +350,20 @@ def weight_sweep(
 
 
 def main(argv: list[str] | None = None) -> None:
-    """``python -m hopsim.studies.thumper_recovery ORBIT [--unsaturated]``:
-    the weight sweep on ORBIT, as a table."""
+    """``python -m hopsim.studies.thumper_recovery ORBIT [--r1 R ...] [--r2 R
+    ...] [--r3 R ...] [--unsaturated]``: the weight sweep on ORBIT (each
+    weight's values default to :data:`WEIGHTS`), as a table."""
     import argparse
 
     ap = argparse.ArgumentParser(description="the outer loop's dlqr weights against (6.81)")
     ap.add_argument("orbit", choices=ORBITS)
+    for i, beta in enumerate(("beta_Tor", "beta_mLS", "beta_f"), 1):
+        ap.add_argument(f"--r{i}", type=float, nargs="+", default=list(WEIGHTS),
+                        help=f"the weights on {beta} to try")  # fmt: skip
     ap.add_argument("--unsaturated", action="store_true", help="P's law, torques unbounded")
     args = ap.parse_args(argv)
-    rows = weight_sweep(args.orbit, saturate=not args.unsaturated)
+    weights = (tuple(args.r1), tuple(args.r2), tuple(args.r3))
+    rows = weight_sweep(args.orbit, weights, saturate=not args.unsaturated)
     print(f"{'R':<28} {'fraction of (6.81)':>18} {'strides':>8} {'max |λ|':>8}")
     for r in rows:
         strides = "—" if r["strides"] is None else f"{r['strides']:.0f}"
