@@ -360,7 +360,11 @@ def main(argv: list[str] | None = None) -> None:
     for i, beta in enumerate(("beta_Tor", "beta_mLS", "beta_f"), 1):
         ap.add_argument(f"--r{i}", type=float, nargs="+", default=list(WEIGHTS),
                         help=f"the weights on {beta} to try")  # fmt: skip
-    ap.add_argument("--unsaturated", action="store_true", help="P's law, torques unbounded")
+    ap.add_argument(
+        "--unsaturated",
+        action="store_true",
+        help="P's law (a run counts only with its torques within the limits)",
+    )
     args = ap.parse_args(argv)
     weights = (tuple(args.r1), tuple(args.r2), tuple(args.r3))
     rows = weight_sweep(args.orbit, weights, saturate=not args.unsaturated)
