@@ -281,17 +281,18 @@ def _accelerations_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
     return [*_ldl_solve(n, zero), f"return ({', '.join(f'a{i}' for i in range(n))},)"]
 
 
-def _point_acceleration(n: int, first: int, tag: str = "") -> list[str]:
-    """A point's J q̈ (J row by row from e{first}) for q̈ = a{i}{tag}."""
-    return [" + ".join(f"e{first + r * n + i} * a{i}{tag}" for i in range(n)) for r in range(2)]
+def _point_acceleration(n: int, first: int, tag: str = "", bias: bool = False) -> list[str]:
+    """A point's J q̈ (J row by row from e{first}) for q̈ = a{i}{tag}; with
+    ``bias``, J q̈ + J̇ q̇ (J̇ q̇ the two expressions after J)."""
+    rows = [" + ".join(f"e{first + r * n + i} * a{i}{tag}" for i in range(n)) for r in range(2)]
+    return [f"e{first + 2 * n + r} + {row}" for r, row in enumerate(rows)] if bias else rows
 
 
 def _motion_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
     """:func:`_ldl_solve`, then a point's J q̈ + J̇ q̇ from the next
     expressions (J q̇, J row by row, J̇ q̇), returning (q̈, J q̇, J q̈ + J̇ q̇)."""
     e = n * (n + 1) // 2 + n  # past M's lower triangle and the right-hand side
-    jqdd = _point_acceleration(n, e + 2)
-    acc = [f"e{e + 2 + 2 * n + r} + {jqdd[r]}" for r in range(2)]
+    acc = _point_acceleration(n, e + 2, bias=True)
     qdd = ", ".join(f"a{i}" for i in range(n))
     return [*_ldl_solve(n, zero), f"return ({qdd}, e{e}, e{e + 1}, {acc[0]}, {acc[1]},)"]
 
@@ -311,9 +312,7 @@ def _affine_tail(n: int, k: int, zero: frozenset[tuple[int, int]], point: bool) 
     first = e + n + k * n  # the point's J, then J̇ q̇
     values = [f"a{i}" for i in range(n)]
     if point:
-        values += [
-            f"e{first + 2 * n + r} + {t}" for r, t in enumerate(_point_acceleration(n, first))
-        ]
+        values += _point_acceleration(n, first, bias=True)
     for j in range(k):
         values += [f"a{i}_{j}" for i in range(n)]
         if point:
