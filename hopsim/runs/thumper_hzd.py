@@ -30,7 +30,6 @@ stored orbit's record: ``speed``, ``T``, ``clearance``, ``max_abs_u_LA``,
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -66,14 +65,10 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
         ):
             raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1), "
                                  f"optionally saturate; got {r}")  # fmt: skip
-    R = options.get("R", [1.0, 1.0, 1.0])
-    if not (
-        isinstance(R, list)
-        and len(R) == 3
-        and all(isinstance(r, int | float) and math.isfinite(r) and r > 0 for r in R)
-    ):
-        raise ParameterError(f"{where}: R is three positive weights of the outer loop's dlqr "
-                             f"on (beta_Tor, beta_mLS, beta_f), got {R!r}")  # fmt: skip
+    try:
+        rec.outer_weights(options.get("R", [1.0, 1.0, 1.0]))
+    except ParameterError as err:
+        raise ParameterError(f"{where}: {err}") from None
     if options.get("orbit", orbit.NAME) not in rec.ORBITS:
         raise ParameterError(f"{where}: orbit must be one of {rec.ORBITS}, "
                              f"got {options['orbit']!r}")  # fmt: skip
@@ -112,7 +107,7 @@ def run(
     opt = scenario.options
     name = opt.get("orbit", orbit.NAME)
     log.info("the orbit %s and its outer loop (dlqr on the linearised map)", name)
-    R = tuple(float(r) for r in opt.get("R", (1.0, 1.0, 1.0)))
+    R = rec.outer_weights(opt.get("R", [1.0, 1.0, 1.0]))
     nom = rec.nominal(name, R=R)
     mult = rec.multiplier_metrics(nom)
     metrics: dict[str, float] = {**orbit_metrics(nom.record), **{f"multipliers::{k}": v

@@ -112,23 +112,30 @@ class Nominal:
 ORBITS = (orbit.NAME, "thumper-continuation")  # the orbits of data/ a run can start on
 
 
+def outer_weights(R: Any) -> tuple[float, float, float]:
+    """``R`` as the three dlqr weights on (β_s,Tor, β_s,mLS, β_f), each a
+    finite positive number; a ParameterError says what to change."""
+    ok = isinstance(R, list | tuple) and len(R) == 3
+    if not (ok and all(isinstance(r, int | float) and math.isfinite(r) and r > 0 for r in R)):
+        raise ParameterError(
+            f"thumper: R is three positive weights on (beta_Tor, beta_mLS, beta_f), got {R!r}"
+        )
+    return float(R[0]), float(R[1]), float(R[2])
+
+
 def nominal(name: str = orbit.NAME, R: tuple[float, float, float] | None = None) -> Nominal:
     """The orbit ``name`` of :data:`ORBITS` (default the stored one,
     ``thumper-nominal.json``), its x_f⁻ from one stride and its outer loop
     (Q = I; R = diag(``R``) on (β_s,Tor, β_s,mLS, β_f), default I)."""
     if name not in ORBITS:
         raise ParameterError(f"thumper: no orbit {name!r}; stored: {ORBITS}")
-    if R is not None and (len(R) != 3 or not all(math.isfinite(r) and r > 0.0 for r in R)):
-        raise ParameterError(
-            f"thumper: R is three positive weights on (beta_Tor, beta_mLS, beta_f), got {R}"
-        )
     record = json.loads((orbit.DATA / f"{name}.json").read_text())
     values = record["values"]
     x_bar = np.array([values[c] for c in orbit.SECTION])
     fixed = close_loop(Thumper(), CompliantHZD(**orbit.controller_values(values)))
     tr = _run(fixed, x_bar, 1, 0.0)
     x_minus = np.asarray(tr.events[-1].y_before[: len(Thumper().state_names)], dtype=float)
-    weights = None if R is None else np.diag(np.asarray(R, dtype=float))
+    weights = None if R is None else np.diag(outer_weights(R))
     outer = design_outer_loop(values, x_bar, R=weights, rtol=RTOL, atol=ATOL)
     return Nominal(record, x_bar, x_minus, fixed, outer)
 
