@@ -28,15 +28,17 @@ beyond its limit. The runs disable the stop's release and the friction
 cone as ends of a run, as the orbit design does (the stand-in orbit leaves
 both: :mod:`.thumper_orbit`); the contact guard stays on.
 
-**Lift-off before the stop** (P_NOTES H9: in P's Fig. 6.14 lift-off
-sometimes comes with θ_B ≠ 0, F^N reaching 0 before the spring its stop):
-our model has no flight with the spring off its stop, so F^N reaching 0 in
-stance ends the run (``contact_lost``; the runs from 0.66 and 0.8 of (6.81)
-on the fast orbit with saturated motors end so in a later stance), as does
-a stop that would have to pull in flight (``stop_releases``, disabled here
-as in the orbit design). Such a flight needs the full 6-DOF dynamics (the
-spring free) between the two, and the touchdown from it counted as a
-touchdown by the sections.
+**Lift-off before the stop** (P §6.7 on Fig. 6.14: lift-off occurs when
+either the spring deflection or F^N becomes zero, and "when liftoff occurs
+with the spring compressed, the corresponding elastic energy is dissipated
+into heat in the actuator", the flight then starting on the stop): our
+model has no such transition, so F^N reaching 0 in stance ends the run
+(``contact_lost``; the runs from 0.66 and 0.8 of (6.81) on the fast orbit
+with saturated motors end so in a later stance). P's rule would be a second
+lift-off guard in stance, at F^N = 0, whose reset puts the motor on the
+spring's stop (q_mLS = μ q_LS, the spring's energy lost) before the
+hard-stop impact. A stop that would have to pull in flight
+(``stop_releases``) stays disabled here, as in the orbit design.
 
 **Saturated motors** (``saturate``, our extension; P's law does not
 saturate): u_LA held at its limit with u_LS keeping the motor output's
