@@ -137,6 +137,36 @@ def test_stopper_impact_5_77_5_87(model, p):
     assert kinetic(q, qd_plus, p) <= kinetic(q, qd, p) + 1e-12
 
 
+def test_unloaded_liftoff_puts_the_motor_on_the_stop(model, p):
+    """Lift-off at F^N = 0 with the spring compressed (P §6.7): the motor
+    moves onto the stop, q_mLS⁺ = μ q_LS (θ_B⁺ = 0 exactly) with every other
+    coordinate kept (the toe where it was), then the hard-stop impact of
+    (5.77)–(5.87) on the rates; the energy lost is the spring's potential
+    energy plus the impact's kinetic-energy loss, and the record slots hold
+    F_stopper↑ and the toe's vertical rate as at the stop."""
+    q, qd = random_state(model, p)
+    q[dyn.Q_MLS] = model.mu * q[dyn.Q_LS] + 1.0  # θ_B = −μ2: the spring compressed
+    y = np.concatenate([q, qd, np.zeros(4)])
+    out = np.empty_like(y)
+    dyn.reset(dyn.UNLOADED, 0.0, y, p, out)
+    q_plus, qd_plus = out[:N], out[N : 2 * N]
+    assert dyn.spring_deflection(q_plus, p) == 0.0
+    assert q_plus[dyn.Q_MLS] == model.mu * q[dyn.Q_LS]
+    others = [i for i in range(N) if i != dyn.Q_MLS]
+    np.testing.assert_array_equal(q_plus[others], q[others])
+    np.testing.assert_array_equal(eqs.toe_position(q_plus, p), eqs.toe_position(q, p))
+    expected, f_stop = dyn.stopper_impact(q_plus, qd, p)
+    np.testing.assert_array_equal(qd_plus, expected)
+    assert out[dyn.CHK_B] == f_stop
+    assert out[dyn.CHK_TOE] == pytest.approx(eqs.toe_velocity(q_plus, qd_plus, p)[1], abs=1e-15)
+    spring = eqs.energy_spring(q, qd, p)
+    assert spring > 0.0 and eqs.energy_spring(q_plus, qd_plus, p) == 0.0
+    lost = sum(dyn.energy_parts(y, p)) - sum(dyn.energy_parts(out, p))
+    impact_loss = kinetic(q, qd, p) - kinetic(q_plus, qd_plus, p)
+    assert impact_loss >= -1e-12
+    assert lost == pytest.approx(spring + impact_loss, rel=1e-12, abs=1e-12)
+
+
 def test_flight_angular_momentum_is_conserved_for_any_torques(model, p):
     """∂L_f/∂q̇_Tor (angular momentum about the COM) is constant in flight for
     any inputs (P_NOTES G4); the spring stays at its stop."""

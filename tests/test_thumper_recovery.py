@@ -13,6 +13,7 @@ import pytest
 from hopsim.hybrid.outcomes import Status
 from hopsim.models.generated import thumper_eqs as eqs
 from hopsim.models.thumper import Thumper
+from hopsim.models.thumper import dynamics as dyn
 from hopsim.params import ParameterError
 from hopsim.runs.thumper_hzd import check
 from hopsim.studies import thumper_recovery as rec
@@ -62,12 +63,45 @@ def test_the_outer_loop_rejects_half_of_6_81_and_beta_fixed_does_not(nom):
     assert "Remark 5.5" in fixed.traj.outcome.reason
 
 
-def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limits():
+@pytest.fixture(scope="module")
+def fast():
+    return rec.nominal("thumper-continuation")
+
+
+def test_unloaded_liftoffs_start_flights_on_the_stop(fast):
+    """P §6.7's lift-off at F^N = 0 with the spring compressed: on the fast
+    orbit, 0.66 of (6.81) with saturated motors (R = I) unloads the leg in
+    two stances. At each, F^N is zero (to the event's location) with θ_B <
+    0 just before, and the flight starts on the stop (θ_B = 0 = θ̇_B) in the
+    controller's flight phase with its outputs and their rates zero; the
+    run goes on to later strides."""
+    from hopsim.control.compliant_hzd import outputs as out
+
+    run = rec.recover(fast, True, 12, delta={k: 0.66 * v for k, v in rec.PERTURBATION.items()},
+                      saturate=True)  # fmt: skip
+    tr, loop = run.traj, fast.loop(True, True)
+    p = Thumper().pack()
+    unloaded = [e for e in tr.events if e.guard == "unloaded"]
+    assert len(unloaded) == 2
+    obs, stance = tr.observables, tr.mode == dyn.STANCE
+    for e in unloaded:
+        assert dyn.spring_deflection(e.y_before[:6], p) < -1e-5
+        assert abs(dyn.spring_deflection(e.y_after[:6], p)) < 1e-14  # μ1 q_LS − μ2 (μ q_LS)
+        assert abs(dyn.spring_deflection(e.y_after[6:12], p)) < 1e-12
+        last = np.flatnonzero(stance & (tr.t <= e.t))[-1]
+        assert tr.t[last] == e.t and abs(obs["F_N"][last]) < rec.F_N_ROUNDING
+        z = np.concatenate([loop.pack(), e.z_after])
+        o, r, _, _ = out.outputs(dyn.FLIGHT, e.y_after[:6], e.y_after[6:12], z, loop.layout)
+        assert np.max(np.abs(o)) <= 1e-8 and np.max(np.abs(r)) <= 1e-8
+    assert any(e.guard == "touchdown" and e.t > unloaded[-1].t for e in tr.events)
+    assert run.metrics["min_F_N"] >= -rec.F_N_ROUNDING
+
+
+def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limits(fast):
     """On the fast orbit, half of (6.81) with the outer loop needs 81 N m of
     u_LA (limit 32.781); with the motors saturated the same run converges
     too (within 1 % after a finite number of strides) with u_LA held at its
     limit on some samples and never beyond, and F^N > 0 throughout."""
-    fast = rec.nominal("thumper-continuation")
     limits = Thumper().params
     plain = rec.recover(fast, True, 30, delta=HALF).metrics
     assert plain["max_abs_u_LA"] > 2.0 * limits.u_LA_max and plain["at_limit_fraction"] > 0.0
@@ -79,7 +113,7 @@ def test_saturated_motors_reject_half_of_6_81_on_the_fast_orbit_within_the_limit
     assert 0.0 < m["at_limit_fraction"] < 0.05
 
 
-def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy():
+def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy(fast):
     """thumper-fast-recovery: on the fast orbit, the outer loop designed with
     R = diag(1e5, 20, 1e5) (β_s,Tor and β_f all but fixed) and the motors
     saturated: from the whole of (6.81) both errors are within 1 % after a
@@ -92,7 +126,7 @@ def test_the_whole_of_6_81_is_rejected_with_the_outer_loop_on_the_energy():
     assert m["min_F_N"] > 0.0
     assert m["max_abs_u_LA"] <= limits.u_LA_max and m["max_abs_u_LS"] <= limits.u_LS_max
     assert max(energy.outer.multipliers) < 1.0 and sum(energy.outer.multipliers < rec.ZERO) >= 1
-    plain = rec.recover(rec.nominal("thumper-continuation"), True, 30, saturate=True)
+    plain = rec.recover(fast, True, 30, saturate=True)
     assert not rec.rejected(plain, within_limits=True)
 
 

@@ -165,7 +165,7 @@ SET_FRACTION = 0.7  # (6.71)
 N_SAMPLES = 81  # samples of a stride the constraints read (--samples)
 # guards the design checks as constraints (or, the stop's release, leaves
 # open: the stored orbit's stop pulls in flight), not as ends of a stride
-DISABLE = ("stop_releases", "contact_lost", "friction_cone")
+DISABLE = ("stop_releases", "unloaded", "friction_cone")
 
 
 def controller_values(values: dict[str, float]) -> dict[str, float]:

@@ -26,19 +26,22 @@ the motor torques over the whole run; the torso pitch peak to peak
 (Fig. 6.14, P about 10°) and the fraction of samples with a motor at or
 beyond its limit. The runs disable the stop's release and the friction
 cone as ends of a run, as the orbit design does (the stand-in orbit leaves
-both: :mod:`.thumper_orbit`); the contact guard stays on.
+both: :mod:`.thumper_orbit`); F^N reaching 0 is a lift-off
+(below).
 
 **Lift-off before the stop** (P §6.7 on Fig. 6.14: lift-off occurs when
 either the spring deflection or F^N becomes zero, and "when liftoff occurs
 with the spring compressed, the corresponding elastic energy is dissipated
-into heat in the actuator", the flight then starting on the stop): our
-model has no such transition, so F^N reaching 0 in stance ends the run
-(``contact_lost``; the runs from 0.66 and 0.8 of (6.81) on the fast orbit
-with saturated motors end so in a later stance). P's rule would be a second
-lift-off guard in stance, at F^N = 0, whose reset puts the motor on the
-spring's stop (q_mLS = μ q_LS, the spring's energy lost) before the
-hard-stop impact. A stop that would have to pull in flight
-(``stop_releases``) stays disabled here, as in the orbit design.
+into heat in the actuator", the flight then starting on the stop): the
+model's ``unloaded`` lift-off (:mod:`hopsim.models.thumper.dynamics`), so
+F^N reaching 0 in stance starts a flight instead of ending the run. Its
+last stance sample has F^N = 0 to within the event location's rounding
+(a few 1e-12 N): :data:`F_N_ROUNDING`. On the fast orbit with R = I and
+saturated motors, the runs from 0.66 and 0.8 of (6.81), which ended as
+contact lost without it, lift off so (twice, with θ_B down to −4.5e-3 rad,
+and once) and then end at a touchdown whose impulse leaves the friction
+cone. A stop that would have to pull in flight (``stop_releases``) stays
+disabled here, as in the orbit design.
 
 **Saturated motors** (``saturate``, our extension; P's law does not
 saturate): u_LA held at its limit with u_LS keeping the motor output's
@@ -82,6 +85,7 @@ PERTURBATION = {  # (6.81), on x_f⁻
 }  # fmt: skip
 DISABLE = ("stop_releases", "friction_cone")  # checked as values, not ends of a run
 CONVERGED = 0.01  # 1 % of the error at the perturbed touchdown
+F_N_ROUNDING = 1e-9  # N: F^N at an unloaded lift-off, zero up to the event's location
 CONE_EDGE = 0.05  # P Fig. 6.15's "very start and end" of a stance: our reading, 5 % of it
 ZERO = 1e-3  # |λ| below it counts as zero (central differences leave ~1e-4)
 RTOL, ATOL = 1e-10, 1e-11
@@ -281,14 +285,15 @@ def multiplier_metrics(nom: Nominal) -> dict[str, float]:
 
 
 def rejected(run: Recovery, within_limits: bool = False) -> bool:
-    """The run completed its strides, F^N ≥ 0 on every stance sample and both
-    touchdown errors converged; with ``within_limits``, also both motor
-    torques stayed within their limits (P §6.6) throughout. (The contact
-    guard ends a run where F^N crosses zero in stance, not one whose stance
-    starts with the leg pulling: the samples just after each touchdown
-    catch that.)"""
+    """The run completed its strides, F^N ≥ 0 on every stance sample (to
+    :data:`F_N_ROUNDING`) and both touchdown errors converged; with
+    ``within_limits``, also both motor torques stayed within their limits
+    (P §6.6) throughout. (F^N crossing zero in stance is a lift-off, not one
+    whose stance starts with the leg pulling: the samples just after each
+    touchdown catch that.)"""
     m = run.metrics
-    if not (bool(m["completed"]) and math.isfinite(m["strides"]) and m["min_F_N"] >= 0.0):
+    pushes = m["min_F_N"] >= -F_N_ROUNDING
+    if not (bool(m["completed"]) and math.isfinite(m["strides"]) and pushes):
         return False
     limits = Thumper().params
     return not within_limits or (

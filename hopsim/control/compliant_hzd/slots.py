@@ -48,7 +48,7 @@ LAYOUT = Layout(
     reads=(*COORDS, *RATES),
     plant_params=("u_LA_max", "u_LS_max"),
     phases=("flight", "stance"),
-    guards=("touchdown", "stopper", "max_compression", "injection_end"),
+    guards=("touchdown", "stopper", "unloaded", "max_compression", "injection_end"),
     params=(
         "alpha_Tor2",
         "alpha_Tor3",

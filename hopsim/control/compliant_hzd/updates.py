@@ -2,7 +2,9 @@
 Poulakakis (2009) §6.3.1 and §6.5.1.
 
 Guards (6.32): f → sc at p_toe^v = 0 and sd → f at θ_B = 0 are Thumper's
-(``touchdown``, ``stopper``, with the resets Δ_f→s, Δ_s→f of (6.33)); the
+(``touchdown``, ``stopper``, with the resets Δ_f→s, Δ_s→f of (6.33)), and
+so is P §6.7's second lift-off, at F^N = 0 with the spring compressed
+(``unloaded``, the same lift-off update); the
 stance subphases are the controller's own guards (identity resets (6.33)):
 sc → si at θ̇_B = 0 (maximum compression) and si → sd at θ = β_s,set, each
 live only in its subphase κ (a constant −1 elsewhere, so it cannot fire).
@@ -157,5 +159,5 @@ def update(k, t, y, p, at):
         p[at[Z.theta_mLS_min]] = leg_angle(q)
     elif k == at[G.injection_end]:
         p[at[Z.kappa]] = SD
-    elif k == at[G.stopper]:
+    elif k == at[G.stopper] or k == at[G.unloaded]:
         liftoff_update(y, p, at)

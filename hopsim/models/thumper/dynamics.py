@@ -32,7 +32,13 @@ Impacts (rigid, inelastic; the same block system with b = (M q̇⁻, 0)):
 * touchdown (5.62)–(5.76): the toe comes to rest, the spring free; the impulse
   on the toe is F↑ = m (v_cm⁺ − v_cm⁻) (5.73);
 * hard stop (5.77)–(5.87) at θ_B = 0 in stance: E_f q̇⁺ = 0, v_cm unchanged
-  (5.87), impulse F_stopper↑ = −E_f q̇⁻/ν (5.85)–(5.86).
+  (5.87), impulse F_stopper↑ = −E_f q̇⁻/ν (5.85)–(5.86);
+* lift-off with the spring compressed, at F^N = 0 (P §6.7, on Fig. 6.14:
+  stance ends when "either the spring deflection becomes zero or the vertical
+  component of the ground reaction force becomes zero", the elastic energy
+  "dissipated into heat in the actuator"): the motor put on the stop, q_mLS
+  := μ q_LS (the toe stays where it is: only the motor side moves), then the
+  hard-stop impact, so flight starts on the stop as (5.16) requires.
 
 Their validity checks (Remarks 5.5, 5.6; and THUMPER.md's θ̇_B⁺ ≤ 0) are kept
 in four record slots of the state, read by start-violation guards of the phase
@@ -312,7 +318,7 @@ def ground_reaction(y, p, u):
     IMPULSE_PULLS,
     IMPULSE_SLIPS,
     IMPACT_EXTENDS,
-    CONTACT_LOST,
+    UNLOADED,
     FRICTION_CONE,
     STOP_HOLDS,
 ) = range(16)
@@ -355,7 +361,7 @@ def actuated_guard(k, t, y, p, u):
     if k == STOP_HOLDS:  # the unilateral stop can only push: λ ≥ 0 (5.16) holds
         return phase_motion(FLIGHT, q, qd, p, u)[6] + STOP_MARGIN
     f_t, f_n = ground_reaction(y, p, u)
-    if k == CONTACT_LOST:  # (5.58)
+    if k == UNLOADED:  # (5.58): lift-off at F^N = 0 (P §6.7)
         return f_n
     return p[P_MU_S] * f_n - abs(f_t)  # FRICTION_CONE, (5.59)
 
@@ -370,7 +376,10 @@ def guard(k, t, y, p):
 def reset(k, t, y, p, out):
     """Touchdown: Δ_f→s, recording (F↑T, F↑N) and −θ̇_B⁺. Hard stop: the
     stopper impact, q_mLS := μ q_LS (θ_B = 0 exactly), recording F_stopper↑
-    and ṗ_toe^v⁺."""
+    and ṗ_toe^v⁺. Unloaded (F^N = 0 with the spring compressed, P §6.7): the
+    same reset, whose q_mLS := μ q_LS now moves the motor onto the stop (the
+    spring's potential energy lost, "dissipated into heat in the actuator")
+    before the stopper impact; its checks are those of Remark 5.6."""
     out[:] = y
     q, qd = split(y)
     if k == TOUCHDOWN:
@@ -379,7 +388,7 @@ def reset(k, t, y, p, out):
         out[CHK_T], out[CHK_N] = lam[0], lam[1]
         out[CHK_B] = -spring_deflection(qd_plus, p)  # −θ̇_B⁺ (θ_B is linear in q)
         out[CHK_TOE] = 0.0
-    elif k == STOPPER:
+    elif k in (STOPPER, UNLOADED):
         qd_plus, f_stop = stopper_impact(q, qd, p)
         out[Q_MLS] = p[P_MU1] / p[P_MU2] * q[Q_LS]
         out[N_Q : 2 * N_Q] = qd_plus

@@ -66,7 +66,15 @@ _GUARDS = (  # order = the indices of dynamics.actuated_guard
         Status.FELL,
         "touchdown impact would extend the spring past its stop",
     ),
-    Guard.contact_lost(),
+    Guard(
+        "unloaded",
+        "stance",
+        -1,
+        "flight",
+        kind="liftoff",
+        description="F^N reaches 0 with the spring compressed: lift-off, the spring's "
+        "energy dissipated in the actuator (P §6.7)",
+    ),
     Guard.friction_cone(),
     Guard.fall(
         "stop_releases",
@@ -79,7 +87,7 @@ _GUARDS = (  # order = the indices of dynamics.actuated_guard
 
 # the guards whose values depend on the inputs u: the stop's torque in flight,
 # the ground force in stance (a closed loop evaluates its law for these alone)
-INPUT_GUARDS = ("stop_releases", "contact_lost", "friction_cone")
+INPUT_GUARDS = ("stop_releases", "unloaded", "friction_cone")
 GUARDS = tuple(replace(g, uses_input=g.name in INPUT_GUARDS) for g in _GUARDS)
 SYSTEM = HybridSystem(
     name="thumper",
