@@ -14,6 +14,7 @@ import pytest
 
 from hopsim import ParameterError
 from hopsim.control import close_loop
+from hopsim.hybrid.outcomes import Status
 from hopsim.scenarios import load
 from hopsim.studies import aslip_transients as at
 
@@ -34,12 +35,12 @@ def rtm_nominal():
 
 def test_a_tiny_perturbation_stays_on_the_orbit(rtm_nominal):
     """The run starts on the stored orbit's lift-off point: with δẋ = 1e-9
-    every lift-off is x̄ to 1e-7 and the work is the orbit's own (u1ᵃ ≈ 2 N)."""
+    every lift-off is x̄ to 1e-7 and the actuator's force is the orbit's own
+    (u1ᵃ ≈ 2 N)."""
     rec = at.recover(rtm_nominal, {"xd_cm": 1e-9}, 2)
     assert rec.traj.outcome.ok and rec.x.shape == (3, 5)
     assert np.max(np.abs(rec.x - rtm_nominal.x_bar)) < 1e-7
     assert rec.metrics["peak_abs_u1a"] < 6.0
-    assert abs(rec.metrics["W1_net"]) <= rec.metrics["W1_abs"]
 
 
 def test_saturation_keeps_the_normal_force_and_is_off_where_not_needed(rtm_nominal):
@@ -100,11 +101,30 @@ def test_kind_refuses_unknown_options():
         resolve(m, "d")
 
 
+def test_a_first_touchdown_that_pulls_ends_the_run_and_leaves_no_work():
+    """From δθ = −3° SLIP embedding's first touchdown starts its stance with
+    F^N < 0 (−4.3 N): the contact guard ends the run there, at the stance's
+    start, as contact lost; a run that does not reject its perturbation has
+    no work to reject it (NaN). From −1.5° the touchdown pushes and the
+    perturbation is rejected."""
+    se = at.nominal("slip-embedding")
+    rec = at.recover(se, {"theta": math.radians(-3.0)}, 4)
+    tr = rec.traj
+    assert tr.outcome.status == Status.CONTACT_LOST and "start of stance" in tr.outcome.reason
+    (td,) = tr.events_of("touchdown")
+    assert tr.t_final == td.t and tr.mode[-1] == 1
+    assert tr.observables["F_N"][-1] == pytest.approx(-4.34, abs=0.01)
+    m = rec.metrics
+    assert m["rejected"] == 0.0 and all(math.isnan(m[w]) for w in ("W1_abs", "W2_net"))
+    ok = at.recover(se, {"theta": math.radians(-1.5)}, 4).metrics
+    assert ok["rejected"] == 1.0 and ok["min_F_N"] > 0.0 and math.isfinite(ok["W1_abs"])
+
+
 def test_figures_of_two_short_runs(rtm_nominal, tmp_path):
     from hopsim.viz.transients import save_transient_figures
 
     se = at.nominal("slip-embedding")
-    d = {"theta": math.radians(-3.0)}
+    d = {"theta": math.radians(-1.5)}
     runs = {"slip-embedding": at.recover(se, d, 2).traj, "rtm": at.recover(rtm_nominal, d, 2).traj}
     desired = {n: {"theta": math.pi / 2, "xd_cm": 2.4} for n in runs}
     paths = save_transient_figures(runs, desired, tmp_path, "x", "test", steps=2)

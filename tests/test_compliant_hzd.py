@@ -20,6 +20,7 @@ from hopsim.control import close_loop
 from hopsim.control.compliant_hzd import CompliantHZD, slots, updates
 from hopsim.control.compliant_hzd import outputs as out
 from hopsim.hybrid.outcomes import Status
+from hopsim.models.generated import thumper_eqs as eqs
 from hopsim.models.thumper import Thumper
 from hopsim.models.thumper import dynamics as dyn
 from hopsim.params import ParameterError
@@ -32,10 +33,13 @@ THETA_TD = -1.5 * math.pi - 0.3
 
 
 def design(**changes: float) -> dict[str, float]:
-    """A hand-set design (not a periodic orbit): upright torso, 0.5 rad of
-    motor travel injected, the toe brought 0.27 m ahead of the COM in flight."""
+    """A hand-set design (not a periodic orbit): the torso brought to −0.1 rad
+    (pitched back), 0.5 rad of motor travel injected, the toe brought 0.27 m
+    ahead of the COM in flight. (An upright torso's constraint pulls on the
+    ground just after the touchdown from :data:`START`, F^N = −12.5 N, which
+    ends the run as contact lost.)"""
     values = dict(
-        alpha_Tor2=0.0, alpha_Tor3=0.0, beta_Tor=0.0,
+        alpha_Tor2=-0.1, alpha_Tor3=-0.1, beta_Tor=-0.1,
         alpha_mLS_hold=HOLD, alpha_mLS3=HOLD + 0.5, beta_mLS=HOLD + 0.5,
         theta_min_bar=THETA_TD, theta_mLS_min_bar=THETA_TD + 0.2, set_range=0.25,
         alpha_f21=-0.2, alpha_f31=0.0, alpha_f41=0.27, alpha_f51=0.27, beta_f=0.27,
@@ -50,8 +54,13 @@ KAPPA = LOOP.discrete_names.index("kappa")
 N = len(PLANT.state_names)
 
 
+# an apex at 1 m/s, the toe 5 cm above the ground and 0.2 rad ahead of the hip
+START = PLANT.flight_state(-0.2, Q_LS, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0, 1.0, 0.0))
+START[dyn.Y_CM] = 0.05 - eqs.toe_position(START[: dyn.N_Q], PLANT.pack())[1]
+
+
 def _run(backend: str = "compiled", loop=LOOP):
-    y0 = loop.state(**PLANT.default_state())
+    y0 = loop.state(**dict(zip(PLANT.state_names, START, strict=True)))
     return simulate(loop, y0, t_end=2.0, stop_at="touchdown", stop_count=2, backend=backend,
                     dt_sample=1e-3, rtol=1e-10, atol=1e-11)  # fmt: skip
 
@@ -297,7 +306,7 @@ def test_outer_loop_lqr_on_the_linearised_map(stride):
     stride lifts off in sd). P_NOTES H7: with β fixed at least four
     multipliers vanish (rank ≤ 3 on our seven-coordinate section); β moves
     the same three lift-off numbers, so A − B K keeps them, and the LQR puts
-    the rest inside the unit circle (here A has a multiplier 1.9). The
+    the rest inside the unit circle (here A has a multiplier 3.0). The
     controller it returns applies that gain."""
     sec = LOOP.sections()["touchdown"]
     x0 = sec.reduce(LOOP.state_names, stride.events[0].y_after)

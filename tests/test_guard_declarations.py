@@ -97,7 +97,7 @@ def test_the_inputs_change_the_guards_declared_with_them():
     p = model.pack()
     flight = model.state()
     stance = model.stance_state((-0.3, -0.45, -0.45 * model.mu, 0.0), (1.0, 0.5, 2.0, 0.0))
-    for name, y in (("stop_releases", flight), ("contact_lost", stance), ("friction_cone", stance)):
+    for name, y in (("stop_releases", flight), ("unloaded", stance), ("friction_cone", stance)):
         k = model.system.guard_index(name)
         assert model.system.guards[k].uses_input
         values = {dyn.actuated_guard(k, 0.0, y, p, u) for u in ((0.0, 0.0), (5.0, -3.0))}

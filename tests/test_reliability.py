@@ -168,10 +168,12 @@ def test_dense_output_gone_non_finite_ends_the_run_finite(backend):
     dense output where the body-SLIP's field is NaN although the step's end is
     finite; the kernel logged an event at a NaN state and scipy's event search
     raised a bare ValueError. Both now end as non-finite with every returned
-    number finite."""
+    number finite. (The drawn start pulls on the ground, F^N < 0, so the
+    contact guard is off: it would end the run at its start.)"""
     m = BodySLIP(m=0.8679573313313609, J_c=0.001)
     y0 = np.array([0.0, 0.0, -0.18500703359904147, 0.0, 3.7849853996055565, 0.0, 0.23124, 0.0])
-    run = simulate(m, y0, phase="stance", t_end=1.0, rtol=0.5, atol=0.5, backend=backend)
+    run = simulate(m, y0, phase="stance", t_end=1.0, rtol=0.5, atol=0.5, backend=backend,
+                   disable=("contact_lost",))  # fmt: skip
     assert run.outcome.status in (Status.NON_FINITE, Status.STEP_FAILED)
     assert np.all(np.isfinite(run.y)) and np.all(np.isfinite(run.t))
     for e in run.events:

@@ -34,6 +34,7 @@ EXPLAINED_ROWS = {
     # our SLIP-embedding orbit leaves 5 N of F^N at lift-off (P's is not printed)
     "slip-embedding-vs-rtm-pitch": {"SLIP embedding rejects δθ = −6° (1 = yes)"},
     "table-4-2": {
+        "δθ = −3°: SLIP embedding rejects it (1 = yes)",  # our first touchdown pulls
         "δẋ = +0.9 m/s: SLIP embedding rejects it (1 = yes)",
         "δẋ = −1.4 m/s: the saturated RTM rejects it (1 = yes)",  # P's saturation not printed
     },

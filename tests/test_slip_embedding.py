@@ -28,6 +28,7 @@ from hopsim.analysis.stability import jacobian
 from hopsim.control import CONTROLLERS, close_loop
 from hopsim.control import slip_embedding as se
 from hopsim.control.slip_embedding import SLIPEmbedding
+from hopsim.hybrid.outcomes import Status
 from hopsim.models import aslip as a
 from hopsim.models import es_slip as es
 from hopsim.models.aslip import ASLIP
@@ -436,9 +437,10 @@ def test_enlarged_rule_rejects_larger_pitch_errors(target_gait):
     (4.75)–(4.76) enlarges the basin. A pitch error δθ at lift-off (P Fig. 4.6
     perturbs there): with (4.67)–(4.68) δθ = +0.2 and −0.1 rad fall within a
     few strides (the leg lands δθ off its angle); with (4.75)–(4.76) the same
-    errors, and ±0.3 rad, return to the gait. (On a 0.05 rad grid ours rejects
-    up to +0.10 / −0.05 rad with the first rule, beyond +0.40 / −0.30 with the
-    second.)"""
+    errors, and +0.3 and −0.25 rad, return to the gait. (On a 0.05 rad grid
+    ours rejects up to +0.10 / −0.05 rad with the first rule, beyond +0.40 /
+    to −0.25 with the second; from −0.3 rad the first touchdown would pull on
+    the ground: contact lost at the start of that stance.)"""
     fp, _, _, _ = target_gait
     x_star = np.array([*fp.x, math.pi / 2, 0.0])
     maps = {}
@@ -449,6 +451,8 @@ def test_enlarged_rule_rejects_larger_pitch_errors(target_gait):
         x = x_star + np.array([0.0, 0.0, 0.0, d_theta, 0.0])
         assert not _converges(maps[False], x, x_star)
         assert _converges(maps[True], x, x_star)
-    for d_theta in (0.3, -0.3, 0.05):
+    for d_theta in (0.3, -0.25, 0.05):
         assert _converges(maps[True], x_star + np.array([0, 0, 0, d_theta, 0]), x_star)
+    first = maps[True](x_star + np.array([0, 0, 0, -0.3, 0]))
+    assert first.outcome.status == Status.CONTACT_LOST  # at the touchdown, t = 0.245 s
     assert _converges(maps[False], x_star + np.array([0, 0, 0, 0.05, 0]), x_star)

@@ -150,8 +150,8 @@ def test_unloaded_liftoff_puts_the_motor_on_the_stop(model, p):
     out = np.empty_like(y)
     dyn.reset(dyn.UNLOADED, 0.0, y, p, out)
     q_plus, qd_plus = out[:N], out[N : 2 * N]
-    assert dyn.spring_deflection(q_plus, p) == 0.0
     assert q_plus[dyn.Q_MLS] == model.mu * q[dyn.Q_LS]
+    assert abs(dyn.spring_deflection(q_plus, p)) < 1e-14  # μ1 q_LS − μ2 (μ q_LS)
     others = [i for i in range(N) if i != dyn.Q_MLS]
     np.testing.assert_array_equal(q_plus[others], q[others])
     np.testing.assert_array_equal(eqs.toe_position(q_plus, p), eqs.toe_position(q, p))
@@ -160,7 +160,7 @@ def test_unloaded_liftoff_puts_the_motor_on_the_stop(model, p):
     assert out[dyn.CHK_B] == f_stop
     assert out[dyn.CHK_TOE] == pytest.approx(eqs.toe_velocity(q_plus, qd_plus, p)[1], abs=1e-15)
     spring = eqs.energy_spring(q, qd, p)
-    assert spring > 0.0 and eqs.energy_spring(q_plus, qd_plus, p) == 0.0
+    assert spring > 0.0 and eqs.energy_spring(q_plus, qd_plus, p) < 1e-20
     lost = sum(dyn.energy_parts(y, p)) - sum(dyn.energy_parts(out, p))
     impact_loss = kinetic(q, qd, p) - kinetic(q_plus, qd_plus, p)
     assert impact_loss >= -1e-12

@@ -127,9 +127,11 @@ class Guard:
     @classmethod
     def contact_lost(cls, phase: str = "stance") -> Guard:
         """The terminal guard on the normal ground force: below 0 the leg would
-        pull on the ground (the run ends as contact lost; scenarios may disable it)."""
+        pull on the ground (the run ends as contact lost; scenarios may disable
+        it), whether it crosses 0 in stance or is already below 0 as the
+        stance starts (the leg pulling from the touchdown on)."""
         return cls("contact_lost", phase, -1, None, kind="contact_lost",
-                   outcome=Status.CONTACT_LOST,
+                   outcome=Status.CONTACT_LOST, start_violation=Status.CONTACT_LOST,
                    description="normal ground force below 0")  # fmt: skip
 
     @classmethod

@@ -28,12 +28,14 @@ say): W1 = ∫ u1ᵃ l̇ dt (the leg actuator beside the spring, (4.79)),
 W2 = ∫ u2 φ̇ dt (the hip torque on the leg angle relative to the torso),
 net and ∫ |·| dt, over the strides until the ``perturbed`` reading converges
 ("the work required to reject" the perturbation; the nominal orbit's own
-hip work, about 5 J per stride absolute, is in it). Peaks (u1ᵃ, u2)^max:
+hip work, about 5 J per stride absolute, is in it; NaN for a run that does
+not converge). Peaks (u1ᵃ, u2)^max:
 max |·| over the whole run. ``min_F_N``: the smallest normal ground force
-in stance (the engine's contact guard fires when F^N crosses 0 during a
-stance, not when a controller's force jump makes it negative from the
-touchdown instant on, so a run that pulls from touchdown completes; this
-column shows it).
+in stance. The contact guard ends a run where F^N crosses 0 in stance and
+where a stance starts with F^N < 0 (the controller's first forces pull the
+leg off the ground); the unsaturated RTM (``rtm-unsaturated``) runs with it
+off, the ground allowed to pull, as the what-if beside the saturated one
+(its ``min_F_N`` says how hard it pulls).
 
 **Rejected**: the run completes its strides and the ``perturbed`` reading
 converges within them.
@@ -61,8 +63,11 @@ CONTROLLERS = {
     "slip-embedding": "SLIP embedding, touchdown rule (4.75)–(4.76)",
     "slip-embedding-touchdown": "SLIP embedding, touchdown rule (4.67)–(4.68)",
     "rtm": "rigid target model + LQR, u1 raised to keep F^N ≥ 1 N (our saturation)",
-    "rtm-unsaturated": "rigid target model + LQR, no saturation",
+    "rtm-unsaturated": "rigid target model + LQR, no saturation, the ground allowed to pull",
 }
+# guards a controller's runs do not watch: the unsaturated RTM pulls on the
+# ground from its touchdowns on (P §4.6.3), which the contact guard would end
+DISABLE = {"rtm-unsaturated": ("contact_lost",)}
 
 
 @dataclass(frozen=True)
@@ -74,6 +79,7 @@ class Nominal:
     loop: Any
     section: Any
     x_bar: np.ndarray
+    disable: tuple[str, ...] = ()
 
 
 def nominal(name: str) -> Nominal:
@@ -92,7 +98,7 @@ def nominal(name: str) -> Nominal:
             ctrl = type(loop.controller)(**{**loop.controller.params, "saturate": 1.0})
             loop = close_loop(loop.plant, ctrl)
         sec = rtm_liftoff(loop.plant)
-    return Nominal(name, loop, sec, np.array([v[c] for c in sec.coords]))
+    return Nominal(name, loop, sec, np.array([v[c] for c in sec.coords]), DISABLE.get(name, ()))
 
 
 @dataclass
@@ -121,7 +127,7 @@ def recover(nom: Nominal, delta: dict[str, float], strides: int, dt_sample: floa
         x0[sec.index(c)] += float(d)
     y0, z0 = lift_at_event(loop, sec, x0)
     traj = simulate(loop, y0, z0=z0, phase="flight", stop_at=sec.guard, stop_count=strides,
-                    dt_sample=dt_sample, check_start=False)  # fmt: skip
+                    dt_sample=dt_sample, check_start=False, disable=nom.disable)  # fmt: skip
     names = loop.state_names
     points = [x0]
     for e in traj.events_of(sec.guard):
@@ -177,6 +183,8 @@ def measure(rec: Recovery, strides: int, tol: float = TOL) -> dict[str, float]:
                  }  # fmt: skip
         works = {"W1_net": work(p1, False), "W2_net": work(p2, False),
                  "W1_abs": work(p1, True), "W2_abs": work(p2, True)}  # fmt: skip
+        if not math.isfinite(n_perturbed):  # the work to reject: none without rejecting
+            works = dict.fromkeys(works, math.nan)
     else:
         peaks = dict.fromkeys(("peak_abs_u1a", "peak_u1", "peak_abs_u2", "min_F_N"), math.nan)
         works = dict.fromkeys(("W1_net", "W2_net", "W1_abs", "W2_abs"), math.nan)

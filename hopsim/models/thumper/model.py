@@ -72,8 +72,9 @@ _GUARDS = (  # order = the indices of dynamics.actuated_guard
         -1,
         "flight",
         kind="liftoff",
-        description="F^N reaches 0 with the spring compressed: lift-off, the spring's "
-        "energy dissipated in the actuator (P §6.7)",
+        start_violation=Status.CONTACT_LOST,
+        description="F^N = 0: lift-off with the spring compressed, its energy lost in the "
+        "actuator (P §6.7); F^N below 0 as a stance starts: the leg would pull",
     ),
     Guard.friction_cone(),
     Guard.fall(
