@@ -97,8 +97,10 @@ def python_cost(model: SLIP, section_map, p: np.ndarray, maps: int, n_batch: int
     Y = np.array([rmap.lift(x) for x in X])
     rmap.batch(X[:2])  # compile outside the timing
 
-    def raw(y):
-        return section_map(y, 0, p, 60.0, RTOL, ATOL)  # the bare compiled call, no copy of p
+    bare, stop, enabled = section_map.compiled, section_map.stop, section_map.enabled
+
+    def raw(y):  # the bare compiled call, no copy of p
+        return bare(y, 0, p, 60.0, RTOL, ATOL, stop, enabled)
 
     t_raw, t_call = interleaved_medians((lambda i: raw(Y[i]), lambda i: rmap(X[i])), range(maps))
     t_loop, t_batch = best_per_point((lambda: [raw(y) for y in Y], lambda: rmap.batch(X)), n_batch)
@@ -138,8 +140,10 @@ def main() -> None:
     section_map = build_section_map(model.system, "apex", disable=("bottom",))
     section_map(states[0], 0, p, 60.0, RTOL, ATOL)  # compile outside the timing
 
-    def compiled(y):
-        return section_map(y, 0, p, 60.0, RTOL, ATOL)[3]
+    def compiled(y):  # the bare compiled call
+        return section_map.compiled(
+            y, 0, p, 60.0, RTOL, ATOL, section_map.stop, section_map.enabled
+        )[3]
 
     def via_simulate(y, backend):
         tr = simulate(

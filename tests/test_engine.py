@@ -566,18 +566,19 @@ def test_bad_backend_raises(ball_cls):
 
 
 def test_a_replaced_system_compiles_its_own_kernel():
-    """dataclasses.replace() of a system (here: the monopod with its flight
-    integrated instead of in closed form) must not reuse the original's kernel."""
+    """dataclasses.replace() of a system (here: the pitching SLIP with its
+    flight integrated instead of in closed form) must not reuse the
+    original's kernel."""
     import dataclasses
 
     from hopsim.hybrid.compiled import build_kernel, build_section_map
-    from hopsim.models.monopod import STANCE, SYSTEM, Monopod
 
+    model = PitchingSLIP()
+    SYSTEM = model.system
     phases = tuple(dataclasses.replace(ph, closed_form=False) for ph in SYSTEM.phases)
     other = dataclasses.replace(SYSTEM, phases=phases, flow=None, event_time=None)
     assert build_kernel(other) is not build_kernel(SYSTEM)
-    model = Monopod()
-    y0, p = model.approximate_passive_gait(1.3, 0.17), model.pack()
-    a = build_section_map(SYSTEM, "touchdown")(y0, STANCE, p, 60.0, 1e-11, 1e-12)[3]
-    b = build_section_map(other, "touchdown")(y0, STANCE, p, 60.0, 1e-11, 1e-12)[3]
+    y0, p = model.state(zd_c=0.5), model.pack()  # rising: apex, then touchdown
+    a = build_section_map(SYSTEM, "touchdown")(y0, 0, p, 60.0, 1e-11, 1e-12)[3]
+    b = build_section_map(other, "touchdown")(y0, 0, p, 60.0, 1e-11, 1e-12)[3]
     assert 0.0 < np.max(np.abs(a - b)) < 1e-9  # two paths, one answer

@@ -61,7 +61,7 @@ from ball_model import SYSTEM
 from hopsim.hybrid.compiled import build_kernel, build_section_map
 section_map = build_section_map(SYSTEM, "impact")
 status, t, _, y = section_map(np.array([1.0, 0.0]), 0, np.zeros(1), 10.0, 1e-10, 1e-12)
-stats = [f.stats for f in (build_kernel(SYSTEM), section_map)]
+stats = [f.stats for f in (build_kernel(SYSTEM), section_map.compiled)]
 print(json.dumps({
     "hits": sum(sum(s.cache_hits.values()) for s in stats),
     "misses": sum(sum(s.cache_misses.values()) for s in stats),

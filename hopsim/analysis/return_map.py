@@ -182,23 +182,26 @@ class ReturnMap:
         self._compiled = kernel_cache.load(
             return_map_template,
             {
-                "SECTION_MAP": self._map,
+                "SECTION_MAP": self._map.compiled,
                 "UPDATE": system.on_event,
                 "RESET": system.reset,
-                "MODE0": self.mode0,
-                "STOP": system.guard_index(sec.guard),
                 "N": system.n,
-                "IDX": np.array([names.index(c) for c in sec.coords], dtype=np.int64),
-                "IS_ANGLE": np.array([c in sec.angles for c in sec.coords], dtype=np.bool_),
-                "SET_P": np.array(set_p, dtype=np.int64),
-                "SET_Y": np.array(set_y, dtype=np.int64),
-                "TIE_Y": np.array(tie_y, dtype=np.int64),
-                "TIE_P": np.array(tie_p, dtype=np.int64),
-                "AFTER": bool(sec.after),
-                "LIFT": sec.complete is None,
                 "EVENT_UPDATE": self.event_update,
                 "BOUND": STATE_BOUND,
             },
+        )
+        self._plan = (  # the section, an argument of the system's compiled map
+            np.int64(self.mode0),
+            np.int64(self._map.stop),
+            self._map.enabled,
+            np.array([names.index(c) for c in sec.coords], dtype=np.int64),
+            np.array([c in sec.angles for c in sec.coords], dtype=np.bool_),
+            np.array(set_p, dtype=np.int64),
+            np.array(set_y, dtype=np.int64),
+            np.array(tie_y, dtype=np.int64),
+            np.array(tie_p, dtype=np.int64),
+            bool(sec.after),
+            sec.complete is None,
         )
         # the lift of every point of a section without a complete function
         self._y_fixed = self.lift(np.zeros(len(sec.coords))) if sec.complete is None else None
@@ -301,7 +304,7 @@ class ReturnMap:
         X1, T = np.empty_like(X), np.empty(n)
         ST, Y = np.empty(n, np.int64), np.empty((n, self.model.system.n))
         bad = self._compiled.batch_map(
-            X, Bn, Y_lift, self._p_row, self.t_max, self.rtol, self.atol, X1, T, ST, Y
+            X, Bn, Y_lift, self._p_row, self.t_max, self.rtol, self.atol, X1, T, ST, Y, self._plan
         )
         if bad >= 0:  # checked in compiled code before any stride runs
             self._reject(X, bad)

@@ -11,6 +11,9 @@ a call at ~1 µs.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 import numpy as np
 from numba import njit
 
@@ -54,22 +57,48 @@ def build_kernel(system: HybridSystem):
     return kernel_cache.load(kernel_template, bindings).kernel
 
 
-def build_section_map(system: HybridSystem, section: str, disable: tuple[str, ...] = ()):
-    """A jitted first-return map to the guard ``section``:
-    ``f(y0, mode0, p, t_max, rtol, atol) -> (status, return_time, y_before, y_after)``
-    with the state just before and just after the section event's reset.
+@dataclass(frozen=True)
+class SectionMap:
+    """A first-return map to one guard: ``f(y0, mode0, p, t_max, rtol, atol)
+    -> (status, return_time, y_before, y_after)`` with the state just before
+    and just after the section event's reset. ``compiled`` is the system's
+    map (:func:`section_map_of`), shared by every section and every set of
+    disabled guards; ``stop`` and ``enabled`` are what it is called with
+    (compiled templates that run it, e.g. a return map, pass them too)."""
+
+    compiled: Callable
+    stop: int
+    enabled: np.ndarray
+
+    def __call__(self, y0, mode0, p, t_max, rtol, atol):
+        return self.compiled(y0, mode0, p, t_max, rtol, atol, self.stop, self.enabled)
+
+
+def section_map_of(system: HybridSystem):
+    """The jitted first-return map of ``system`` (:mod:`.section_template`'s
+    ``section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled)``),
+    compiled once per machine and system: the section's guard and the
+    watched guards are arguments, not constants, so the sections of a
+    system and their ``disable`` sets share one compiled map (each variant
+    would otherwise compile the whole kernel into its own)."""
+    bindings = {
+        "KERNEL": build_kernel(system),
+        "CAP": 4 * len(system.guards) + 64,  # events before the section comes back
+        "N": system.n,
+        "N_Z": system.n_discrete,
+    }
+    return kernel_cache.load(section_template, bindings).section_map
+
+
+def build_section_map(
+    system: HybridSystem, section: str, disable: tuple[str, ...] = ()
+) -> SectionMap:
+    """The first-return map to the guard ``section`` with the guards
+    ``disable`` not watched (:class:`SectionMap`).
 
     No samples, no event log: the lean path for fixed-point searches, Jacobians
     and sweeps (one call costs one kernel run)."""
     enabled = np.ones(len(system.guards), dtype=np.bool_)
     for name in disable:
         enabled[system.guard_index(name)] = False
-    bindings = {
-        "KERNEL": build_kernel(system),
-        "STOP": system.guard_index(section),
-        "ENABLED": enabled,
-        "CAP": 4 * len(system.guards) + 64,  # events before the section comes back
-        "N": system.n,
-        "N_Z": system.n_discrete,
-    }
-    return kernel_cache.load(section_template, bindings).section_map
+    return SectionMap(section_map_of(system), system.guard_index(section), enabled)

@@ -2,9 +2,10 @@
 
 Rendered by :func:`hopsim.hybrid.compiled.build_section_map` (see
 :mod:`.kernel_cache`). Bound names: ``KERNEL`` (a rendered
-:mod:`.kernel_template` kernel), ``STOP`` (the section's guard), ``ENABLED``
-(guards watched), ``CAP`` (event log length), ``N`` (state size), ``N_Z``
-(discrete states at the end of ``p``), ``CACHE``.
+:mod:`.kernel_template` kernel), ``CAP`` (event log length), ``N`` (state
+size), ``N_Z`` (discrete states at the end of ``p``), ``CACHE``. The
+section's guard ``stop`` and the guards watched, ``enabled``, are
+arguments: one compiled map serves every section of a system.
 """
 
 import numpy as np
@@ -16,15 +17,15 @@ _NO_RETURN = int(Status.NO_RETURN)
 
 # --- bindings (placeholders; rendering replaces this block)
 KERNEL = None
-STOP = CAP = N = N_Z = 0
-ENABLED = None
+CAP = N = N_Z = 0
 CACHE = False
 # --- end of bindings
 
 
 @njit(cache=CACHE, error_model="numpy")
-def section_map(y0, mode0, p, t_max, rtol, atol):
-    """(status, return time, state before, state after the section event)."""
+def section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled):
+    """(status, return time, state before, state after the section event
+    ``stop``), watching the guards ``enabled``."""
     s_t, s_y, s_mode = np.empty(1), np.empty((1, N)), np.empty(1, np.int64)
     e_t, e_k = np.empty(CAP), np.empty(CAP, np.int64)
     e_yb, e_ya, y1 = np.empty((CAP, N)), np.empty((CAP, N)), np.empty(N)
@@ -36,9 +37,9 @@ def section_map(y0, mode0, p, t_max, rtol, atol):
         p,
         t_max,
         CAP - 2,
-        STOP,
+        stop,
         1,
-        ENABLED,
+        enabled,
         rtol,
         atol,
         100000,
@@ -56,7 +57,7 @@ def section_map(y0, mode0, p, t_max, rtol, atol):
         e_z,
         y1,
     )
-    if status == 0 and k_end != STOP:
+    if status == 0 and k_end != stop:
         status = _NO_RETURN
     y_before = e_yb[n_e - 1].copy() if n_e > 0 else y1.copy()
     return status, t, y_before, y1

@@ -31,6 +31,7 @@ import numpy as np
 from ..analysis.return_map import ReturnMap
 from ..analysis.sweep_task import batched
 from ..hybrid import kernel_cache
+from ..hybrid.compiled import SectionMap
 from ..hybrid.validation import check_tolerances
 from ..models.slip import DXC as _XD
 from ..models.slip import SLIP
@@ -79,10 +80,10 @@ class Iteration:
         return self.status > 0
 
 
-def _loop_for(section_map):
-    """The jitted point × stride loop around ``section_map``
-    (:mod:`.slip_basin_template`, compiled once per machine)."""
-    return kernel_cache.load(basin_template, {"SECTION_MAP": section_map}).loop
+def _loop_for(section_map: SectionMap):
+    """The jitted point × stride loop around ``section_map``'s compiled map
+    (:mod:`.slip_basin_template`, compiled once per machine and system)."""
+    return kernel_cache.load(basin_template, {"SECTION_MAP": section_map.compiled}).loop
 
 
 def _per_point(value: Any, n: int, name: str, dtype) -> np.ndarray:
@@ -138,6 +139,8 @@ def iterate_section_map(
     loop(
         y0,
         np.int64(rmap.mode0),
+        np.int64(rmap._map.stop),
+        rmap._map.enabled,
         p,
         idx,
         is_angle,

@@ -2,8 +2,9 @@
 :mod:`hopsim.hybrid.kernel_cache`).
 
 Rendered by :func:`hopsim.studies.slip_basin.iterate_section_map`. Bound names:
-``SECTION_MAP`` (a rendered :mod:`hopsim.hybrid.section_template` map) and
-``CACHE``.
+``SECTION_MAP`` (a system's compiled :mod:`hopsim.hybrid.section_template`
+map, called with the section's guard ``stop`` and the guards ``enabled``)
+and ``CACHE``.
 """
 
 import math
@@ -23,6 +24,8 @@ CACHE = False
 def loop(
     Y0,
     mode0,
+    stop,
+    enabled,
     P,
     idx,
     is_angle,
@@ -48,7 +51,7 @@ def loop(
         k = 0
         while k < max_strides[i]:
             status, t, y_before, y_after = SECTION_MAP(
-                y, mode0, P[i].copy(), t_max[i], rtol[i], atol[i]
+                y, mode0, P[i].copy(), t_max[i], rtol[i], atol[i], stop, enabled
             )
             if status != 0:
                 st[i] = status
