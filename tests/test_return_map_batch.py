@@ -86,6 +86,22 @@ def maps():
     }
 
 
+def test_the_sections_of_a_system_share_one_compiled_map(maps):
+    """The pitching SLIP's apex and touchdown maps (different guards, angles,
+    lifts and watched guards) run on one compiled section map and one
+    compiled return map: what differs is passed at run time (each module
+    compiled would compile the event loop into itself again); both still
+    equal the Python pipeline (the test below)."""
+    apex, td = maps["pitching apex"][0], maps["pitching touchdown"][0]
+    assert apex._map.stop != td._map.stop and apex._plan[10] != td._plan[10]
+    assert apex._map.compiled is td._map.compiled
+    assert apex._compiled is td._compiled
+    other = ReturnMap(PitchingSLIP(), "apex", disable=("leg_collapsed",))
+    assert other._compiled is apex._compiled and not np.array_equal(
+        other._map.enabled, apex._map.enabled
+    )
+
+
 @pytest.mark.parametrize("name", ["slip apex", "pitching apex", "pitching touchdown"])
 def test_single_and_batch_equal_the_python_pipeline(maps, name):
     rmap, X = maps[name]
