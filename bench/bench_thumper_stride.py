@@ -1,8 +1,10 @@
 """Thumper passive stride (flight, touchdown impact, stance, hard stop):
 compiled vs scipy, one run.
 
-The passive Thumper (stand-in parameters) from apex states at 1.2–1.8 m/s
-(torso upright, leg at 90 % of its reach, toe 5 cm above the ground) to its
+The passive Thumper (stand-in parameters) from apex states at 1.0–1.6 m/s
+(torso upright, leg at 90 % of its reach, toe 5 cm above the ground; from
+1.7 m/s on the stance after the touchdown impact starts with F^N < 0, the
+leg pulling, which ends the run as contact lost) to its
 hard-stop impact (5.77), rtol = 1e-11, atol = 1e-12 on all paths: the
 compiled stride map (the jitted section map to the hard stop, no event log,
 as a ReturnMap calls it), the same through :func:`hopsim.simulate` (its
@@ -69,7 +71,7 @@ def main() -> None:
     load_before = os.getloadavg()
     model = Thumper()
     starts = np.tile(model.state(), (args.strides, 1))
-    starts[:, model.state_names.index("x_cmd")] = np.linspace(1.2, 1.8, args.strides)
+    starts[:, model.state_names.index("x_cmd")] = np.linspace(1.0, 1.6, args.strides)
 
     def stride(backend):
         def run(y):
@@ -82,10 +84,11 @@ def main() -> None:
         return run
 
     section_map = build_section_map(model.system, "stopper")
+    bare, stop, enabled = section_map.compiled, section_map.stop, section_map.enabled
     flight, p = model.system.phase_index("flight"), model.pack()
 
-    def stride_map(y):
-        status, _, _, y_after = section_map(y, flight, p, 5.0, RTOL, ATOL)
+    def stride_map(y):  # the bare compiled call
+        status, _, _, y_after = bare(y, flight, p, 5.0, RTOL, ATOL, stop, enabled)
         assert status == 0, status
         return y_after
 
