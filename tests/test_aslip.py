@@ -213,6 +213,26 @@ def test_compiled_and_reference_agree(runs):
     assert_close(c.events[-1].y_after, r.events[-1].y_after, 1e-8)
 
 
+def test_a_touchdown_with_no_ground_force_is_no_pull_on_either_path():
+    """The passive ASLIP lands with its spring at rest length: F^N = 0 in
+    exact arithmetic at the touchdown, about ±1e-12 N in floating point,
+    rounded differently by the two paths. A stance that starts with F^N
+    below zero ends as contact lost; rounding must not (START_TOLERANCE):
+    from this apex (one the bench maps, bench/bench_aslip_map.py) both paths
+    complete the stride with the same apex."""
+    model = ASLIP()
+    sec = model.sections()["apex"]
+    x = sec.reduce(model.state_names, model.state())
+    x[sec.index("xd_cm")] = np.linspace(1.8, 2.4, 50)[15]
+    y0 = sec.lift(model.state_names, x)
+    runs = [simulate(model, y0, stop_at="apex", dt_sample=0.0, t_end=60.0, backend=b,
+                     rtol=1e-11, atol=1e-12) for b in ("compiled", "reference")]  # fmt: skip
+    for tr in runs:
+        assert tr.outcome.ok, tr.outcome.reason
+        assert [e.guard for e in tr.events] == ["touchdown", "unloaded", "apex"]
+    assert_close(runs[0].events[-1].y_after, runs[1].events[-1].y_after, 1e-8)
+
+
 def test_energy_is_conserved_over_strides(runs):
     """Passive flight and stance conserve E (l^td = l_nat: lift-off at the
     unloaded spring adds nothing), 1e-9 relative over four strides."""

@@ -58,7 +58,12 @@ from ..params import ParameterError
 from .outcomes import REMEDY, Status
 
 TIE_TIME = 1e-12  # s: roots closer than this count as simultaneous
-START_TOLERANCE = 1e-12  # guard units: "strictly past the guard" at a phase start
+# guard units (m, rad, N, N s): "strictly past the guard" at a phase start. Far
+# above rounding: a ground force m (ÿ + g) that is zero in exact arithmetic (a
+# SLIP-like leg at rest length at its touchdown) comes out as ±1e-12 N, and
+# the compiled and reference paths round it differently; far below anything
+# physical
+START_TOLERANCE = 1e-9
 
 
 @njit(cache=True)
