@@ -94,6 +94,7 @@ def test_unloaded_liftoffs_start_flights_on_the_stop(fast):
         o, r, _, _ = out.outputs(dyn.FLIGHT, e.y_after[:6], e.y_after[6:12], z, loop.layout)
         assert np.max(np.abs(o)) <= 1e-8 and np.max(np.abs(r)) <= 1e-8
     assert any(e.guard == "touchdown" and e.t > unloaded[-1].t for e in tr.events)
+    assert run.metrics["unloaded_liftoffs"] == 2.0
     assert run.metrics["min_F_N"] >= -rec.F_N_ROUNDING
 
 

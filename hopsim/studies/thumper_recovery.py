@@ -267,6 +267,8 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "max_abs_u_LS": float(np.max(np.abs(obs["u_LS"]))),
         "at_limit_fraction": float(np.mean(at_limit)),  # a motor at or beyond its limit
         "pitch_peak_to_peak_deg": float((np.max(q_tor) - np.min(q_tor)) / DEG),
+        # stances ended at F^N = 0 with the spring compressed (P §6.7, Fig. 6.14)
+        "unloaded_liftoffs": float(sum(e.guard == "unloaded" for e in tr.events)),
     }
 
 
