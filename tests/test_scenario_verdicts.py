@@ -59,6 +59,8 @@ EXPLAINED_ROWS = {
         "(ours; 1 = the whole)",
     },
     "thumper-fast-recovery": {  # the stand-in orbit: cone in the first stance, pitch range
+        "(6.81), saturated: smallest torque of the hard stop on the motor in flight [N m] (the "
+        "flight model (5.16) holds the spring on its stop)",
         "(6.81), saturated: largest |F^T|/F^N outside the first and last 5 % of each stance "
         "(Fig. 6.15: within 0.7 except at the very start and end)",
         "(6.81), saturated: torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",

@@ -91,7 +91,7 @@ def test_the_multiplier_system_equals_the_whole_block_solve(model, p, mode):
     substituted, generated in reduced coordinates) give the solution of the
     whole (6 + k)-system [M −Eᵀ; E 0] (q̈, λ) = (B u − h, −Ė q̇) of the full
     model, solved here by numpy: q̈ and the multipliers (stop torque, ground
-    reaction)."""
+    reaction), which the observables report too."""
     q, qd = random_state(model, p)
     u = np.array([3.0, -5.0])
     qdd, lam = dyn.constrained(mode, q, qd, p, tuple(u))
@@ -105,6 +105,14 @@ def test_the_multiplier_system_equals_the_whole_block_solve(model, p, mode):
     x = np.linalg.solve(A, b)
     np.testing.assert_allclose(qdd, x[:N], rtol=1e-10, atol=1e-10 * np.abs(x[:N]).max())
     np.testing.assert_allclose(lam, x[N:], rtol=1e-10, atol=1e-10 * np.abs(x[N:]).max())
+    # the observables report the same multipliers: the stop's torque in flight
+    obs = model.observables(np.concatenate([q, qd, np.zeros(4)])[None, :], np.array([mode]),
+                            u[None, :])  # fmt: skip
+    if mode == dyn.FLIGHT:
+        assert obs["stop_torque"][0] == pytest.approx(x[N], rel=1e-10)
+    else:
+        assert obs["stop_torque"][0] == 0.0
+        np.testing.assert_allclose([obs["F_T"][0], obs["F_N"][0]], x[N:], rtol=1e-10)
 
 
 def test_touchdown_impact_5_62_5_76(model, p):

@@ -194,7 +194,8 @@ def show(summary: dict[str, Any]) -> list[str]:
         "  |λ| outer loop: " + ", ".join(f"{v:.3g}" for v in m["ours_outer_loop"]),
         "  P (6.80):       " + ", ".join(f"{v:g}" for v in m["P_6_80"]),
         "  run: strides, min F^N [N], max |F^T|/F^N, max |u_LA|, |u_LS| [N m], "
-        "pitch p-p [deg], samples at a limit, lift-offs at F^N = 0, outcome",
+        "pitch p-p [deg], samples at a limit, lift-offs at F^N = 0, "
+        "min stop torque in flight [N m], outcome",
     ]
     for r in summary["table"]:
         lines.append(
@@ -202,7 +203,7 @@ def show(summary: dict[str, Any]) -> list[str]:
             f"{_num(r['max_friction_ratio'])}, {_num(r['max_abs_u_LA'])}, "
             f"{_num(r['max_abs_u_LS'])}, {_num(r['pitch_peak_to_peak_deg'])}, "
             f"{_num(r.get('at_limit_fraction'), '.1%')}, {_num(r.get('unloaded_liftoffs'))}, "
-            f"{r['outcome']}"
+            f"{_num(r.get('min_stop_torque'))}, {r['outcome']}"
         )
     for big in summary.get("largest", []):
         lines.append(

@@ -269,6 +269,11 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "pitch_peak_to_peak_deg": float((np.max(q_tor) - np.min(q_tor)) / DEG),
         # stances ended at F^N = 0 with the spring compressed (P §6.7, Fig. 6.14)
         "unloaded_liftoffs": float(sum(e.guard == "unloaded" for e in tr.events)),
+        # the stop's torque on the motor in flight: < 0, the stop would have to
+        # pull (the locked flight (5.16) assumes it pushes; stop_releases is off)
+        "min_stop_torque": float(np.min(obs["stop_torque"][~stance]))
+        if not stance.all()
+        else math.nan,
     }
 
 

@@ -414,14 +414,18 @@ def energy_parts(y, p):
 @njit(cache=True, error_model="numpy")
 def observe(y, mode, p, u):
     """Per sample: the five energy parts, (F^T, F^N) in stance, θ_B, toe (x, y),
-    θ̇_B and the toe velocity."""
+    θ̇_B, the toe velocity and, in flight, the stop's torque λ on the motor
+    shaft (:func:`phase_motion`; the locked flight (5.16) needs λ ≥ 0)."""
     n = y.shape[0]
-    out = np.zeros((n, 13))
+    out = np.zeros((n, 14))
     for i in range(n):
         yi = y[i]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = energy_parts(yi, p)
         if mode[i] == STANCE:
             out[i, 5], out[i, 6] = ground_reaction(yi, p, (u[i, 0], u[i, 1]))
+        else:
+            q_i, qd_i = state_q(yi)
+            out[i, 13] = phase_motion(FLIGHT, q_i, qd_i, p, (u[i, 0], u[i, 1]))[6]
         q = yi[:N_Q]
         out[i, 7] = spring_deflection(q, p)
         toe = eqs.toe_position(q, p)

@@ -241,7 +241,9 @@ class Thumper(Model):
     ) -> dict[str, np.ndarray]:
         """Energies by part (torso, links, transmission, spring, gravity), the
         ground reaction (F^T, F^N) (corrected (5.57)) in stance, the spring
-        deflection θ_B (5.4) and its rate, the toe and its velocity."""
+        deflection θ_B (5.4) and its rate, the toe and its velocity, and in
+        flight the stop's torque on the motor shaft (≥ 0 while the stop
+        holds the spring, (5.16); 0 in stance)."""
         y = np.ascontiguousarray(y, dtype=float)
         mode = np.asarray(mode, dtype=np.int64)
         u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
@@ -261,6 +263,7 @@ class Thumper(Model):
             "z_foot": o[:, 9],
             "xd_foot": o[:, 11],
             "zd_foot": o[:, 12],
+            "stop_torque": o[:, 13],
         }
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
