@@ -57,7 +57,7 @@ def build_kernel(system: HybridSystem):
     return kernel_cache.load(kernel_template, bindings).kernel
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds an array: compared by identity
 class SectionMap:
     """A first-return map to one guard: ``f(y0, mode0, p, t_max, rtol, atol)
     -> (status, return_time, y_before, y_after)`` with the state just before
