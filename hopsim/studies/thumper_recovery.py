@@ -254,6 +254,7 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     q_tor = tr.y[:, tr.state_names.index("q_Tor")]
     limits = Thumper().params
     at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
+    stop = obs["stop_torque"][~stance]  # the hard stop's torque on the motor, flight samples
     return {
         "strides": k + 1.0,  # touchdowns after the perturbed one (NaN stays NaN)
         "completed": float(tr.outcome.ok),
@@ -268,12 +269,10 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "at_limit_fraction": float(np.mean(at_limit)),  # a motor at or beyond its limit
         "pitch_peak_to_peak_deg": float((np.max(q_tor) - np.min(q_tor)) / DEG),
         # stances ended at F^N = 0 with the spring compressed (P §6.7, Fig. 6.14)
-        "unloaded_liftoffs": float(sum(e.guard == "unloaded" for e in tr.events)),
+        "unloaded_liftoffs": float(sum(ev.guard == "unloaded" for ev in tr.events)),
         # the stop's torque on the motor in flight: < 0, the stop would have to
         # pull (the locked flight (5.16) assumes it pushes; stop_releases is off)
-        "min_stop_torque": float(np.min(obs["stop_torque"][~stance]))
-        if not stance.all()
-        else math.nan,
+        "min_stop_torque": float(np.min(stop)) if stop.size else math.nan,
     }
 
 
@@ -295,9 +294,9 @@ def rejected(run: Recovery, within_limits: bool = False) -> bool:
     """The run completed its strides, F^N ≥ 0 on every stance sample (to
     :data:`F_N_ROUNDING`) and both touchdown errors converged; with
     ``within_limits``, also both motor torques stayed within their limits
-    (P §6.6) throughout. (F^N crossing zero in stance is a lift-off, not one
-    whose stance starts with the leg pulling: the samples just after each
-    touchdown catch that.)"""
+    (P §6.6) throughout. (F^N reaching zero in stance is a lift-off, and a
+    stance that starts with the leg pulling ends the run as contact lost:
+    the samples are read as well, for runs with the contact checks off.)"""
     m = run.metrics
     pushes = m["min_F_N"] >= -F_N_ROUNDING
     if not (bool(m["completed"]) and math.isfinite(m["strides"]) and pushes):
