@@ -46,6 +46,7 @@ if TYPE_CHECKING:
 OPTIONS = ("run", "figures", "orbit", "largest", "R")
 RUN_KEYS = ("label", "outer_loop", "scale", "strides")  # and optionally saturate
 LARGEST_KEYS = ("label", "outer_loop", "strides")  # and optionally within_limits, saturate
+DEFAULT_R = [1.0, 1.0, 1.0]  # the outer loop's dlqr weights without an R option: R = I
 
 
 def check(options: dict[str, Any], where: str, model: type) -> None:
@@ -66,7 +67,7 @@ def check(options: dict[str, Any], where: str, model: type) -> None:
             raise ParameterError(f"{where}: a run has {RUN_KEYS} (scale >= 0, strides >= 1), "
                                  f"optionally saturate; got {r}")  # fmt: skip
     try:
-        rec.outer_weights(options.get("R", [1.0, 1.0, 1.0]))
+        rec.outer_weights(options.get("R", DEFAULT_R))
     except ParameterError as err:
         raise ParameterError(f"{where}: {err}") from None
     if options.get("orbit", orbit.NAME) not in rec.ORBITS:
@@ -107,7 +108,7 @@ def run(
     opt = scenario.options
     name = opt.get("orbit", orbit.NAME)
     log.info("the orbit %s and its outer loop (dlqr on the linearised map)", name)
-    R = rec.outer_weights(opt.get("R", [1.0, 1.0, 1.0]))
+    R = rec.outer_weights(opt.get("R", DEFAULT_R))
     nom = rec.nominal(name, R=R)
     mult = rec.multiplier_metrics(nom)
     metrics: dict[str, float] = {**orbit_metrics(nom.record), **{f"multipliers::{k}": v

@@ -68,6 +68,7 @@ CONTROLLERS = {
 # guards a controller's runs do not watch: the unsaturated RTM pulls on the
 # ground from its touchdowns on (P §4.6.3), which the contact guard would end
 DISABLE = {"rtm-unsaturated": ("contact_lost",)}
+WORKS = ("W1_net", "W2_net", "W1_abs", "W2_abs")  # (W1, W2), net and ∫ |·| dt
 
 
 @dataclass(frozen=True)
@@ -163,31 +164,28 @@ def measure(rec: Recovery, strides: int, tol: float = TOL) -> dict[str, float]:
     n_norm = strides_to(np.linalg.norm(dx, axis=1), tol * float(np.linalg.norm(d0)))
     completed = traj.outcome.ok and len(rec.x) == strides + 1
     obs, t = traj.observables, traj.t
+    works = dict.fromkeys(WORKS, math.nan)  # the work to reject: none without rejecting
     if t.size:
-        stop = t.size
         if math.isfinite(n_perturbed):
             t_conv = traj.events_of(sec.guard)[int(n_perturbed) - 1].t
             stop = int(np.searchsorted(t, t_conv, side="right"))
-        p1 = obs["u1a"] * traj.x("ld")
-        p2 = obs["u2"] * traj.x("phid")
+            p1 = obs["u1a"] * traj.x("ld")
+            p2 = obs["u2"] * traj.x("phid")
+
+            def work(p, absolute):
+                q = np.abs(p[:stop]) if absolute else p[:stop]
+                return float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(t[:stop])))
+
+            works = {"W1_net": work(p1, False), "W2_net": work(p2, False),
+                     "W1_abs": work(p1, True), "W2_abs": work(p2, True)}  # fmt: skip
         stance = traj.mode == traj.model.system.phase_index("stance")
-
-        def work(p, absolute):
-            q = np.abs(p[:stop]) if absolute else p[:stop]
-            return float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(t[:stop])))
-
         peaks = {"peak_abs_u1a": float(np.max(np.abs(obs["u1a"]))),
                  "peak_u1": float(np.max(obs["u1"])),
                  "peak_abs_u2": float(np.max(np.abs(obs["u2"]))),
                  "min_F_N": float(np.min(obs["F_N"][stance])) if stance.any() else math.nan,
                  }  # fmt: skip
-        works = {"W1_net": work(p1, False), "W2_net": work(p2, False),
-                 "W1_abs": work(p1, True), "W2_abs": work(p2, True)}  # fmt: skip
-        if not math.isfinite(n_perturbed):  # the work to reject: none without rejecting
-            works = dict.fromkeys(works, math.nan)
     else:
         peaks = dict.fromkeys(("peak_abs_u1a", "peak_u1", "peak_abs_u2", "min_F_N"), math.nan)
-        works = dict.fromkeys(("W1_net", "W2_net", "W1_abs", "W2_abs"), math.nan)
     return {
         "strides": n_perturbed,
         "strides_norm": n_norm,
