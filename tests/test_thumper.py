@@ -147,7 +147,7 @@ def test_stopper_impact_5_77_5_87(model, p):
 
 def test_unloaded_liftoff_puts_the_motor_on_the_stop(model, p):
     """Lift-off at F^N = 0 with the spring compressed (P §6.7): the motor
-    moves onto the stop, q_mLS⁺ = μ q_LS (θ_B⁺ = 0 exactly) with every other
+    moves onto the stop, q_mLS⁺ = μ q_LS (θ_B⁺ = 0 to rounding) with every other
     coordinate kept (the toe where it was), then the hard-stop impact of
     (5.77)–(5.87) on the rates; the energy lost is the spring's potential
     energy plus the impact's kinetic-energy loss, and the record slots hold
