@@ -12,7 +12,6 @@ import math
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
 from hopsim.control import Controller
 from hopsim.control.base import ControlFunctions
@@ -20,6 +19,7 @@ from hopsim.control.layout import Layout
 from hopsim.hybrid.outcomes import Status
 from hopsim.hybrid.sections import Section
 from hopsim.hybrid.system import Guard, HybridSystem, Phase, indices
+from hopsim.jit import njit
 from hopsim.models import Model, register
 from hopsim.params import (
     MAX_GRAVITY,

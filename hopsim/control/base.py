@@ -42,9 +42,9 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.system import Guard
+from ..jit import njit
 from ..params import ParameterError
 from .layout import Layout
 

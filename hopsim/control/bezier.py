@@ -14,7 +14,7 @@ polynomial everywhere: s slightly outside [0, 1] extrapolates).
 
 from __future__ import annotations
 
-from numba import njit
+from ..jit import njit
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..jit import njit
 
 CONSTANT, TRIANGULAR, FOURIER = 0, 1, 2
 PROFILES = ("constant", "triangular", "fourier")

@@ -82,8 +82,8 @@ import math
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 
+from ..jit import njit
 from ..params import ParameterError
 from .base import ControlFunctions, Controller
 from .layout import Layout, resolve

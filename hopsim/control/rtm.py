@@ -63,10 +63,10 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from ..analysis.event_lqr import EventLQR, dlqr
 from ..hybrid.sections import Section
+from ..jit import njit
 from ..models.generated import aslip_eqs as eqs
 from ..params import ParameterError
 from .base import ControlFunctions, Controller

@@ -55,9 +55,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.sections import Section
+from ..jit import njit
 from ..models import es_slip as es
 from ..models.es_slip import ESSLIP, ESSLIPParams
 from ..params import ParameterError

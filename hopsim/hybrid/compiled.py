@@ -15,8 +15,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from ..jit import njit
 from . import kernel_cache, kernel_template, section_template
 from .system import HybridSystem
 

@@ -15,8 +15,8 @@ cached on disk (:mod:`.kernel_cache`).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..jit import njit
 from . import dop853_tableau as _c
 
 N_STAGES = _c.N_STAGES  # 12

@@ -11,10 +11,12 @@ later process.
 
 numba does not notice edits in callees from other files, so the module's name
 carries its own key: a sha256 over the rendered text, the source of every
-module the template and the bound functions reach through their globals
-(hopsim's and the user's, not those of the standard library or of installed
-packages), and the Python, numba, NumPy and hopsim versions. An edit anywhere
-in that set gives a new module.
+module the template and the bound functions reach through their imports and
+globals (hopsim's and the user's, not those of the standard library or of
+installed packages; :func:`hopsim.sources.source_files`), and the Python,
+numba, NumPy and hopsim versions. An edit anywhere in that set gives a new
+module. (hopsim's own ``cache=True`` functions, which a kernel calls, are keyed
+on the same set: :mod:`hopsim.jit`.)
 
 The folder is ``$HOPSIM_CACHE_DIR``, by default ``$XDG_CACHE_HOME/hopsim/kernels``
 (``~/.cache/hopsim/kernels``). Files are written to a temporary name and moved
@@ -40,7 +42,6 @@ import importlib.util
 import itertools
 import os
 import sys
-import sysconfig
 import tempfile
 import time
 import types
@@ -52,8 +53,10 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ..sources import GENERATED_PREFIX, source_files
+
 ENV_VAR = "HOPSIM_CACHE_DIR"
-MODULE_PREFIX = "hopsim_kernel_"
+MODULE_PREFIX = GENERATED_PREFIX
 BEGIN, END = "# --- bindings", "# --- end of bindings"
 VERSIONS, SOURCE = "# built by: ", "# source: "  # header lines of a generated module
 _MTIME = 1_000_000_000  # the fixed modification time of every generated file
@@ -98,60 +101,6 @@ def cache_folder() -> Path | None:
 
 
 # --------------------------------------------------------------------------- the key
-
-
-_INSTALLED = tuple(
-    str(Path(sysconfig.get_paths()[k]).resolve()) for k in ("stdlib", "purelib", "platlib")
-)
-
-
-def _followed(name: str | None) -> bool:
-    """Whether the key follows module ``name``: hopsim's modules and the
-    user's (not the standard library's nor installed packages', whose
-    versions stand for them), never packages (an ``__init__`` would pull in
-    everything)."""
-    module = sys.modules.get(name) if name else None
-    path = getattr(module, "__file__", None)
-    if path is None or hasattr(module, "__path__") or name.startswith(MODULE_PREFIX):
-        return False
-    if name.startswith("hopsim."):
-        return True
-    return not str(Path(path).resolve()).startswith(_INSTALLED)
-
-
-def _referenced_modules(module: types.ModuleType) -> set[str]:
-    """Names of the followed modules ``module``'s globals come from: modules,
-    and the modules that define its functions, dispatchers and classes (a
-    number imported alone carries no module; hopsim's modules import
-    functions along with their constants)."""
-    found = set()
-    for value in vars(module).values():
-        if isinstance(value, types.ModuleType):
-            name = value.__name__
-        else:
-            name = getattr(getattr(value, "py_func", value), "__module__", None)
-        if isinstance(name, str) and _followed(name):
-            found.add(name)
-    return found
-
-
-def source_files(module_names: set[str]) -> dict[str, Path]:
-    """Module name → source file of ``module_names`` and of every hopsim or
-    user module they reach through their globals (the set a kernel's key
-    must cover)."""
-    files: dict[str, Path] = {}
-    todo = sorted(module_names)
-    while todo:
-        name = todo.pop()
-        module = sys.modules.get(name)
-        if name in files or module is None:
-            continue
-        path = getattr(module, "__file__", None)
-        if path is None:
-            raise ValueError(f"module {name!r} has no source file to key a cached kernel on")
-        files[name] = Path(path)
-        todo.extend(sorted(_referenced_modules(module) - set(files)))
-    return files
 
 
 def read_source(path: Path) -> bytes:

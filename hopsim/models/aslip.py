@@ -53,12 +53,12 @@ import math
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.derivatives import Derivatives
 from ..hybrid.outcomes import Status
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase, indices
+from ..jit import njit
 from ..params import (
     MAX_FRICTION,
     MAX_GRAVITY,

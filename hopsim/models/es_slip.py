@@ -39,10 +39,10 @@ import dataclasses
 import math
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.sections import Section
 from ..hybrid.system import HybridSystem
+from ..jit import njit
 from ..params import (
     MAX_ENERGY,
     MAX_GAIN,

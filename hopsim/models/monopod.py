@@ -55,11 +55,11 @@ import math
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.outcomes import Status
 from ..hybrid.sections import Section
 from ..hybrid.system import Guard, HybridSystem, Phase, indices
+from ..jit import njit
 from ..params import (
     MAX_DAMPING,
     MAX_GRAVITY,

@@ -35,9 +35,9 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numba import njit
 
 from ..hybrid.roots import first_downcrossing
+from ..jit import njit
 from ..params import ParameterError
 
 STANCE_TOL = 1e-9  # relative: a stance start's COM slots agree with its leg to this

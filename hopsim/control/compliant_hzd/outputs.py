@@ -37,8 +37,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ...jit import njit
 from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
 from ...models.thumper.dynamics import NO_REFCOUNT, REFCOUNT

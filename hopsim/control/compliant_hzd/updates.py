@@ -35,8 +35,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...jit import njit
 from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
 from .outputs import I_LA, I_LS, I_MLS, I_TOR, I_X, configuration, leg_angle

@@ -30,9 +30,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from ...hybrid.derivatives import ActuatedDerivatives, Derivatives
+from ...jit import njit
 from .equations import (
     AL,
     APEX,

@@ -22,10 +22,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from ...hybrid.outcomes import Status
 from ...hybrid.system import START_TOLERANCE, Guard, HybridSystem, Phase, indices
+from ...jit import njit
 from ..planar_leg import (
     apex_time,
     com_acceleration,

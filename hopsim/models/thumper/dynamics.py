@@ -50,8 +50,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...jit import njit
 from ..generated import thumper_eqs as eqs
 from ..generated import thumper_flight_eqs as flight_eqs
 from ..generated import thumper_stance_eqs as stance_eqs
