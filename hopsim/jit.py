@@ -9,7 +9,7 @@ into it, so an edit there is not noticed: a tolerance changed in
 model that imports it, until their own files changed. Importing this module
 puts a locator in front of numba's own ones that claims the files under
 :data:`ROOTS` (hopsim's package folder) and stamps each with the hash of every
-source file its module reaches (:func:`hopsim.sources.source_files`). The
+source file its module imports, directly or not (:func:`hopsim.sources.source_files`). The
 cache files stay where numba puts them (``__pycache__`` beside the module, or
 numba's user-wide folder, or ``$NUMBA_CACHE_DIR``); an edit in any module of
 the set makes numba compile again and overwrite them.
@@ -42,10 +42,11 @@ def _claimed(py_file: str) -> bool:
 @functools.cache
 def source_stamp(module_name: str) -> str:
     """sha256 (hex) over the source of ``module_name`` and of every module it
-    reaches, by module name (once per module and process: numba reads a
-    function's stamp when it is decorated)."""
+    imports, by module name (once per module and process: numba reads a
+    function's stamp when it is decorated, while its module is still being
+    imported, so the set is found from the files alone)."""
     h = hashlib.sha256()
-    for name, path in sorted(source_files({module_name}).items()):
+    for name, path in sorted(source_files({module_name}, follow_globals=False).items()):
         h.update(f"\0{name}\0".encode())
         h.update(path.read_bytes())
     return h.hexdigest()

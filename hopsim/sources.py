@@ -128,10 +128,11 @@ def referenced_modules(module: types.ModuleType) -> set[str]:
     return found
 
 
-def source_files(module_names: set[str]) -> dict[str, Path]:
+def source_files(module_names: set[str], follow_globals: bool = True) -> dict[str, Path]:
     """Module name → source file of ``module_names`` and of every followed
-    module they reach through their imports and globals (the set a cached
-    kernel's key must cover)."""
+    module they reach through their imports and (``follow_globals``) their
+    globals: the set a cached kernel's key must cover. Without the globals
+    the set depends on the files alone, not on what is imported so far."""
     files: dict[str, Path] = {}
     todo = sorted(module_names)
     while todo:
@@ -143,7 +144,7 @@ def source_files(module_names: set[str]) -> dict[str, Path]:
             raise ValueError(f"module {name!r} has no source file to key a cached kernel on")
         files[name] = path
         reached = imported_modules(name, path)
-        module = sys.modules.get(name)
+        module = sys.modules.get(name) if follow_globals else None
         if module is not None:
             reached |= referenced_modules(module)
         todo.extend(sorted(reached - set(files)))

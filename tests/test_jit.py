@@ -70,7 +70,9 @@ def test_hopsims_cached_functions_use_the_locator():
 
     locator = equations.guard._cache._impl.locator
     assert isinstance(locator, jit.InTreeLocator | jit.UserProvidedLocator | jit.UserWideLocator)
-    assert "hopsim.hybrid.system" in sources.source_files({equations.__name__})
+    assert "hopsim.hybrid.system" in sources.source_files(
+        {equations.__name__}, follow_globals=False
+    )
 
 
 def _hopsim_sources() -> list[tuple[str, Path]]:
