@@ -175,6 +175,30 @@ def test_the_key_covers_every_bound_source_file(monkeypatch):
     assert kernel_cache.key_of(text, modules) != key
 
 
+def test_a_section_map_runs_the_kernel_compiled_for_simulate():
+    """The section map calls the system's kernel with the argument types a
+    run from Python gives it (int64, not integer literals), so it links the
+    kernel already compiled instead of compiling a second one (~15 s a
+    system cold). Checked on the SLIP's section map compiled here, in memory."""
+    from hopsim.hybrid import section_template
+
+    m = MODELS["slip"]()
+    system, y0 = m.system, m.state(xd_c=3.0, z_c=0.26)
+    kernel = compiled.build_kernel(system)
+    simulate(m, y0, t_end=0.1)
+    bindings = {"KERNEL": kernel, "CAP": 4 * len(system.guards) + 64, "N": system.n,
+                "N_Z": system.n_discrete}  # fmt: skip
+    text = kernel_cache.render(section_template, bindings, cache=False)
+    module = kernel_cache._exec_in_memory("section_map_under_test", text)
+    apex = compiled.build_section_map(system, "apex")
+    args = (np.asarray(y0, float), 0, m.pack(), 5.0, 1e-10, 1e-12)
+    here = module.section_map(*args, apex.stop, apex.enabled)
+    assert len(kernel.signatures) == 1, [str(s) for s in kernel.signatures]
+    assert here[0] == 0 and here[1] > 0.0
+    assert [np.asarray(v).tolist() for v in here] == [np.asarray(v).tolist() for v in apex(*args)]
+    sys.modules.pop("section_map_under_test")
+
+
 def test_a_rendered_module_binds_by_import_and_constants():
     """Callables become imports, arrays literals that round-trip exactly."""
     from hopsim.models.slip import equations as slip

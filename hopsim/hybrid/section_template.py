@@ -26,6 +26,9 @@ CACHE = False
 def section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled):
     """(status, return time, state before, state after the section event
     ``stop``), watching the guards ``enabled``."""
+    # the integer arguments as int64, not literals: numba would compile the
+    # kernel again for a signature of literals (Literal[int](1), ...), ~15 s
+    ONE, MAX_STEPS, CHATTER_N = np.int64(1), np.int64(100000), np.int64(10)
     s_t, s_y, s_mode = np.empty(1), np.empty((1, N)), np.empty(1, np.int64)
     e_t, e_k = np.empty(CAP), np.empty(CAP, np.int64)
     e_yb, e_ya, y1 = np.empty((CAP, N)), np.empty((CAP, N)), np.empty(N)
@@ -38,13 +41,13 @@ def section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled):
         t_max,
         CAP - 2,
         stop,
-        1,
+        ONE,
         enabled,
         rtol,
         atol,
-        100000,
+        MAX_STEPS,
         0.0,
-        10,
+        CHATTER_N,
         1e-4,
         s_t,
         s_y,
