@@ -175,6 +175,24 @@ def test_the_key_covers_every_bound_source_file(monkeypatch):
     assert kernel_cache.key_of(text, modules) != key
 
 
+def test_a_kernel_compiles_one_specialisation_of_the_reset(tmp_path, monkeypatch):
+    """The event loop's guard index is an int64 from its start (not the
+    literal −1), so numba compiles the model's reset and update once, not
+    also for a Literal[int](−1) (a second compile of, e.g., Thumper's
+    impact maps and the HZD controller's updates)."""
+    (tmp_path / "ball_model.py").write_text(BALL)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "ball_model", raising=False)
+    monkeypatch.setenv(kernel_cache.ENV_VAR, str(tmp_path / "cache"))  # compiled here
+    import ball_model
+
+    section_map = compiled.build_section_map(ball_model.SYSTEM, "impact")
+    status, t, _, _ = section_map(np.array([1.0, 0.0]), 0, np.zeros(1), 10.0, 1e-10, 1e-12)
+    assert status == 0 and abs(t - (2.0 / 9.81) ** 0.5) < 1e-9
+    assert [str(s[0]) for s in ball_model.reset.signatures] == ["int64"]
+    sys.modules.pop("ball_model")
+
+
 def test_a_section_map_runs_the_kernel_compiled_for_simulate():
     """The section map calls the system's kernel with the argument types a
     run from Python gives it (int64, not integer literals), so it links the

@@ -159,7 +159,10 @@ def kernel(
     n_s = 0
     n_e = 0
     hits = 0
-    just_fired = -1
+    # "no guard" as an int64, not the literal -1: numba would compile RESET and
+    # UPDATE once more for a guard index typed Literal[int](-1)
+    no_guard = np.int64(-1)
+    just_fired = no_guard
     j_sample = 1  # next sample index on the global grid t0 + j * dt_sample
     K = np.empty((rk.N_STAGES_EXTENDED, n))
     F = np.empty((rk.INTERPOLATOR_POWER, n))
@@ -171,7 +174,7 @@ def kernel(
     armed = np.zeros(N_GUARDS, dtype=np.bool_)
     grazing = np.zeros(N_GUARDS, dtype=np.bool_)  # terminal guards on zero at the phase start
     status = _COMPLETED
-    k_end = -1
+    k_end = no_guard
     if sampling:
         s_t[0] = t
         s_y[0, :] = y
@@ -184,7 +187,7 @@ def kernel(
         if not all_finite(y):
             status = _NON_FINITE
             break
-        violated = -1
+        violated = no_guard
         for k in range(N_GUARDS):
             if (
                 G_PHASE[k] == mode
@@ -199,7 +202,7 @@ def kernel(
             k_end = violated
             break
         t_phase_end = min(t_end, t + PH_MAX_DURATION[mode])
-        k_hit = -1
+        k_hit = no_guard
         t_hit = np.inf
         if PH_CLOSED[mode]:
             for k in range(N_GUARDS):
@@ -225,7 +228,7 @@ def kernel(
                 FLOW(mode, t_phase_end - t, y, p, buf)
                 y[:] = buf
                 t = t_phase_end
-                k_hit = -1
+                k_hit = no_guard
             else:
                 FLOW(mode, t_hit - t, y, p, y_ev)
         else:
