@@ -27,7 +27,7 @@ ROOT = Path(hopsim.__file__).parent
 
 # bottom to top; a module belongs to the floor of the longest prefix that names it
 FLOORS: tuple[tuple[str, ...], ...] = (
-    ("hopsim", "hopsim.params", "hopsim.lazy", "hopsim.processes"),
+    ("hopsim", "hopsim.params", "hopsim.lazy", "hopsim.processes", "hopsim.sources", "hopsim.jit"),
     ("hopsim.hybrid", "hopsim.mechanics"),
     ("hopsim.models",),
     ("hopsim.control", "hopsim.analysis", "hopsim.metrics", "hopsim.claims"),
