@@ -28,7 +28,7 @@ def section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled):
     ``stop``), watching the guards ``enabled``."""
     # the integer arguments as int64, not literals: numba would compile the
     # kernel again for a signature of literals (Literal[int](1), ...), ~15 s
-    ONE, MAX_STEPS, CHATTER_N = np.int64(1), np.int64(100000), np.int64(10)
+    stop_count, max_steps, chatter_n = np.int64(1), np.int64(100000), np.int64(10)
     s_t, s_y, s_mode = np.empty(1), np.empty((1, N)), np.empty(1, np.int64)
     e_t, e_k = np.empty(CAP), np.empty(CAP, np.int64)
     e_yb, e_ya, y1 = np.empty((CAP, N)), np.empty((CAP, N)), np.empty(N)
@@ -41,13 +41,13 @@ def section_map(y0, mode0, p, t_max, rtol, atol, stop, enabled):
         t_max,
         CAP - 2,
         stop,
-        ONE,
+        stop_count,
         enabled,
         rtol,
         atol,
-        MAX_STEPS,
+        max_steps,
         0.0,
-        CHATTER_N,
+        chatter_n,
         1e-4,
         s_t,
         s_y,
