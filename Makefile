@@ -8,11 +8,17 @@ SCENARIO ?= slip-stable
 
 .PHONY: run test bench fuzz lint clean
 
+# the stamp names the checkout the editable install points to: a .venv copied
+# along with a checkout (or a moved one) would import the other checkout's code
+ifneq ($(shell cat $(STAMP) 2>/dev/null),$(CURDIR))
+$(shell rm -f $(STAMP))
+endif
+
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
-	touch $(STAMP)
+	echo '$(CURDIR)' > $(STAMP)
 
 run: $(STAMP)
 	$(BIN)/hopsim run $(SCENARIO)
