@@ -16,13 +16,19 @@ passive one (~2000: ~90 accepted steps, and in compression and injection
 about one rejected step to each accepted one; the law's constraints are
 piecewise), and every evaluation of the vector field runs the law: the
 outputs, their Jacobian W and q̈'s affine part f0 + G u from one factor of
-the phase's mass matrix (``phase_response``), then the plant's dynamics.
+the phase's mass matrix (``phase_response``), and the plant's rates from
+them.
 What made it cheaper (2026-12-25; this bench at the session's first commit:
 4.77 ms a stride, 4.0× faster than scipy; one stride through ``simulate``,
 its Python included, in brackets): the law evaluated only for the guards
 that read the inputs (``Guard.uses_input``; 5.3 → 3.8 ms), the law without
 arrays and compiled without reference counting (→ 2.1 ms), f0 and G from
-one factor instead of three evaluations of the phase's motion (→ 1.45 ms).
+one factor instead of three evaluations of the phase's motion (→ 1.45 ms),
+and (2026-12-25, later) the plant's rates q̈ = f0 + G u from that same
+response instead of the plant's dynamics solving the mass matrix again
+(``outputs.law_and_dynamics``; 0.76 ms and 19.6× → 0.54 ms and 29.1×; the
+vector field in stance 397 → 254 ns, in flight 691 → 598 ns, where the
+law alone takes 527 ns: the generated toe kinematics allocate arrays).
 The generated equations with ``simplify="product_to_sum"`` and the plant's
 vector field and guards without reference counting, which made the passive
 stride 1.4 times cheaper, changed nothing measurable here before those.

@@ -159,6 +159,29 @@ def test_saturated_law_holds_u_la_at_its_limit_and_keeps_the_motor_output(stride
     assert checked >= 3
 
 
+@pytest.mark.parametrize("loop", [LOOP, LOOP_SAT], ids=["law", "saturated"])
+def test_closed_loop_rates_from_the_laws_response_are_the_plants(stride, loop):
+    """outputs.law_and_dynamics (the closed loop's vector field) gives the
+    law's inputs and the rates of the plant's own dynamics under them, to
+    rounding, at samples of every phase; in the saturated loop with u_LA's
+    limit at half the law's torque, so that saturation is active."""
+    at = loop.layout
+    la_max = at[slots.L.plant.u_LA_max]
+    phases = set()
+    for y, z, m in zip(stride.y[::10], stride.z[::10], stride.mode[::10], strict=True):
+        p = np.concatenate([loop.pack(), z])
+        if loop is LOOP_SAT:
+            p[la_max] = 0.5 * abs(out.law(m, 0.0, y, p, at)[0])
+        plant_rates, fused_rates = np.zeros(N), np.full(N, np.nan)
+        u = out.law(m, 0.0, y, p, at)
+        dyn.dynamics(m, 0.0, y, PLANT.pack(), u, plant_rates)
+        assert out.law_and_dynamics(m, 0.0, y, p, fused_rates, at) == u
+        scale = 1.0 + np.abs(plant_rates)
+        assert np.max(np.abs(fused_rates - plant_rates) / scale) < 1e-11
+        phases.add(int(m))
+    assert phases == {dyn.FLIGHT, dyn.STANCE}
+
+
 def test_saturate_is_zero_or_one():
     with pytest.raises(ParameterError, match="saturate is 0"):
         CompliantHZD(**design(), saturate=0.5)

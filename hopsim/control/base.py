@@ -56,6 +56,13 @@ def no_memory(mode, t, y, p, u, dy, at):  # pragma: no cover - trivial
 
 
 @njit(cache=True)
+def no_law_and_dynamics(mode, t, y, p, dy, at):  # pragma: no cover - never called
+    """Stands in for ``law_and_dynamics`` of a controller without one (the
+    closed loop then runs its law and the plant's dynamics)."""
+    return (0.0,)
+
+
+@njit(cache=True)
 def no_guard(j, t, y, p, at):  # pragma: no cover - never called
     """Guard values of a controller without guards of its own."""
     return 1.0
@@ -75,7 +82,12 @@ class ControlFunctions:
     states read by the law is not differentiated) and ``dudp(mode, t, y, p,
     at) -> (n_u, number of params)`` of the law in the controller's named
     parameters (for event inputs that set them). ``guard``: the values of the
-    controller's own guards (module docstring)."""
+    controller's own guards (module docstring). ``law_and_dynamics(mode, t,
+    y, p, dy, at) -> u``: for a controller of one plant whose law computes
+    that plant's affine response q̈ = f0 + G u, the law with the plant's
+    rates under it written into ``dy`` from the same response, so that the
+    closed loop's vector field does not solve the plant's dynamics again; it
+    must equal the law followed by the plant's ``dynamics`` up to rounding."""
 
     law: Callable
     update: Callable
@@ -86,6 +98,7 @@ class ControlFunctions:
     drates: Callable | None = None
     dupdate: Callable | None = None
     dudp: Callable | None = None
+    law_and_dynamics: Callable | None = None
 
 
 class Controller:

@@ -24,7 +24,7 @@ from ..hybrid.validation import check_state
 from ..models.base import Model
 from ..params import ParameterError
 from . import closed_loop_template
-from .base import Controller
+from .base import Controller, no_law_and_dynamics
 from .closed_loop_derivatives import closed_loop_derivatives
 from .layout import resolve
 
@@ -47,6 +47,8 @@ def _closed_module(plant: Model, ctrl: Controller, at: tuple[int, ...]):
             "ACT_GUARD": plant.actuated_guard,
             "RESET": plant.system.reset,
             "LAW": fns.law,
+            "LAW_DYN": fns.law_and_dynamics or no_law_and_dynamics,
+            "FUSED": fns.law_and_dynamics is not None,
             "RATES": fns.memory_rates,
             "UPDATE": fns.update,
             "CTRL_GUARD": fns.guard,

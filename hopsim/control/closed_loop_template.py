@@ -4,7 +4,8 @@ controller's law (see :mod:`hopsim.hybrid.kernel_cache`).
 Rendered by :class:`hopsim.control.closed_loop.ClosedLoop`. Bound names: the
 plant's ``DYN`` (``dynamics(mode, t, y, p, u, dy)``), ``ACT_GUARD``
 (``actuated_guard(k, t, y, p, u)``) and ``RESET``, the controller's ``LAW``,
-``RATES``, ``UPDATE`` and ``CTRL_GUARD`` (:mod:`hopsim.control.base`), ``AT``
+``RATES``, ``UPDATE`` and ``CTRL_GUARD`` (:mod:`hopsim.control.base`),
+``LAW_DYN`` and ``FUSED`` (its ``law_and_dynamics`` and whether it has one), ``AT``
 (its layout resolved on the plant, :mod:`hopsim.control.layout`),
 ``GUARD_MODE`` (the phase each guard watches), ``GUARD_INPUT`` (whether a
 plant's guard depends on the inputs, :attr:`hopsim.hybrid.system.Guard.uses_input`),
@@ -17,7 +18,8 @@ import numpy as np
 from numba import njit
 
 # --- bindings (placeholders; rendering replaces this block)
-DYN = ACT_GUARD = RESET = LAW = RATES = UPDATE = CTRL_GUARD = None
+DYN = ACT_GUARD = RESET = LAW = LAW_DYN = RATES = UPDATE = CTRL_GUARD = None
+FUSED = False
 AT = (0,)
 NO_INPUT = (0.0,)
 GUARD_MODE = GUARD_INPUT = None
@@ -28,9 +30,14 @@ CACHE = False
 
 @njit(cache=CACHE)
 def vector_field(mode, t, y, p, dy):
-    """The plant under the law, with the controller's memory rates."""
-    u = LAW(mode, t, y, p, AT)
-    DYN(mode, t, y, p, u, dy)
+    """The plant under the law, with the controller's memory rates; with
+    ``FUSED``, the controller's ``LAW_DYN`` writes the plant's rates along
+    with its law (numba compiles only the branch taken)."""
+    if FUSED:
+        u = LAW_DYN(mode, t, y, p, dy, AT)
+    else:
+        u = LAW(mode, t, y, p, AT)
+        DYN(mode, t, y, p, u, dy)
     RATES(mode, t, y, p, u, dy, AT)
 
 

@@ -17,7 +17,7 @@ from ...params import ParameterError
 from ..base import ControlFunctions, Controller
 from ..layout import resolve
 from . import updates
-from .outputs import law
+from .outputs import law, law_and_dynamics
 from .slots import LAYOUT, OUTER_COORDS, OUTER_GAIN, OUTER_INPUTS, OUTER_X_BAR, G, Z
 
 START_TOLERANCE = 1e-9  # m, m/s: a start with the toe on the ground and at rest is a stance start
@@ -69,7 +69,13 @@ class CompliantHZD(Controller):
     input_names = ("u_LA", "u_LS")
     layout = LAYOUT
     guards = GUARDS
-    functions = ControlFunctions(law, updates.update, acts_in_flight=True, guard=updates.guard)
+    functions = ControlFunctions(
+        law,
+        updates.update,
+        acts_in_flight=True,
+        guard=updates.guard,
+        law_and_dynamics=law_and_dynamics,
+    )
 
     def __init__(self, **params: float) -> None:
         defaults = {**dict.fromkeys((*OUTER_GAIN, *OUTER_X_BAR), 0.0), "saturate": 0.0}

@@ -188,6 +188,28 @@ def outputs(mode, q, qd, p, at):
 @njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def law(mode, t, y, p, at):
     """(u_LA, u_LS) of (6.28)–(6.29) (module docstring)."""
+    return _law_response(mode, t, y, p, at)[0]
+
+
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
+def law_and_dynamics(mode, t, y, p, dy, at):
+    """:func:`law` and Thumper's rates under it into ``dy``, q̈ = f0 + G u
+    from the affine response the law has computed (q̈ is affine in u), so
+    the closed loop does not factor the phase's mass matrix again: equal to
+    the law followed by :func:`hopsim.models.thumper.dynamics.dynamics` up
+    to rounding (tests/test_compliant_hzd.py)."""
+    u, qd, f0, g1, g2 = _law_response(mode, t, y, p, at)
+    qdd = (f0[0] + g1[0] * u[0] + g2[0] * u[1], f0[1] + g1[1] * u[0] + g2[1] * u[1],
+           f0[2] + g1[2] * u[0] + g2[2] * u[1], f0[3] + g1[3] * u[0] + g2[3] * u[1],
+           f0[4] + g1[4] * u[0] + g2[4] * u[1], f0[5] + g1[5] * u[0] + g2[5] * u[1])  # fmt: skip
+    tdyn.write_rates(qd, qdd, dy)
+    return u
+
+
+@njit(cache=True, inline="always", error_model="numpy", **NO_REFCOUNT)
+def _law_response(mode, t, y, p, at):
+    """((u_LA, u_LS), q̇, f0, ∂q̈/∂u_LA, ∂q̈/∂u_LS): the law of (6.28)–(6.29)
+    with the phase's affine response it is computed from."""
     q, qd = configuration(y, at)
     m = tdyn.STANCE if mode == at[PH.stance] else tdyn.FLIGHT
     out, rate, W, c = outputs(mode, q, qd, p, at)
@@ -205,10 +227,10 @@ def law(mode, t, y, p, at):
         a20 += W[0][j] * g2[j]
         a21 += W[1][j] * g2[j]
     det = a10 * a21 - a20 * a11
-    u_la, u_ls = (a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det
-    if p[at[Q.saturate]] == 0.0:
-        return u_la, u_ls
-    return saturated(u_la, u_ls, a11, a21, r1, p[at[PL.u_LA_max]], p[at[PL.u_LS_max]])
+    u = (a21 * r0 - a20 * r1) / det, (a10 * r1 - a11 * r0) / det
+    if p[at[Q.saturate]] != 0.0:
+        u = saturated(u[0], u[1], a11, a21, r1, p[at[PL.u_LA_max]], p[at[PL.u_LS_max]])
+    return u, qd, f0, g1, g2
 
 
 @njit(cache=True, error_model="numpy", **NO_REFCOUNT)

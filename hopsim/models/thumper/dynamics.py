@@ -277,17 +277,23 @@ def split(y):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def write_rates(qd, qdd, dy):
+    """ẏ = (q̇, q̈) into ``dy`` from q̇ and the first six entries of ``qdd``;
+    the record slots held (rate 0)."""
+    for i in range(N_Q):
+        dy[i] = qd[i]
+        dy[N_Q + i] = qdd[i]
+    for i in range(2 * N_Q, N_STATE):
+        dy[i] = 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def dynamics(mode, t, y, p, u, dy):
     """ẏ of flight or stance with inputs u = (u_LA, u_LS); record slots held.
     Inlined into its callers (one call level fewer: a passive stride 10 %
     faster, bench/bench_thumper_stride.py)."""
     q, qd = state_q(y)
-    m = phase_motion(mode, q, qd, p, u)
-    for i in range(N_Q):
-        dy[i] = qd[i]
-        dy[N_Q + i] = m[i]
-    for i in range(2 * N_Q, N_STATE):
-        dy[i] = 0.0
+    write_rates(qd, phase_motion(mode, q, qd, p, u), dy)
 
 
 @njit(cache=True, error_model="numpy", **NO_REFCOUNT)
