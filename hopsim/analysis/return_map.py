@@ -179,6 +179,9 @@ class ReturnMap:
                 f"({', '.join(model.discrete_names) or 'none'}) for {model.name}, got {z0}"
             )
         self.p = np.concatenate([model.pack(), z0])
+        # state index of each reduced coordinate, and which of them are angles
+        self.coord_index = np.array([names.index(c) for c in sec.coords], dtype=np.int64)
+        self.coord_is_angle = np.array([c in sec.angles for c in sec.coords], dtype=np.bool_)
         self._compiled = kernel_cache.load(
             return_map_template,
             {
@@ -194,8 +197,8 @@ class ReturnMap:
             np.int64(self.mode0),
             np.int64(self._map.stop),
             self._map.enabled,
-            np.array([names.index(c) for c in sec.coords], dtype=np.int64),
-            np.array([c in sec.angles for c in sec.coords], dtype=np.bool_),
+            self.coord_index,
+            self.coord_is_angle,
             np.array(set_p, dtype=np.int64),
             np.array(set_y, dtype=np.int64),
             np.array(tie_y, dtype=np.int64),

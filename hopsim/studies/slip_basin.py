@@ -124,9 +124,7 @@ def iterate_section_map(
     p = np.ascontiguousarray(p)
     if p.shape != (n, rmap.p.size):
         raise ParameterError(f"p must have one row of {rmap.p.size} parameters per point")
-    names = rmap.model.state_names
-    idx = np.array([names.index(c) for c in sec.coords], dtype=np.int64)
-    is_angle = np.array([c in sec.angles for c in sec.coords], dtype=np.bool_)
+    idx = rmap.coord_index
     strides = _per_point(strides, n, "strides", np.int64)
     tol = _per_point(tol, n, "tol", float)
     rtol = _per_point(rmap.rtol if rtol is None else rtol, n, "rtol", float)
@@ -143,7 +141,7 @@ def iterate_section_map(
         rmap._map.enabled,
         p,
         idx,
-        is_angle,
+        rmap.coord_is_angle,
         bool(sec.after),
         strides,
         tol,
