@@ -118,6 +118,7 @@ def test_a_first_touchdown_that_pulls_ends_the_run_and_leaves_no_work():
     assert m["rejected"] == 0.0 and all(math.isnan(m[w]) for w in ("W1_abs", "W2_net"))
     ok = at.recover(se, {"theta": math.radians(-1.5)}, 4).metrics
     assert ok["rejected"] == 1.0 and ok["min_F_N"] > 0.0 and math.isfinite(ok["W1_abs"])
+    assert abs(ok["W1_net"]) <= ok["W1_abs"] and abs(ok["W2_net"]) <= ok["W2_abs"]
 
 
 def test_figures_of_two_short_runs(rtm_nominal, tmp_path):

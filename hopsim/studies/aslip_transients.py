@@ -176,8 +176,8 @@ def measure(rec: Recovery, strides: int, tol: float = TOL) -> dict[str, float]:
                 q = np.abs(p[:stop]) if absolute else p[:stop]
                 return float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(t[:stop])))
 
-            works = {"W1_net": work(p1, False), "W2_net": work(p2, False),
-                     "W1_abs": work(p1, True), "W2_abs": work(p2, True)}  # fmt: skip
+            works = dict(zip(WORKS, (work(p1, False), work(p2, False),
+                                     work(p1, True), work(p2, True)), strict=True))  # fmt: skip
         stance = traj.mode == traj.model.system.phase_index("stance")
         peaks = {"peak_abs_u1a": float(np.max(np.abs(obs["u1a"]))),
                  "peak_u1": float(np.max(obs["u1"])),
