@@ -28,7 +28,18 @@ and (2026-12-25, later) the plant's rates q̈ = f0 + G u from that same
 response instead of the plant's dynamics solving the mass matrix again
 (``outputs.law_and_dynamics``; 0.76 ms and 19.6× → 0.54 ms and 29.1×; the
 vector field in stance 397 → 254 ns, in flight 691 → 598 ns, where the
-law alone takes 527 ns: the generated toe kinematics allocate arrays).
+law alone takes 527 ns: the generated toe kinematics allocate arrays);
+(2026-12-25, third) the toe's kinematics as nested tuples from one generated
+function (``toe_kinematics``; the flight field 598 → 215 ns) and the stance
+polynomials run on past s = 1 in si (injection ends there; the C² join to
+their end values had DOP853 shrink its steps to ~1 ns before the event:
+injection 731 → 515 evaluations on scipy's path, 1976 → 1760 a stride):
+0.54 → 0.45 ms. The ratio moves less than the time: scipy gains from the
+fewer evaluations as much. What is left is about 320 ns an evaluation,
+against scipy's 6.6 µs: the field (~190 ns: the law's outputs and one
+factor of the phase's mass matrix for f0 and G), the guards at each step's
+end (~1.1 µs a stance step; the ground force and friction cone each solve
+the law and then the plant's motion again) and the stepper.
 The generated equations with ``simplify="product_to_sum"`` and the plant's
 vector field and guards without reference counting, which made the passive
 stride 1.4 times cheaper, changed nothing measurable here before those.

@@ -239,6 +239,18 @@ def test_generator_on_a_point_mass_in_polar_coordinates(tmp_path, monkeypatch):
     assert mod.kinetic_energy(qn, qdn, p) == pytest.approx(T, rel=1e-14)
     assert mod.potential_energy(qn, p) == pytest.approx(1.5 * 9.81 * 1.3 * np.sin(0.4), rel=1e-14)
     np.testing.assert_allclose(mod.mass_position(qn, p), [1.3 * np.cos(0.4), 1.3 * np.sin(0.4)])
+    # the tuple kinematics (for compiled code without arrays) are the array ones;
+    # the mass's velocity (ṙ cos θ − r θ̇ sin θ, ṙ sin θ + r θ̇ cos θ) by hand
+    pos, J, v, b = mod.mass_kinematics(qn, qdn, p)
+    np.testing.assert_allclose(pos, mod.mass_position(qn, p), rtol=1e-15)
+    np.testing.assert_allclose(np.array(J), mod.mass_jacobian(qn, p), rtol=1e-15)
+    np.testing.assert_allclose(b, mod.mass_bias(qn, qdn, p), rtol=1e-15)
+    v_hand = [
+        0.2 * np.cos(0.4) + 1.3 * 0.7 * np.sin(0.4),
+        0.2 * np.sin(0.4) - 1.3 * 0.7 * np.cos(0.4),
+    ]
+    np.testing.assert_allclose(v, v_hand, rtol=1e-14)
+    assert all(isinstance(e, float) for row in J for e in row)  # J_yr... as floats, not ints
 
 
 def _double_pendulum(simplify: str, T_extra=0):

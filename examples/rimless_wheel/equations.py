@@ -122,6 +122,29 @@ def hub_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def hub_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of hub, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    x = q[0]
+    y = q[1]
+    xd = qd[0]
+    yd = qd[1]
+    e0 = x
+    e1 = y
+    e2 = 1.0
+    e3 = 0.0
+    e4 = 0.0
+    e5 = 0.0
+    e6 = 1.0
+    e7 = 0.0
+    e8 = xd
+    e9 = yd
+    e10 = 0.0
+    e11 = 0.0
+    return ((e0, e1), ((e2, e3, e4), (e5, e6, e7)), (e8, e9), (e10, e11))
+
+
+@njit(cache=True, error_model="numpy")
 def foot_position(q, p):
     """Position of foot."""
     x = q[0]
@@ -186,6 +209,35 @@ def foot_acceleration(q, qd, qdd, p):
     x2 = math.sin(theta)
     x3 = L*thetad**2
     return (x0*x1 - x2*x3 + xdd, x0*x3 + x1*x2 + ydd,)
+
+
+@njit(cache=True, error_model="numpy")
+def foot_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of foot, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    x = q[0]
+    y = q[1]
+    theta = q[2]
+    xd = qd[0]
+    yd = qd[1]
+    thetad = qd[2]
+    L = p[2]
+    x0 = L*math.sin(theta)
+    x1 = L*math.cos(theta)
+    x2 = thetad**2
+    e0 = x + x0
+    e1 = -x1 + y
+    e2 = 1.0
+    e3 = 0.0
+    e4 = x1
+    e5 = 0.0
+    e6 = 1.0
+    e7 = x0
+    e8 = thetad*x1 + xd
+    e9 = thetad*x0 + yd
+    e10 = -x0*x2
+    e11 = x1*x2
+    return ((e0, e1), ((e2, e3, e4), (e5, e6, e7)), (e8, e9), (e10, e11))
 
 
 @njit(cache=True, error_model="numpy")
@@ -266,6 +318,37 @@ def next_foot_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def next_foot_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of next_foot, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    x = q[0]
+    y = q[1]
+    theta = q[2]
+    xd = qd[0]
+    yd = qd[1]
+    thetad = qd[2]
+    L = p[2]
+    alpha = p[5]
+    x0 = 2*alpha + theta
+    x1 = L*math.sin(x0)
+    x2 = L*math.cos(x0)
+    x3 = thetad**2
+    e0 = x + x1
+    e1 = -x2 + y
+    e2 = 1.0
+    e3 = 0.0
+    e4 = x2
+    e5 = 0.0
+    e6 = 1.0
+    e7 = x1
+    e8 = thetad*x2 + xd
+    e9 = thetad*x1 + yd
+    e10 = -x1*x3
+    e11 = x2*x3
+    return ((e0, e1), ((e2, e3, e4), (e5, e6, e7)), (e8, e9), (e10, e11))
+
+
+@njit(cache=True, error_model="numpy")
 def energy_kin_trans(q, qd, p):
     """Energy part kin_trans."""
     xd = qd[0]
@@ -304,10 +387,10 @@ def accelerations(q, qd, p, u):
     u = u[0]
     x0 = g*m
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m
-    e3 = 0
-    e4 = 0
+    e3 = 0.0
+    e4 = 0.0
     e5 = J
     e6 = x0*math.sin(gamma)
     e7 = -x0*math.cos(gamma)
@@ -335,17 +418,17 @@ def accelerations_affine(q, qd, p):
     gamma = p[4]
     x0 = g*m
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m
-    e3 = 0
-    e4 = 0
+    e3 = 0.0
+    e4 = 0.0
     e5 = J
     e6 = x0*math.sin(gamma)
     e7 = -x0*math.cos(gamma)
-    e8 = 0
-    e9 = 0
-    e10 = 0
-    e11 = 1
+    e8 = 0.0
+    e9 = 0.0
+    e10 = 0.0
+    e11 = 1.0
     v0 = 1.0 / (e0)
     v1 = 1.0 / (e2)
     v2 = 1.0 / (e5)

@@ -207,8 +207,8 @@ def _function(
     for sym, e in subs:
         lines.append(f"    {sym} = {_code(e)}")
     if tail is not None:
-        for i, e in enumerate(reduced):
-            lines.append(f"    e{i} = {_code(e)}")
+        for i, e in enumerate(reduced):  # a number as a float: the tail may build tuples
+            lines.append(f"    e{i} = {float(e) if e.is_Number else _code(e)}")
         lines.extend(f"    {line}" for line in tail)
     elif shape == ():
         lines.append(f"    return {_code(reduced[0])}")
@@ -286,6 +286,15 @@ def _point_acceleration(n: int, first: int, tag: str = "", bias: bool = False) -
     ``bias``, J q̈ + J̇ q̇ (J̇ q̇ the two expressions after J)."""
     rows = [" + ".join(f"e{first + r * n + i} * a{i}{tag}" for i in range(n)) for r in range(2)]
     return [f"e{first + 2 * n + r} + {row}" for r, row in enumerate(rows)] if bias else rows
+
+
+def _kinematics_tail(n: int) -> list[str]:
+    """The return of a point's position, J row by row, J q̇ and J̇ q̇ (from
+    e0 on, in that order) as the nested tuple ((x, y), (J₀, J₁), (ẋ, ẏ),
+    J̇ q̇)."""
+    rows = [", ".join(f"e{2 + r * n + i}" for i in range(n)) for r in range(2)]
+    v, b = 2 + 2 * n, 4 + 2 * n
+    return [f"return ((e0, e1), (({rows[0]}), ({rows[1]})), (e{v}, e{v + 1}), (e{b}, e{b + 1}))"]
 
 
 def _motion_tail(n: int, zero: frozenset[tuple[int, int]]) -> list[str]:
@@ -515,6 +524,16 @@ POINTS = {tuple(spec.points)!r}
                 list(J * sp.Matrix(qdd) + dJqd),
                 "tuple",
                 (Q, QD, QDD, P),
+            ),
+            _function(
+                spec,
+                f"{name}_kinematics",
+                f"((x, y), J by rows, J q̇, J̇ q̇) of {name}, nested tuples from one\n"
+                "    common-subexpression pass: for compiled code that creates no arrays.",
+                [*pos, *J, *(J * sp.Matrix(spec.qd)), *dJqd],
+                "tuple",
+                (Q, QD, P),
+                tail=_kinematics_tail(n),
             ),
         ]
     for name, e in spec.energies.items():

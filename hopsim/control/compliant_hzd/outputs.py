@@ -26,6 +26,14 @@ Stance (6.2)–(6.12): q_c = (q_Tor, q_mLS), θ = −3π/2 + q_LA + q_Tor (6.3).
   s_mLS = (θ − θ_mLS^min)/(β_s,set − θ_mLS^min) (6.8), ᾱ below 0 and
   β_s,mLS beyond 1.
 
+Both stance polynomials join their constant end values at s = 1 (θ =
+β_s,set) with two derivatives, not three. The join is where injection ends
+(si → sd), so in si the polynomials run on past s = 1: the step that
+overshoots the event integrates their smooth continuation, and only up to
+the event (located on its dense output) do the two agree. With the join
+in that step instead, DOP853 (order 8) shrank its steps to ~1 ns before
+the event (bench/bench_thumper_hzd.py).
+
 Flight (6.14)–(6.17): q_c = (p_toe^h − x_cm, q_LS), σ = s_f = ℓ/ℓ^max with
 ℓ = x_cm − x_cm^f+ (6.15); Bézier polynomials of (α_f,(0,1) … α_f,(5,1), β_f)
 and (α_f,(0,2) … α_f,(6,2)) (6.16). Beyond s_f = 1 (a late touchdown, on
@@ -40,9 +48,9 @@ import math
 from ...jit import njit
 from ...models.generated import thumper_eqs as eqs
 from ...models.thumper import dynamics as tdyn
-from ...models.thumper.dynamics import NO_REFCOUNT, REFCOUNT
+from ...models.thumper.dynamics import NO_REFCOUNT
 from ..bezier import bezier
-from .slots import M_ORDER, PH, PL, SC, Q, S, Z
+from .slots import M_ORDER, PH, PL, SC, SI, Q, S, Z
 
 I_LA, I_LS, I_MLS, I_TOR, I_X = 0, 1, 2, 3, 4  # positions in q_e (the generated order)
 assert M_ORDER == 6  # the coefficient tuples below have seven entries
@@ -90,7 +98,7 @@ def torso_constraint(theta, p, at):
     lo = p[at[Z.theta_Tor_min]]
     span = p[at[Z.beta_set]] - lo
     s = (theta - lo) / span
-    if s > 1.0:
+    if s > 1.0 and p[at[Z.kappa]] != SI:
         return beta, 0.0, 0.0
     b, b1, b2 = bezier(c, s)
     return b, b1 / span, b2 / (span * span)
@@ -115,7 +123,7 @@ def motor_constraint(theta, p, at):
     if s < 0.0:
         return hold, 0.0, 0.0
     beta = p[at[Z.beta_mLS_lqr]]
-    if s > 1.0:
+    if s > 1.0 and p[at[Z.kappa]] != SI:
         return beta, 0.0, 0.0
     b, b1, b2 = bezier((hold, hold, hold, p[at[Q.alpha_mLS3]], beta, beta, beta), s)
     return b, b1 / span, b2 / (span * span)
@@ -137,19 +145,6 @@ def stance_outputs(q, qd, p, at):
     )
 
 
-@njit(cache=True, error_model="numpy", **REFCOUNT)
-def toe_row(q, qd, p):
-    """(p_toe^h, ∂p_toe^h/∂q as a tuple, (J̇ q̇)^h, ṗ_toe^h): the generated
-    toe kinematics create arrays, so the flight outputs read them here."""
-    J = eqs.toe_jacobian(q, p)[0]
-    return (
-        eqs.toe_position(q, p)[0],
-        (J[0], J[1], J[2], J[3], J[4], J[5]),
-        eqs.toe_bias(q, qd, p)[0],
-        eqs.toe_velocity(q, qd, p)[0],
-    )
-
-
 @njit(cache=True, error_model="numpy", **NO_REFCOUNT)
 def flight_outputs(q, qd, p, at):
     """(y, ẏ, W, c) of the flight outputs (6.14)–(6.17), as
@@ -163,7 +158,7 @@ def flight_outputs(q, qd, p, at):
            p[at[Q.alpha_f41]], p[at[Q.alpha_f51]], p[at[Z.beta_f_lqr]])  # fmt: skip
     shape = (p[at[Z.alpha_f02]], p[at[Z.alpha_f12]], p[at[Q.alpha_f22]], p[at[Q.alpha_f32]],
              p[at[Q.alpha_f42]], p[at[Q.alpha_f52]], p[at[Q.alpha_f62]])  # fmt: skip
-    x_toe, J, jb, v_toe = toe_row(q, qd, p)
+    (x_toe, _), (J, _), (v_toe, _), (jb, _) = eqs.toe_kinematics(q, qd, p)  # horizontal rows
     b, b1, b2 = bezier(toe, s)
     d, d1, d2 = bezier(shape, s)
     return (

@@ -222,6 +222,46 @@ def com_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def com_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of com, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    L = p[2]
+    x0 = phi + theta
+    x1 = math.sin(x0)
+    x2 = l*x1
+    x3 = -x2
+    x4 = L*math.cos(theta) + x3
+    x5 = math.cos(x0)
+    x6 = l*x5
+    x7 = L*math.sin(theta) + x6
+    x8 = -x7
+    x9 = ld*x1 + phid*x6
+    x10 = thetad*x8 - x9
+    x11 = ld*x5
+    x12 = phid*x2
+    x13 = -x11 + x12
+    e0 = x4
+    e1 = x7
+    e2 = -x1
+    e3 = -x6
+    e4 = x8
+    e5 = x5
+    e6 = x3
+    e7 = x4
+    e8 = x10
+    e9 = thetad*x4 + x11 - x12
+    e10 = ld*(-phid*x5 - thetad*x5) + phid*(thetad*x2 + x13) + thetad*(-thetad*x4 + x13)
+    e11 = ld*(-phid*x1 - thetad*x1) + phid*(-thetad*x6 - x9) + thetad*x10
+    return ((e0, e1), ((e2, e3, e4), (e5, e6, e7)), (e8, e9), (e10, e11))
+
+
+@njit(cache=True, error_model="numpy")
 def hip_position(q, p):
     """Position of hip."""
     l = q[0]
@@ -323,6 +363,40 @@ def hip_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def hip_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of hip, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    l = q[0]
+    phi = q[1]
+    theta = q[2]
+    ld = qd[0]
+    phid = qd[1]
+    thetad = qd[2]
+    x0 = phi + theta
+    x1 = math.sin(x0)
+    x2 = l*x1
+    x3 = -x2
+    x4 = math.cos(x0)
+    x5 = l*x4
+    x6 = -x5
+    x7 = -ld*x1 - phid*x5 - thetad*x5
+    x8 = -ld*x4 + phid*x2 + thetad*x2
+    e0 = x3
+    e1 = x5
+    e2 = -x1
+    e3 = x6
+    e4 = x6
+    e5 = x4
+    e6 = x3
+    e7 = x3
+    e8 = x7
+    e9 = -x8
+    e10 = ld*(-phid*x4 - thetad*x4) + phid*x8 + thetad*x8
+    e11 = ld*(-phid*x1 - thetad*x1) + phid*x7 + thetad*x7
+    return ((e0, e1), ((e2, e3, e4), (e5, e6, e7)), (e8, e9), (e10, e11))
+
+
+@njit(cache=True, error_model="numpy")
 def accelerations(q, qd, p, u):
     """q̈ from M q̈ = B u − h, a tuple: M and the right-hand side evaluated, then
     M factored (L D Lᵀ, M positive definite) and solved numerically."""
@@ -353,7 +427,7 @@ def accelerations(q, qd, p, u):
     x12 = thetad*x10
     x13 = g*math.sin(x9)
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m*x0
     e3 = m*x1
     e4 = x4*(l - x3)
@@ -422,7 +496,7 @@ def com_motion(q, qd, p, u):
     x25 = L*x16 + x24
     x26 = -x21 + x23
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m*x0
     e3 = m*x1
     e4 = x4*(l - x3)
@@ -486,7 +560,7 @@ def accelerations_affine(q, qd, p):
     x12 = thetad*x10
     x13 = g*math.sin(x9)
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m*x0
     e3 = m*x1
     e4 = x4*(l - x3)
@@ -494,12 +568,12 @@ def accelerations_affine(q, qd, p):
     e6 = -m*(L*x2*x7 + g*math.cos(x9) - l*x7 - x6 - x8)
     e7 = -x4*(x1*x7 + x11 + x12 - x13)
     e8 = -m*(L*g*math.cos(theta) + 2*l*ld*phid + 2*l*ld*thetad - l*x13 - x1*x6 - x1*x8 - x11*x3 - x12*x3)
-    e9 = 1
-    e10 = 0
-    e11 = 0
-    e12 = 0
-    e13 = 1
-    e14 = 0
+    e9 = 1.0
+    e10 = 0.0
+    e11 = 0.0
+    e12 = 0.0
+    e13 = 1.0
+    e14 = 0.0
     v0 = 1.0 / (e0)
     v1 = 1.0 / (e2)
     w20 = e3
@@ -568,7 +642,7 @@ def com_motion_affine(q, qd, p):
     x22 = -ld*x10 + phid*x19
     x23 = ld*x14 + phid*x17
     e0 = m
-    e1 = 0
+    e1 = 0.0
     e2 = m*x0
     e3 = m*x1
     e4 = x4*(l - x3)
@@ -576,12 +650,12 @@ def com_motion_affine(q, qd, p):
     e6 = -m*(L*x2*x7 + g*x10 - l*x7 - x6 - x8)
     e7 = -x4*(x1*x7 + x12 + x13 - x15)
     e8 = -m*(L*g*x16 + 2*l*ld*phid + 2*l*ld*thetad - l*x15 - x1*x6 - x1*x8 - x12*x3 - x13*x3)
-    e9 = 1
-    e10 = 0
-    e11 = 0
-    e12 = 0
-    e13 = 1
-    e14 = 0
+    e9 = 1.0
+    e10 = 0.0
+    e11 = 0.0
+    e12 = 0.0
+    e13 = 1.0
+    e14 = 0.0
     e15 = -x14
     e16 = -x17
     e17 = x18

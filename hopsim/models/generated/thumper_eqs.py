@@ -520,6 +520,99 @@ def toe_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def toe_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of toe, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    q_LA = q[0]
+    q_LS = q[1]
+    q_Tor = q[3]
+    x_cm = q[4]
+    y_cm = q[5]
+    q_LAd = qd[0]
+    q_LSd = qd[1]
+    q_Tord = qd[3]
+    x_cmd = qd[4]
+    y_cmd = qd[5]
+    m_Tor = p[0]
+    L_T = p[2]
+    m_Th = p[3]
+    c_Th = p[5]
+    m_Sh = p[6]
+    c_Sh = p[8]
+    d = p[9]
+    x0 = 1/(m_Sh + m_Th + m_Tor)
+    x1 = math.sin(q_Tor)
+    x2 = L_T*m_Tor
+    x3 = x1*x2
+    x4 = math.cos(q_LA)
+    x5 = math.sin(q_LS)
+    x6 = math.cos(q_Tor)
+    x7 = x5*x6
+    x8 = math.cos(q_LS)
+    x9 = x1*x8 + x7
+    x10 = math.sin(q_LA)
+    x11 = x1*x5
+    x12 = -x11 + x6*x8
+    x13 = x10*x12 + x4*x9
+    x14 = c_Th*m_Th
+    x15 = x13*x14
+    x16 = x11 + x6*x8
+    x17 = x1*x8 - x7
+    x18 = x10*x16 + x17*x4
+    x19 = c_Sh*x18
+    x20 = d*x13
+    x21 = x19 + x20
+    x22 = d*x18
+    x23 = x20 + x22
+    x24 = x2*x6
+    x25 = -x10*x9 + x12*x4
+    x26 = x14*x25
+    x27 = -x10*x17 + x16*x4
+    x28 = c_Sh*x27
+    x29 = d*x25
+    x30 = x28 + x29
+    x31 = -x30
+    x32 = d*x27
+    x33 = x29 + x32
+    x34 = x0*(m_Sh*x31 + x24 - x26) + x33
+    x35 = -x0*(m_Sh*x31 - x26) - x33
+    x36 = -x29
+    x37 = x28 + x36
+    x38 = -x0*(m_Sh*x37 - x26) - x29 + x32
+    x39 = -x34
+    x40 = m_Sh*x21 + x15
+    x41 = -x0*x40 + x23
+    x42 = -x20
+    x43 = -x0*(m_Sh*(-x19 - x42) + x15) - x22 - x42
+    x44 = -x0*(-x3 + x40) + x23
+    x45 = q_LAd*x41 + q_LSd*x43
+    x46 = q_Tord*x44 + x45
+    x47 = m_Sh*x30 + x26
+    x48 = -x0*x47 + x33
+    x49 = -x0*(-m_Sh*x37 + x26) - x32 - x36
+    x50 = q_LAd*x48 + q_LSd*x49
+    e0 = -x0*(-m_Sh*x21 - x15 + x3) - x23 + x_cm
+    e1 = -x34 + y_cm
+    e2 = x35
+    e3 = x38
+    e4 = 0.0
+    e5 = x39
+    e6 = 1.0
+    e7 = 0.0
+    e8 = x41
+    e9 = x43
+    e10 = 0.0
+    e11 = x44
+    e12 = 0.0
+    e13 = 1.0
+    e14 = q_LAd*x35 + q_LSd*x38 + q_Tord*x39 + x_cmd
+    e15 = x46 + y_cmd
+    e16 = q_LAd*(q_Tord*x41 + x45) + q_LSd*(q_LAd*x43 + q_LSd*x41 + q_Tord*x43) + q_Tord*x46
+    e17 = q_LAd*(q_Tord*x48 + x50) + q_LSd*(q_LAd*x49 + q_LSd*x48 + q_Tord*x49) + q_Tord*(q_Tord*(-x0*(-x24 + x47) + x33) + x50)
+    return ((e0, e1), ((e2, e3, e4, e5, e6, e7), (e8, e9, e10, e11, e12, e13)), (e14, e15), (e16, e17))
+
+
+@njit(cache=True, error_model="numpy")
 def hip_position(q, p):
     """Position of hip."""
     q_LA = q[0]
@@ -767,6 +860,91 @@ def hip_acceleration(q, qd, qdd, p):
     x36 = q_LSd*x0
     x37 = x33*x34 + x35*x36
     return (q_LAd*(-q_Tord*x28 - x30) - q_LAdd*x0*(m_Sh*x20 - x13) + q_LSd*(-q_LAd*x29 - q_LSd*x28 - q_Tord*x29) - q_LSdd*x0*(m_Sh*x18 - x13) + q_Tord*(-x30 - x31*x32) - x23*(m_Sh*x20 - x13 + x22) + x_cmdd, q_LAd*(-x32*x33 - x37) - q_LAdd*x28 + q_LSd*(-x32*x35 - x33*x36 - x34*x35) - q_LSdd*x29 + q_Tord*(-x32*(-x22 + x33) - x37) - x23*x31 + y_cmdd,)
+
+
+@njit(cache=True, error_model="numpy")
+def hip_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of hip, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    q_LA = q[0]
+    q_LS = q[1]
+    q_Tor = q[3]
+    x_cm = q[4]
+    y_cm = q[5]
+    q_LAd = qd[0]
+    q_LSd = qd[1]
+    q_Tord = qd[3]
+    x_cmd = qd[4]
+    y_cmd = qd[5]
+    m_Tor = p[0]
+    L_T = p[2]
+    m_Th = p[3]
+    c_Th = p[5]
+    m_Sh = p[6]
+    c_Sh = p[8]
+    d = p[9]
+    x0 = 1/(m_Sh + m_Th + m_Tor)
+    x1 = math.sin(q_Tor)
+    x2 = L_T*m_Tor
+    x3 = x1*x2
+    x4 = math.cos(q_LA)
+    x5 = math.sin(q_LS)
+    x6 = math.cos(q_Tor)
+    x7 = x5*x6
+    x8 = math.cos(q_LS)
+    x9 = x1*x8 + x7
+    x10 = math.sin(q_LA)
+    x11 = x1*x5
+    x12 = -x11 + x6*x8
+    x13 = x10*x12 + x4*x9
+    x14 = c_Th*m_Th
+    x15 = x13*x14
+    x16 = x11 + x6*x8
+    x17 = x1*x8 - x7
+    x18 = c_Sh*(x10*x16 + x17*x4)
+    x19 = d*x13
+    x20 = x18 + x19
+    x21 = x2*x6
+    x22 = -x10*x9 + x12*x4
+    x23 = x14*x22
+    x24 = c_Sh*(-x10*x17 + x16*x4)
+    x25 = d*x22
+    x26 = x24 + x25
+    x27 = -x26
+    x28 = x0*(m_Sh*x27 + x21 - x23)
+    x29 = -x28
+    x30 = x0*(m_Sh*x27 - x23)
+    x31 = x24 - x25
+    x32 = x0*(m_Sh*x31 - x23)
+    x33 = m_Sh*x20 + x15
+    x34 = x0*x33
+    x35 = x0*(m_Sh*(-x18 + x19) + x15)
+    x36 = x0*(-x3 + x33)
+    x37 = q_LAd*x34 + q_LSd*x35
+    x38 = q_Tord*x36 + x37
+    x39 = m_Sh*x26 + x23
+    x40 = x0*x39
+    x41 = x0*(-m_Sh*x31 + x23)
+    x42 = q_LAd*x40 + q_LSd*x41
+    e0 = -x0*(-m_Sh*x20 - x15 + x3) + x_cm
+    e1 = x29 + y_cm
+    e2 = -x30
+    e3 = -x32
+    e4 = 0.0
+    e5 = x29
+    e6 = 1.0
+    e7 = 0.0
+    e8 = -x34
+    e9 = -x35
+    e10 = 0.0
+    e11 = -x36
+    e12 = 0.0
+    e13 = 1.0
+    e14 = -q_LAd*x30 - q_LSd*x32 - q_Tord*x28 + x_cmd
+    e15 = -x38 + y_cmd
+    e16 = q_LAd*(-q_Tord*x34 - x37) + q_LSd*(-q_LAd*x35 - q_LSd*x34 - q_Tord*x35) - q_Tord*x38
+    e17 = q_LAd*(-q_Tord*x40 - x42) + q_LSd*(-q_LAd*x41 - q_LSd*x40 - q_Tord*x41) + q_Tord*(-q_Tord*x0*(-x21 + x39) - x42)
+    return ((e0, e1), ((e2, e3, e4, e5, e6, e7), (e8, e9, e10, e11, e12, e13)), (e14, e15), (e16, e17))
 
 
 @njit(cache=True, error_model="numpy")
@@ -1019,6 +1197,91 @@ def knee_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def knee_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of knee, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    q_LA = q[0]
+    q_LS = q[1]
+    q_Tor = q[3]
+    x_cm = q[4]
+    y_cm = q[5]
+    q_LAd = qd[0]
+    q_LSd = qd[1]
+    q_Tord = qd[3]
+    x_cmd = qd[4]
+    y_cmd = qd[5]
+    m_Tor = p[0]
+    L_T = p[2]
+    m_Th = p[3]
+    c_Th = p[5]
+    m_Sh = p[6]
+    c_Sh = p[8]
+    d = p[9]
+    x0 = math.cos(q_LA)
+    x1 = math.sin(q_LS)
+    x2 = math.cos(q_Tor)
+    x3 = x1*x2
+    x4 = math.sin(q_Tor)
+    x5 = math.cos(q_LS)
+    x6 = x3 + x4*x5
+    x7 = math.sin(q_LA)
+    x8 = x1*x4
+    x9 = x2*x5 - x8
+    x10 = x0*x6 + x7*x9
+    x11 = d*x10
+    x12 = 1/(m_Sh + m_Th + m_Tor)
+    x13 = L_T*m_Tor
+    x14 = x13*x4
+    x15 = c_Th*m_Th
+    x16 = x10*x15
+    x17 = x2*x5 + x8
+    x18 = -x3 + x4*x5
+    x19 = c_Sh*(x0*x18 + x17*x7)
+    x20 = x11 + x19
+    x21 = x0*x9 - x6*x7
+    x22 = d*x21
+    x23 = x13*x2
+    x24 = x15*x21
+    x25 = c_Sh*(x0*x17 - x18*x7)
+    x26 = x22 + x25
+    x27 = -x26
+    x28 = x12*(m_Sh*x27 + x23 - x24) + x22
+    x29 = -x12*(m_Sh*x27 - x24) - x22
+    x30 = -x22 + x25
+    x31 = -x12*(m_Sh*x30 - x24) - x22
+    x32 = -x28
+    x33 = m_Sh*x20 + x16
+    x34 = x11 - x12*x33
+    x35 = x11 - x12*(m_Sh*(x11 - x19) + x16)
+    x36 = x11 - x12*(-x14 + x33)
+    x37 = q_LAd*x34 + q_LSd*x35
+    x38 = q_Tord*x36 + x37
+    x39 = m_Sh*x26 + x24
+    x40 = -x12*x39 + x22
+    x41 = -x12*(-m_Sh*x30 + x24) + x22
+    x42 = q_LAd*x40 + q_LSd*x41
+    e0 = -x11 - x12*(-m_Sh*x20 + x14 - x16) + x_cm
+    e1 = -x28 + y_cm
+    e2 = x29
+    e3 = x31
+    e4 = 0.0
+    e5 = x32
+    e6 = 1.0
+    e7 = 0.0
+    e8 = x34
+    e9 = x35
+    e10 = 0.0
+    e11 = x36
+    e12 = 0.0
+    e13 = 1.0
+    e14 = q_LAd*x29 + q_LSd*x31 + q_Tord*x32 + x_cmd
+    e15 = x38 + y_cmd
+    e16 = q_LAd*(q_Tord*x34 + x37) + q_LSd*(q_LAd*x35 + q_LSd*x34 + q_Tord*x35) + q_Tord*x38
+    e17 = q_LAd*(q_Tord*x40 + x42) + q_LSd*(q_LAd*x41 + q_LSd*x40 + q_Tord*x41) + q_Tord*(q_Tord*(-x12*(-x23 + x39) + x22) + x42)
+    return ((e0, e1), ((e2, e3, e4, e5, e6, e7), (e8, e9, e10, e11, e12, e13)), (e14, e15), (e16, e17))
+
+
+@njit(cache=True, error_model="numpy")
 def torso_position(q, p):
     """Position of torso."""
     q_LA = q[0]
@@ -1268,6 +1531,91 @@ def torso_acceleration(q, qd, qdd, p):
 
 
 @njit(cache=True, error_model="numpy")
+def torso_kinematics(q, qd, p):
+    """((x, y), J by rows, J q̇, J̇ q̇) of torso, nested tuples from one
+    common-subexpression pass: for compiled code that creates no arrays."""
+    q_LA = q[0]
+    q_LS = q[1]
+    q_Tor = q[3]
+    x_cm = q[4]
+    y_cm = q[5]
+    q_LAd = qd[0]
+    q_LSd = qd[1]
+    q_Tord = qd[3]
+    x_cmd = qd[4]
+    y_cmd = qd[5]
+    m_Tor = p[0]
+    L_T = p[2]
+    m_Th = p[3]
+    c_Th = p[5]
+    m_Sh = p[6]
+    c_Sh = p[8]
+    d = p[9]
+    x0 = math.sin(q_Tor)
+    x1 = L_T*x0
+    x2 = 1/(m_Sh + m_Th + m_Tor)
+    x3 = m_Tor*x1
+    x4 = math.cos(q_LA)
+    x5 = math.sin(q_LS)
+    x6 = math.cos(q_Tor)
+    x7 = x5*x6
+    x8 = math.cos(q_LS)
+    x9 = x0*x8 + x7
+    x10 = math.sin(q_LA)
+    x11 = x0*x5
+    x12 = -x11 + x6*x8
+    x13 = x10*x12 + x4*x9
+    x14 = c_Th*m_Th
+    x15 = x13*x14
+    x16 = x11 + x6*x8
+    x17 = x0*x8 - x7
+    x18 = c_Sh*(x10*x16 + x17*x4)
+    x19 = d*x13
+    x20 = x18 + x19
+    x21 = L_T*x6
+    x22 = m_Tor*x21
+    x23 = -x10*x9 + x12*x4
+    x24 = x14*x23
+    x25 = c_Sh*(-x10*x17 + x16*x4)
+    x26 = d*x23
+    x27 = x25 + x26
+    x28 = -x27
+    x29 = -x2*(m_Sh*x28 + x22 - x24) + x21
+    x30 = x2*(m_Sh*x28 - x24)
+    x31 = x25 - x26
+    x32 = x2*(m_Sh*x31 - x24)
+    x33 = m_Sh*x20 + x15
+    x34 = x2*x33
+    x35 = x2*(m_Sh*(-x18 + x19) + x15)
+    x36 = -x1 - x2*(-x3 + x33)
+    x37 = q_LAd*x34 + q_LSd*x35
+    x38 = -q_Tord*x36 + x37
+    x39 = m_Sh*x27 + x24
+    x40 = x2*x39
+    x41 = x2*(-m_Sh*x31 + x24)
+    x42 = q_LAd*x40 + q_LSd*x41
+    e0 = x1 - x2*(-m_Sh*x20 - x15 + x3) + x_cm
+    e1 = x29 + y_cm
+    e2 = -x30
+    e3 = -x32
+    e4 = 0.0
+    e5 = x29
+    e6 = 1.0
+    e7 = 0.0
+    e8 = -x34
+    e9 = -x35
+    e10 = 0.0
+    e11 = x36
+    e12 = 0.0
+    e13 = 1.0
+    e14 = -q_LAd*x30 - q_LSd*x32 + q_Tord*x29 + x_cmd
+    e15 = -x38 + y_cmd
+    e16 = q_LAd*(-q_Tord*x34 - x37) + q_LSd*(-q_LAd*x35 - q_LSd*x34 - q_Tord*x35) - q_Tord*x38
+    e17 = q_LAd*(-q_Tord*x40 - x42) + q_LSd*(-q_LAd*x41 - q_LSd*x40 - q_Tord*x41) + q_Tord*(q_Tord*(-x2*(-x22 + x39) - x21) - x42)
+    return ((e0, e1), ((e2, e3, e4, e5, e6, e7), (e8, e9, e10, e11, e12, e13)), (e14, e15), (e16, e17))
+
+
+@njit(cache=True, error_model="numpy")
 def energy_torso(q, qd, p):
     """Energy part torso."""
     q_LA = q[0]
@@ -1499,29 +1847,29 @@ def accelerations(q, qd, p, u):
     e0 = x3*(J_LA*m_Sh + J_LA*m_Th + J_LA*m_Tor + x21) + x8
     e1 = x22
     e2 = x3*(J_LS*m_Sh + J_LS*m_Th + J_LS*m_Tor + x21) - x8
-    e3 = 0
-    e4 = 0
+    e3 = 0.0
+    e4 = 0.0
     e5 = J_mLS
     e6 = x21*x3 + x29 + x31 + x8
     e7 = x22 - x29 + x31
-    e8 = 0
+    e8 = 0.0
     e9 = 2*x29 + x3*(J_Tor*m_Sh + J_Tor*m_Th + J_Tor*m_Tor + x15*x32 + x19*x32 + x21) + 2*x31 + x8
-    e10 = 0
-    e11 = 0
-    e12 = 0
-    e13 = 0
+    e10 = 0.0
+    e11 = 0.0
+    e12 = 0.0
+    e13 = 0.0
     e14 = x2
-    e15 = 0
-    e16 = 0
-    e17 = 0
-    e18 = 0
-    e19 = 0
+    e15 = 0.0
+    e16 = 0.0
+    e17 = 0.0
+    e18 = 0.0
+    e19 = 0.0
     e20 = x2
     e21 = 8*c_Sh*m_Sh*q_LAd*q_LSd*x0*x24*x3*x6 + n_LA*u_LA - x33*x38 - x41*x43 - x42*x43 + x44*x45 - x45*(-x47 - x48)
     e22 = -mu1*x49 - x33*(x51 + x53) - x41*x45 - x42*x45 - x43*(x44 + x51) - x43*(x48 + x51) - x50*x51 - x51*x52
     e23 = mu2*x49 + u_LS
     e24 = -x43*(-x55 - x56) - x45*(-x47 + x55 - x56) - x50*x57 - x52*x57 - x54*(x36 - x37) - x54*(-x47 - x53)
-    e25 = 0
+    e25 = 0.0
     e26 = -g*x2
     v0 = 1.0 / (e0)
     w10 = e1
@@ -1640,42 +1988,42 @@ def accelerations_affine(q, qd, p):
     e0 = x3*(J_LA*m_Sh + J_LA*m_Th + J_LA*m_Tor + x21) + x8
     e1 = x22
     e2 = x3*(J_LS*m_Sh + J_LS*m_Th + J_LS*m_Tor + x21) - x8
-    e3 = 0
-    e4 = 0
+    e3 = 0.0
+    e4 = 0.0
     e5 = J_mLS
     e6 = x21*x3 + x29 + x31 + x8
     e7 = x22 - x29 + x31
-    e8 = 0
+    e8 = 0.0
     e9 = 2*x29 + x3*(J_Tor*m_Sh + J_Tor*m_Th + J_Tor*m_Tor + x15*x32 + x19*x32 + x21) + 2*x31 + x8
-    e10 = 0
-    e11 = 0
-    e12 = 0
-    e13 = 0
+    e10 = 0.0
+    e11 = 0.0
+    e12 = 0.0
+    e13 = 0.0
     e14 = x2
-    e15 = 0
-    e16 = 0
-    e17 = 0
-    e18 = 0
-    e19 = 0
+    e15 = 0.0
+    e16 = 0.0
+    e17 = 0.0
+    e18 = 0.0
+    e19 = 0.0
     e20 = x2
     e21 = 8*c_Sh*m_Sh*q_LAd*q_LSd*x0*x24*x3*x6 - x33*x38 - x41*x43 - x42*x43 + x44*x45 - x45*(-x47 - x48)
     e22 = -mu1*x49 - x33*(x51 + x53) - x41*x45 - x42*x45 - x43*(x44 + x51) - x43*(x48 + x51) - x50*x51 - x51*x52
     e23 = mu2*x49
     e24 = -x43*(-x55 - x56) - x45*(-x47 + x55 - x56) - x50*x57 - x52*x57 - x54*(x36 - x37) - x54*(-x47 - x53)
-    e25 = 0
+    e25 = 0.0
     e26 = -g*x2
     e27 = n_LA
-    e28 = 0
-    e29 = 0
-    e30 = 0
-    e31 = 0
-    e32 = 0
-    e33 = 0
-    e34 = 0
-    e35 = 1
-    e36 = 0
-    e37 = 0
-    e38 = 0
+    e28 = 0.0
+    e29 = 0.0
+    e30 = 0.0
+    e31 = 0.0
+    e32 = 0.0
+    e33 = 0.0
+    e34 = 0.0
+    e35 = 1.0
+    e36 = 0.0
+    e37 = 0.0
+    e38 = 0.0
     v0 = 1.0 / (e0)
     w10 = e1
     c10 = w10 * v0
