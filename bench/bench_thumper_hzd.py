@@ -35,11 +35,12 @@ polynomials run on past s = 1 in si (injection ends there; the C² join to
 their end values had DOP853 shrink its steps to ~1 ns before the event:
 injection 731 → 515 evaluations on scipy's path, 1976 → 1760 a stride):
 0.54 → 0.45 ms. The ratio moves less than the time: scipy gains from the
-fewer evaluations as much. What is left is about 320 ns an evaluation,
-against scipy's 6.6 µs: the field (~190 ns: the law's outputs and one
-factor of the phase's mass matrix for f0 and G), the guards at each step's
-end (~1.1 µs a stance step; the ground force and friction cone each solve
-the law and then the plant's motion again) and the stepper.
+fewer evaluations as much. What is left, about 1500 evaluations at 300 ns
+against scipy's 1760 (dense output: 15 a step) at 6.6 µs: the field
+(~190 ns: the law's outputs and one factor of the phase's mass matrix for
+f0 and G), the guards at each step's end (~1.1 µs a stance step; the
+ground force and friction cone each solve the law and then the plant's
+motion again) and the stepper. The field alone bounds the ratio at ~40×.
 The generated equations with ``simplify="product_to_sum"`` and the plant's
 vector field and guards without reference counting, which made the passive
 stride 1.4 times cheaper, changed nothing measurable here before those.
