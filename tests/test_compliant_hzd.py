@@ -356,3 +356,74 @@ def test_a_touchdown_with_the_leg_angle_not_increasing_is_an_outcome(stride):
     assert run.outcome.status == Status.FELL and run.t_final == 0.0
     assert "theta (6.3) stops increasing" in run.outcome.reason
     assert "q_LAd + q_Tord > 0" in run.outcome.reason
+
+
+def _event_samples(stride, guard: str, phase: str):
+    """The constraint samples (:func:`constraint_samples`) of the states and
+    discrete states just after each ``guard`` event, in ``phase``."""
+    from hopsim.control.compliant_hzd.samples import constraint_samples
+
+    events = [e for e in stride.events if e.guard == guard]
+    assert events, guard
+    y = np.array([e.y_after for e in events])
+    z = np.array([e.z_after for e in events])
+    mode = np.full(len(events), LOOP.system.phase_index(phase), dtype=np.int64)
+    return constraint_samples(y, mode, z, LOOP.pack(), LOOP.layout)
+
+
+def test_constraints_along_a_run_figs_6_7_and_6_8(stride):
+    """The virtual constraints as P's figures show them: the controlled
+    variables are the plant's coordinates (the toe's from the array
+    kinematics), their desired values are met (the outputs stay zero),
+    past s = 1 the stance constraints hold β_LQR exactly (6.4), (6.7), and
+    the phase variables start where the updates put them: s_Tor = 0 at
+    touchdown (θ_Tor^min = θ, (6.59)), s_mLS = 0 at maximum compression
+    (θ_mLS^min = θ, (6.66)), s_Tor = 1 at the end of injection (θ = β_s,set),
+    s_f = 0 at lift-off (x_cm^f+ = x_cm, (6.15))."""
+    from hopsim.control.compliant_hzd.samples import NAMES, constraints
+
+    c = constraints(stride)
+    stance = stride.mode == LOOP.system.phase_index("stance")
+    kappa = stride.z[:, KAPPA]
+    np.testing.assert_array_equal(c["q_Tor"][stance], stride.x("q_Tor")[stance])
+    np.testing.assert_array_equal(c["q_LS"][~stance], stride.x("q_LS")[~stance])
+    p = PLANT.pack()
+    toe = [eqs.toe_position(np.ascontiguousarray(y[: dyn.N_Q]), p)[0] - y[dyn.X_CM]
+           for y in stride.y[~stance]]  # fmt: skip
+    np.testing.assert_allclose(c["toe_x_rel"][~stance], toe, rtol=0, atol=1e-14)
+    for name, phase in zip(NAMES, (stance, stance, ~stance, ~stance), strict=True):
+        assert np.isnan(c[name][~phase]).all() and np.isnan(c[f"{name}_d"][~phase]).all()
+        assert np.max(np.abs(c[name][phase] - c[f"{name}_d"][phase])) < 1e-7, name
+    assert np.isnan(c["s_mLS"][stance & (kappa == slots.SC)]).all()
+    assert np.isnan(c["s_f"][stance]).all() and np.isnan(c["s_Tor"][~stance]).all()
+    sd = stance & (kappa == slots.SD) & (c["s_Tor"] > 1.0)
+    assert sd.sum() > 5
+    for name, beta in (("q_Tor", "beta_Tor_lqr"), ("q_mLS", "beta_mLS_lqr")):
+        np.testing.assert_array_equal(c[f"{name}_d"][sd],
+                                      stride.z[sd, LOOP.discrete_names.index(beta)])  # fmt: skip
+    for guard, phase, column, value in (("touchdown", "stance", 0, 0.0),
+                                        ("max_compression", "stance", 1, 0.0),
+                                        ("injection_end", "stance", 0, 1.0),
+                                        ("stopper", "flight", 2, 0.0)):  # fmt: skip
+        s = _event_samples(stride, guard, phase)[2][:, column]
+        np.testing.assert_allclose(s, value, rtol=0, atol=1e-9, err_msg=guard)
+
+
+def test_constraints_need_a_run_of_the_hzd_loop():
+    from hopsim.control.compliant_hzd.samples import constraints
+
+    passive = simulate(PLANT, START, t_end=0.05)
+    with pytest.raises(ParameterError, match="compliant HZD"):
+        constraints(passive)
+
+
+def test_constraint_figure_has_the_six_rows(stride):
+    """plot_constraints: per run the four constraints, each with its desired
+    value, and the two rows of phase variables."""
+    from hopsim.viz import thumper as fig
+
+    figure = fig.plot_constraints({"a": stride, "b": stride}, "t")
+    axes = np.array(figure.axes).reshape(6, 2)
+    for ax in axes[:4, 0]:
+        assert len([ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]) == 1
+    assert axes[4, 1].get_ylabel() == "$s$ in stance"

@@ -2,7 +2,9 @@
 (2009) Figs. 6.7–6.16: one column per run, stance shaded; torso pitch and
 forward speed, the spring deflection θ_B, the ground reaction (F^N and
 |F^T|/F^N against the friction coefficient) and the motor torques against
-their limits; and the pitch and speed errors at every touchdown (Fig. 6.12)."""
+their limits; the virtual constraints beside their desired values and the
+phase variables (Figs. 6.7, 6.8, 6.13); and the pitch and speed errors at
+every touchdown (Fig. 6.12)."""
 
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
+from ..control.compliant_hzd.samples import constraints
 from .frame import fig_legend, new_figure, run_data, shade_phase, stance_handle
 from .style import DPI
 
@@ -65,6 +68,60 @@ def plot_run(runs: dict[str, Trajectory], title: str) -> Figure:
     )  # fmt: skip
     axes[3, 0].legend(handles=[h_fn, h_ratio], fontsize="x-small", loc="upper right")
     axes[4, 0].legend(handles=[h_la, h_ls], fontsize="x-small", loc="upper right")
+    fig_legend(fig, [stance_handle()])
+    fig.suptitle(title, fontsize="medium")
+    return fig
+
+
+CONSTRAINT_ROWS = (  # (name, unit, scale) of plot_constraints' rows, Fig. 6.7 then Fig. 6.8
+    ("q_Tor", r"$q_{Tor}$ [deg]", RAD),
+    ("q_mLS", r"$q_{mLS}$ [rad]", 1.0),
+    ("toe_x_rel", r"$p^h_{toe} - x_{cm}$ [m]", 1.0),
+    ("q_LS", r"$q_{LS}$ [deg]", RAD),
+)
+NOMINAL_BETA = {"q_Tor": "beta_Tor", "q_mLS": "beta_mLS"}  # Fig. 6.13's dashed lift-off values
+
+
+def plot_constraints(runs: dict[str, Trajectory], title: str) -> Figure:
+    """Six rows per run: the stance constraints on q_Tor and q_mLS (6.4),
+    (6.7), the flight constraints on p_toe^h − x_cm and q_LS (6.16), each
+    solid with its desired value dashed (Fig. 6.7; Fig. 6.13 in a
+    recovery, with the nominal β̄_s,Tor and β̄_s,mLS dotted), then the
+    stance phase variables s_Tor, s_mLS (Fig. 6.8) and the flight's s_f
+    (:func:`hopsim.control.compliant_hzd.samples.constraints`)."""
+    fig = new_figure((max(6.4, 4.4 * len(runs)), 11.0))
+    axes = fig.subplots(6, len(runs), sharex="col", squeeze=False)
+    for j, (label, traj) in enumerate(runs.items()):
+        c, t = constraints(traj), traj.t
+        beta_bar = traj.model.controller.params
+        axes[0, j].set_title(label, fontsize="small")
+        for ax in axes[:, j]:
+            shade_phase(ax, run_data(traj))
+            ax.grid(alpha=0.3, lw=0.5)
+        for ax, (name, unit, scale) in zip(axes[:4, j], CONSTRAINT_ROWS, strict=True):
+            ax.plot(t, c[name] * scale, lw=1.0, color="C0")
+            ax.plot(t, c[f"{name}_d"] * scale, lw=1.0, ls="--", color="k")
+            if name in NOMINAL_BETA:
+                ax.axhline(beta_bar[NOMINAL_BETA[name]] * scale, lw=0.7, ls=":", color="0.4")
+            ax.set_ylabel(unit)
+        for name, color in (("s_Tor", "C0"), ("s_mLS", "C2")):
+            axes[4, j].plot(t, c[name], lw=1.0, color=color)
+        axes[4, j].set_ylabel("$s$ in stance")
+        axes[5, j].plot(t, c["s_f"], lw=1.0, color="C3")
+        axes[5, j].set_ylabel("$s_f$ in flight")
+        for ax in axes[4:, j]:
+            for level in (0.0, 1.0):
+                ax.axhline(level, lw=0.6, color="0.3")
+        axes[5, j].set_xlabel("$t$ [s]")
+    handles = [
+        Line2D([], [], color="C0", lw=1.0, label="controlled variable"),
+        Line2D([], [], color="k", ls="--", lw=1.0, label="desired (the constraint)"),
+        Line2D([], [], color="0.4", ls=":", lw=0.7, label=r"nominal $\bar\beta$"),
+    ]
+    axes[0, 0].legend(handles=handles, fontsize="x-small", loc="upper right")
+    axes[4, 0].legend(handles=[Line2D([], [], color="C0", label="$s_{Tor}$ (6.6)"),
+                               Line2D([], [], color="C2", label="$s_{mLS}$ (6.8)")],
+                      fontsize="x-small", loc="upper left")  # fmt: skip
     fig_legend(fig, [stance_handle()])
     fig.suptitle(title, fontsize="medium")
     return fig
