@@ -1,10 +1,11 @@
 """Thumper passive stride (flight, touchdown impact, stance, hard stop):
 compiled vs scipy, one run.
 
-The passive Thumper (stand-in parameters) from apex states at 1.0–1.6 m/s
-(torso upright, leg at 90 % of its reach, toe 5 cm above the ground; from
-1.7 m/s on the stance after the touchdown impact starts with F^N < 0, the
-leg pulling, which ends the run as contact lost) to its
+The passive Thumper (stand-in parameters) from apex states at 1.0–1.5 m/s
+(torso upright, leg at 90 % of its reach, toe 5 cm above the ground; at
+1.6 m/s the stance after the touchdown impact starts outside the friction
+cone, |F^T|/F^N = 1.2, which ends the run as slipped, and from 1.7 m/s
+with F^N < 0, the leg pulling, as contact lost) to its
 hard-stop impact (5.77), rtol = 1e-11, atol = 1e-12 on all paths: the
 compiled stride map (the jitted section map to the hard stop, no event log,
 as a ReturnMap calls it), the same through :func:`hopsim.simulate` (its
@@ -71,7 +72,7 @@ def main() -> None:
     load_before = os.getloadavg()
     model = Thumper()
     starts = np.tile(model.state(), (args.strides, 1))
-    starts[:, model.state_names.index("x_cmd")] = np.linspace(1.0, 1.6, args.strides)
+    starts[:, model.state_names.index("x_cmd")] = np.linspace(1.0, 1.5, args.strides)
 
     def stride(backend):
         def run(y):

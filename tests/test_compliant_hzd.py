@@ -50,6 +50,11 @@ def design(**changes: float) -> dict[str, float]:
 
 
 LOOP = close_loop(PLANT, CompliantHZD(**design()))
+# The design's stances start outside the friction cone (|F^T|/F^N = 2.6 just
+# after the first touchdown), which a run with the cone on reports as slipped
+# (test_a_stance_that_starts_outside_the_cone_is_an_outcome); the tests of the
+# controller read the cone as a value, as the studies do.
+DISABLE = ("friction_cone",)
 KAPPA = LOOP.discrete_names.index("kappa")
 N = len(PLANT.state_names)
 
@@ -62,7 +67,7 @@ START[dyn.Y_CM] = 0.05 - eqs.toe_position(START[: dyn.N_Q], PLANT.pack())[1]
 def _run(backend: str = "compiled", loop=LOOP):
     y0 = loop.state(**dict(zip(PLANT.state_names, START, strict=True)))
     return simulate(loop, y0, t_end=2.0, stop_at="touchdown", stop_count=2, backend=backend,
-                    dt_sample=1e-3, rtol=1e-10, atol=1e-11)  # fmt: skip
+                    dt_sample=1e-3, rtol=1e-10, atol=1e-11, disable=DISABLE)  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -182,6 +187,19 @@ def test_closed_loop_rates_from_the_laws_response_are_the_plants(stride, loop):
     assert phases == {dyn.FLIGHT, dyn.STANCE}
 
 
+def test_a_stance_that_starts_outside_the_cone_is_an_outcome(stride):
+    """The touchdown's torques put the ground force outside the friction cone
+    from the first instant of stance: with the cone on, the run ends there
+    as slipped (a guard already past zero as its phase starts), instead of
+    running on a stance it never flags."""
+    y0 = LOOP.state(**dict(zip(PLANT.state_names, START, strict=True)))
+    run = simulate(LOOP, y0, t_end=2.0, stop_at="touchdown", stop_count=2, dt_sample=0.0,
+                   rtol=1e-10, atol=1e-11)  # fmt: skip
+    assert run.outcome.status == Status.SLIPPED
+    assert "already at the start of stance" in run.outcome.reason
+    assert run.t_final == pytest.approx(stride.events[0].t, abs=1e-12)
+
+
 def test_saturate_is_zero_or_one():
     with pytest.raises(ParameterError, match="saturate is 0"):
         CompliantHZD(**design(), saturate=0.5)
@@ -249,7 +267,7 @@ def test_stride_map_has_rank_three(stride):
     def step(x):
         y0 = sec.lift(LOOP.state_names, x)
         run = simulate(LOOP, y0, phase="stance", stop_at="touchdown", t_end=2.0, dt_sample=0.0,
-                       rtol=1e-12, atol=1e-13, check_start=False)  # fmt: skip
+                       rtol=1e-12, atol=1e-13, check_start=False, disable=DISABLE)  # fmt: skip
         assert run.outcome.status == Status.COMPLETED, run.outcome.reason
         assert [e.guard for e in run.events][-2:] == ["stopper", "touchdown"]
         assert "injection_end" in [e.guard for e in run.events]
@@ -352,7 +370,7 @@ def test_a_touchdown_with_the_leg_angle_not_increasing_is_an_outcome(stride):
     x[i_la] = -x[i_tor] - 0.5  # θ̇ = −0.5 rad/s
     y0 = sec.lift(LOOP.state_names, x)
     run = simulate(LOOP, y0, phase="stance", stop_at="touchdown", t_end=1.0, dt_sample=0.0,
-                   rtol=1e-10, atol=1e-11, check_start=False)  # fmt: skip
+                   rtol=1e-10, atol=1e-11, check_start=False, disable=DISABLE)  # fmt: skip
     assert run.outcome.status == Status.FELL and run.t_final == 0.0
     assert "theta (6.3) stops increasing" in run.outcome.reason
     assert "q_LAd + q_Tord > 0" in run.outcome.reason

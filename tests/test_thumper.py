@@ -426,3 +426,24 @@ def test_phase_response_is_the_affine_part_of_the_phase_motion(model, p, mode):
         np.testing.assert_allclose(
             affine, dyn.phase_motion(mode, q, qd, p, tuple(u))[:N], rtol=0, atol=1e-11 * scale
         )
+
+
+def test_a_passive_stance_that_starts_outside_the_cone_slips(model):
+    """From the apex at 1.6 m/s the touchdown impact leaves the toe with
+    |F^T|/F^N = 1.2 > μ_s = 0.7 at the first instant of stance: the run ends
+    there as slipped, at the touchdown, with the reason (before, the guard
+    watched only crossings, and a stance that started outside ran on); the
+    force just after the impact pushes (F^N > 0) but outside the cone, and
+    with the cone disabled the same start runs on to the hard stop."""
+    y = model.state()
+    y[model.state_names.index("x_cmd")] = 1.6
+    strict = simulate(model, y, phase="flight", stop_at="stopper", t_end=1.0, dt_sample=0.0)
+    assert strict.outcome.status.name == "SLIPPED"
+    assert "already at the start of stance" in strict.outcome.reason
+    (td,) = strict.events
+    assert td.guard == "touchdown" and strict.t_final == td.t
+    loose = simulate(model, y, phase="flight", stop_at="stopper", t_end=1.0, dt_sample=1e-3,
+                     disable=("friction_cone",))  # fmt: skip
+    assert loose.outcome.ok and loose.events[0].t == pytest.approx(td.t, abs=1e-12)
+    f = model.observables(td.y_after[None, :], np.array([dyn.STANCE]))
+    assert f["F_N"][0] > 0.0 and abs(f["F_T"][0]) > model.params.mu_s * f["F_N"][0]

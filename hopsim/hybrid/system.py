@@ -140,11 +140,17 @@ class Guard:
                    description="normal ground force below 0")  # fmt: skip
 
     @classmethod
-    def friction_cone(cls, phase: str = "stance") -> Guard:
+    def friction_cone(cls, phase: str = "stance", at_start: bool = False) -> Guard:
         """The terminal guard on the friction cone, μ F_N − |F_T|: below 0 the
-        toe would slip (the run ends as slipped; scenarios may disable it)."""
+        toe would slip (the run ends as slipped; scenarios may disable it);
+        ``at_start``: also when the stance starts outside the cone (a model
+        whose torques act from the touchdown on, with F^N > 0 there). Without
+        it a stance that starts outside is watched from its first step inside:
+        the ASLIP's starts with F = 0 at l = l_nat, where any hip torque is
+        outside the cone for an instant."""
         return cls("friction_cone", phase, -1, None, kind="friction_cone",
                    outcome=Status.SLIPPED,
+                   start_violation=Status.SLIPPED if at_start else None,
                    description="ground force outside the friction cone")  # fmt: skip
 
     def __post_init__(self) -> None:

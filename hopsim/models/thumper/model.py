@@ -76,13 +76,16 @@ _GUARDS = (  # order = the indices of dynamics.actuated_guard
         description="F^N = 0: lift-off with the spring compressed, its energy lost in the "
         "actuator (P §6.7); F^N below 0 as a stance starts: the leg would pull",
     ),
-    Guard.friction_cone(),
+    Guard.friction_cone(at_start=True),  # the touchdown's torques act at once
     Guard.fall(
         "stop_releases",
         "flight",
         -1,
         "the hard stop would have to pull: the spring leaves its stop in flight, "
         "outside P's flight model (5.16)",
+        remedy="the flight's torques need the stop to pull on the motor, and a flight with "
+        "the spring free is not modelled: ask less of the leg-shape motor in flight, or pass "
+        "disable=('stop_releases',) to read the stop's torque as the observable stop_torque",
     ),
 )
 
