@@ -13,6 +13,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SHORT = {
     "slip-gait-study.ipynb": ("T_END = 2.0\nANGLES = [0.30, 0.35]\nHEIGHTS = [0.9, 0.9169]"),
     "monopod-controller.ipynb": "T_END = 3.0\nREPORT = 'report'",
+    "thumper-hzd.ipynb": "STRIDES = 3\nFRACTION = 0.25",
 }
 
 
