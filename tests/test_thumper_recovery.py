@@ -63,6 +63,23 @@ def test_the_outer_loop_rejects_half_of_6_81_and_beta_fixed_does_not(nom):
     assert "Remark 5.5" in fixed.traj.outcome.reason
 
 
+def test_beta_and_the_correction_at_the_touchdowns_fig_6_13(nom):
+    """On the orbit itself the touchdown's correction α_corr,0 (the motor's
+    error there, (6.61)) vanishes to the orbit's periodicity and β_LQR stays
+    at β̄; from a perturbation the outer loop moves β_LQR from stride to
+    stride and the correction is visible (the metrics are the spreads over
+    the touchdowns' updates); with β fixed, β_LQR never moves."""
+    orbit = rec.recover(nom, True, 2, delta=dict.fromkeys(rec.PERTURBATION, 0.0))
+    assert orbit.metrics["max_abs_correction"] < 1e-7
+    assert orbit.metrics["beta_Tor_spread_deg"] < 1e-6
+    quarter = {k: 0.25 * v for k, v in rec.PERTURBATION.items()}
+    outer = rec.recover(nom, True, 3, delta=quarter).metrics
+    assert outer["beta_Tor_spread_deg"] > 0.1 and outer["beta_mLS_spread"] > 1e-3
+    assert outer["max_abs_correction"] > 1e-3
+    fixed = rec.recover(nom, False, 3, delta=quarter).metrics
+    assert fixed["beta_Tor_spread_deg"] == 0.0 and fixed["beta_mLS_spread"] == 0.0
+
+
 @pytest.fixture(scope="module")
 def fast():
     return rec.nominal("thumper-continuation")

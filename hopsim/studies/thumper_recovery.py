@@ -235,7 +235,8 @@ def stance_position(t: np.ndarray, stance: np.ndarray) -> np.ndarray:
 def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -> dict[str, float]:
     """Errors at touchdown ``e`` (:func:`touchdown_errors`), recovery
     strides (NaN without a perturbation or without convergence), stance
-    checks and pitch range."""
+    checks and pitch range, and what Fig. 6.13 shows: the spread of β_LQR
+    over the touchdowns' updates and the largest correction there."""
     d_pitch, d_speed = abs(delta.get("q_Tor", 0.0)), abs(delta.get("x_cmd", 0.0))
     k = math.nan
     if d_pitch > 0.0 and d_speed > 0.0:
@@ -255,6 +256,13 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     limits = Thumper().params
     at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
     stop = obs["stop_torque"][~stance]  # the hard stop's torque on the motor, flight samples
+    z_td = np.array([ev.z_after for ev in tr.events if ev.guard == "touchdown"])
+    z_names = tr.model.discrete_names
+
+    def spread(name: str) -> float:  # of a discrete state over the touchdowns' updates
+        col = z_td[:, z_names.index(name)] if len(z_td) else np.empty(0)
+        return float(np.max(col) - np.min(col)) if col.size else math.nan
+
     return {
         "strides": k + 1.0,  # touchdowns after the perturbed one (NaN stays NaN)
         "completed": float(tr.outcome.ok),
@@ -273,6 +281,14 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         # the stop's torque on the motor in flight: < 0, the stop would have to
         # pull (the locked flight (5.16) assumes it pushes; stop_releases is off)
         "min_stop_torque": float(np.min(stop)) if stop.size else math.nan,
+        # Fig. 6.13: the outer loop moves the lift-off values β_s,Tor and β_s,mLS
+        # from stride to stride (6.73), and the correction polynomial deforms the
+        # q_mLS constraint at touchdown by the motor's error there, α_corr,0 (6.61)
+        "beta_Tor_spread_deg": spread("beta_Tor_lqr") / DEG,
+        "beta_mLS_spread": spread("beta_mLS_lqr"),
+        "max_abs_correction": (
+            float(np.max(np.abs(z_td[:, z_names.index("corr0")]))) if len(z_td) else math.nan
+        ),  # fmt: skip
     }
 
 
