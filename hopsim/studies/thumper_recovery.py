@@ -259,9 +259,9 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     z_td = np.array([ev.z_after for ev in tr.events if ev.guard == "touchdown"])
     z_names = tr.model.discrete_names
 
-    def spread(name: str) -> float:  # of a discrete state over the touchdowns' updates
+    def after_touchdowns(name: str, reduce) -> float:  # a discrete state after each update
         col = z_td[:, z_names.index(name)] if len(z_td) else np.empty(0)
-        return float(np.max(col) - np.min(col)) if col.size else math.nan
+        return float(reduce(col)) if col.size else math.nan
 
     return {
         "strides": k + 1.0,  # touchdowns after the perturbed one (NaN stays NaN)
@@ -284,11 +284,9 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         # Fig. 6.13: the outer loop moves the lift-off values β_s,Tor and β_s,mLS
         # from stride to stride (6.73), and the correction polynomial deforms the
         # q_mLS constraint at touchdown by the motor's error there, α_corr,0 (6.61)
-        "beta_Tor_spread_deg": spread("beta_Tor_lqr") / DEG,
-        "beta_mLS_spread": spread("beta_mLS_lqr"),
-        "max_abs_correction": (
-            float(np.max(np.abs(z_td[:, z_names.index("corr0")]))) if len(z_td) else math.nan
-        ),  # fmt: skip
+        "beta_Tor_spread_deg": after_touchdowns("beta_Tor_lqr", np.ptp) / DEG,
+        "beta_mLS_spread": after_touchdowns("beta_mLS_lqr", np.ptp),
+        "max_abs_correction": after_touchdowns("corr0", lambda c: np.max(np.abs(c))),
     }
 
 
