@@ -36,7 +36,11 @@ compiled stride cheaper (``perf record`` of 100 000 calls, 2026-12-25):
   (:data:`hopsim.models.thumper.dynamics.NO_REFCOUNT`): numba's atomic
   increments and decrements around their calls took 24 % of a stride, 7 %
   are left (the kernel's own arrays);
-* ``dynamics`` inlined into ``vector_field``: 10 %.
+* ``dynamics`` inlined into ``vector_field``: 10 %;
+* (later) the toe's and the hip's height in the guards from the generated
+  tuple kinematics instead of the position arrays: a guard value 147 → 78
+  ns (in a loop 66 → 39 µs a stride, 58.7 → 52.1×, in two runs of a
+  machine whose speed varies twofold: scipy 3.9 and 2.0 ms).
 
 Now sin and cos take 17 % (three angles an evaluation in stance), Python
 around the call ~3 µs. Tried and not kept: the guards' and the stepper's

@@ -87,10 +87,10 @@ NO_INPUT = (0.0, 0.0)
 # reference counts (atomic operations) around those calls: a quarter of a
 # passive stride's time (bench/bench_thumper_stride.py). A function so compiled
 # cannot create an array (numba refuses to compile one that does), and the
-# compiled functions it calls inherit the setting unless they set their own:
-# one that creates arrays says REFCOUNT.
+# compiled functions it calls inherit the setting unless they set their own
+# ({"_nrt": True} for one that creates arrays): so the guards read points
+# through the generated tuple kinematics (``*_kinematics``).
 NO_REFCOUNT = {"_nrt": False}
-REFCOUNT = {"_nrt": True}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -331,11 +331,11 @@ def ground_reaction(y, p, u):
 STOP_MARGIN = 1e-9  # N m: a force-free flight (λ = 0 up to rounding) keeps the stop
 
 
-@njit(cache=True, error_model="numpy", **REFCOUNT)
-def height(toe, q, p):
-    """The toe's height (``toe`` true) or the hip's: the generated positions
-    create arrays, so the guards (:data:`NO_REFCOUNT`) call them through here."""
-    return (eqs.toe_position(q, p) if toe else eqs.hip_position(q, p))[1]
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
+def height(toe, q, qd, p):
+    """The toe's height (``toe`` true) or the hip's, from the generated
+    tuple kinematics (no arrays, so no reference counting)."""
+    return (eqs.toe_kinematics(q, qd, p) if toe else eqs.hip_kinematics(q, qd, p))[0][1]
 
 
 @njit(cache=True, error_model="numpy", **NO_REFCOUNT)
@@ -343,7 +343,7 @@ def actuated_guard(k, t, y, p, u):
     """Guard values with inputs u = (u_LA, u_LS); see the model's GUARDS."""
     q, qd = state_q(y)
     if k == TOUCHDOWN:
-        return height(True, q, p)
+        return height(True, q, qd, p)
     if k == COM_GROUND:
         return q[Y_CM]
     if k in (TORSO_FLIGHT, TORSO_STANCE):
@@ -357,7 +357,7 @@ def actuated_guard(k, t, y, p, u):
     if k == STOPPER:  # θ_B reaches 0 from below
         return spring_deflection(q, p)
     if k == HIP_GROUND:
-        return height(False, q, p)
+        return height(False, q, qd, p)
     if k == IMPULSE_PULLS:  # Remark 5.5: F↑N > 0
         return y[CHK_N]
     if k == IMPULSE_SLIPS:  # Remark 5.5: |F↑T| ≤ μ_s F↑N
