@@ -37,6 +37,10 @@ Expressions (the ``ours`` field of a scenario's ``[[compare]]`` rows):
 ``peak:NAME``
     largest |NAME| over the samples of the run (a state coordinate or an
     observable, e.g. a closed loop's input).
+``phase_spread:NAME:PHASE``
+    largest max − min of NAME over one stretch of consecutive samples in
+    PHASE (a quantity a phase conserves: the energy of a passive model, a
+    flight's angular momentum), :func:`phase_spread`.
 """
 
 from __future__ import annotations
@@ -60,6 +64,25 @@ def event_value(traj: Trajectory, event: Event, name: str, after: bool) -> float
         known = ", ".join([*traj.state_names, *traj.discrete_names, *obs])
         raise ParameterError(f"unknown quantity {name!r}; known: {known}")
     return float(obs[name][0])
+
+
+def phase_spread(values: np.ndarray, mode: np.ndarray, phase: int) -> float | None:
+    """The largest max − min of ``values`` over one stretch of consecutive
+    samples whose ``mode`` is ``phase`` (None if no stretch has two samples)."""
+    inside = np.concatenate([[False], np.asarray(mode) == phase, [False]])
+    edges = np.flatnonzero(np.diff(inside.astype(np.int8)))
+    spreads = [np.ptp(values[a:b]) for a, b in zip(edges[::2], edges[1::2], strict=True)
+               if b - a >= 2]  # fmt: skip
+    return float(max(spreads)) if spreads else None
+
+
+def _samples(traj: Trajectory, name: str, form: str) -> np.ndarray:
+    """A state coordinate or an observable at every sample of ``traj``."""
+    values = traj.x(name) if name in traj.state_names else traj.observables.get(name)
+    if values is None:
+        known = ", ".join([*traj.state_names, *traj.observables])
+        raise ParameterError(f"{form}: unknown quantity {name!r}; known: {known}")
+    return values
 
 
 def _nth(traj: Trajectory, kind: str, index: str) -> Event | None:
@@ -134,12 +157,13 @@ def evaluate(traj: Trajectory, expr: str) -> float | None:
             return None
         return event_value(traj, ev, args[2], True) - event_value(traj, ev, args[2], False)
     if head == "peak" and len(args) == 1:
-        name = args[0]
-        values = traj.x(name) if name in traj.state_names else traj.observables.get(name)
-        if values is None:
-            known = ", ".join([*traj.state_names, *traj.observables])
-            raise ParameterError(f"peak: unknown quantity {name!r}; known: {known}")
+        values = _samples(traj, args[0], head)
         return float(np.max(np.abs(values))) if len(values) else None
+    if head == "phase_spread" and len(args) == 2:
+        if args[1] not in traj.phase_names:
+            raise ParameterError(f"phase_spread: no phase {args[1]!r}; phases: {traj.phase_names}")
+        values = _samples(traj, args[0], head)
+        return phase_spread(values, traj.mode, traj.phase_names.index(args[1]))
     raise ParameterError(f"cannot read metric {expr!r}; see hopsim.metrics for the forms")
 
 

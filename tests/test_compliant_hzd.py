@@ -103,6 +103,19 @@ def test_outputs_and_rates_vanish_at_every_phase_entry(stride):
     assert np.max(np.abs(td.z_after[corr])) > 1e-3
 
 
+def test_phase_entry_error_is_the_largest_output_after_an_update(stride):
+    """samples.phase_entry_error: the largest |y|, |ẏ| over the events'
+    states after their updates, as the loop above reads them one by one."""
+    from hopsim.control.compliant_hzd.samples import phase_entry_error
+
+    worst = max(
+        float(np.max(np.abs(np.concatenate(_outputs(LOOP, e.y_after, e.z_after, e.phase_after)))))
+        for e in stride.events
+    )
+    assert phase_entry_error(stride) == pytest.approx(worst, rel=1e-12, abs=1e-300)
+    assert phase_entry_error(stride) <= 1e-8
+
+
 def test_outputs_stay_zero_in_every_phase(stride):
     """ÿ = v exactly (6.28): from y = ẏ = 0 the outputs stay at zero up to
     the integration error."""

@@ -447,3 +447,29 @@ def test_a_passive_stance_that_starts_outside_the_cone_slips(model):
     assert loose.outcome.ok and loose.events[0].t == pytest.approx(td.t, abs=1e-12)
     f = model.observables(td.y_after[None, :], np.array([dyn.STANCE]))
     assert f["F_N"][0] > 0.0 and abs(f["F_T"][0]) > model.params.mu_s * f["F_N"][0]
+
+
+def test_phase_spread_reads_each_stretch_of_a_phase(passive_run, p):
+    """``phase_spread:NAME:PHASE`` is the largest max − min over one stretch
+    of a phase: on a toy series by hand, and on the passive run the energy
+    (u = 0) and the observable p_Tor = (M q̇)_Tor in flight stay constant
+    while p_Tor jumps at the impacts between the stretches."""
+    from hopsim.metrics import evaluate, phase_spread
+    from hopsim.params import ParameterError
+
+    values = np.array([0.0, 1.0, 5.0, 7.0, 2.0, 2.5, 9.0])
+    mode = np.array([0, 0, 1, 1, 0, 0, 1])
+    assert phase_spread(values, mode, 0) == 1.0  # stretches [0, 1] and [2, 2.5]
+    assert phase_spread(values, mode, 1) == 2.0  # [5, 7]; the last stretch has one sample
+    assert phase_spread(values, np.ones(7, dtype=int), 0) is None
+    tr = passive_run
+    obs = tr.observables
+    flight = tr.mode == dyn.FLIGHT
+    rows = tr.y[flight]
+    p_tor = [(eqs.mass_matrix(y[:N], p) @ y[N : 2 * N])[dyn.Q_TOR] for y in rows[:5]]
+    np.testing.assert_allclose(obs["p_Tor"][flight][:5], p_tor, rtol=1e-14, atol=1e-14)
+    assert evaluate(tr, "phase_spread:E_total:stance") < 1e-8 * obs["E_total"][0]
+    assert evaluate(tr, "phase_spread:p_Tor:flight") < 1e-9
+    assert np.ptp(obs["p_Tor"][flight]) > 1e-3  # the impacts change it
+    with pytest.raises(ParameterError, match="no phase 'air'"):
+        evaluate(tr, "phase_spread:E_total:air")

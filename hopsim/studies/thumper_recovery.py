@@ -68,8 +68,11 @@ import numpy as np
 from ..analysis.orbit_optimisation import lift_at_event
 from ..control import close_loop
 from ..control.compliant_hzd import CompliantHZD
+from ..control.compliant_hzd.samples import phase_entry_error
+from ..control.compliant_hzd.slots import SC
 from ..hybrid.simulate import simulate
 from ..hybrid.trajectory import Trajectory
+from ..metrics import phase_spread
 from ..models.generated import thumper_eqs as eqs
 from ..models.thumper import Thumper
 from ..models.thumper import dynamics as dyn
@@ -257,6 +260,11 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
     stop = obs["stop_torque"][~stance]  # the hard stop's torque on the motor, flight samples
     z_td = np.array([ev.z_after for ev in tr.events if ev.guard == "touchdown"])
+    z_at = {name: tr.z[:, i] for i, name in enumerate(tr.model.discrete_names)}
+    theta = -1.5 * math.pi + tr.x("q_LA") + tr.x("q_Tor")  # (6.3)
+    held = stance & (z_at["kappa"] == SC) & (theta >= z_at["theta_corr_end"])  # (6.63) on
+    q_mlsd = tr.y[:, tr.state_names.index("q_mLSd")]
+    drift = phase_spread(obs["p_Tor"], tr.mode, dyn.FLIGHT)
     z_names = tr.model.discrete_names
 
     def after_touchdowns(name: str, reduce) -> float:  # a discrete state after each update
@@ -287,6 +295,13 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
         "beta_Tor_spread_deg": after_touchdowns("beta_Tor_lqr", np.ptp) / DEG,
         "beta_mLS_spread": after_touchdowns("beta_mLS_lqr", np.ptp),
         "max_abs_correction": after_touchdowns("corr0", lambda c: np.max(np.abs(c))),
+        # invariants: y = ẏ = 0 at every phase entry (P_NOTES H5); the angular
+        # momentum about the COM kept in flight under the torques (G4); the
+        # motor at rest in compression once the correction has brought it back
+        # (6.63), so the spring's work is passive there (H3)
+        "phase_entry_error": phase_entry_error(tr),
+        "flight_momentum_drift": math.nan if drift is None else drift,
+        "max_abs_motor_rate_held": float(np.max(np.abs(q_mlsd[held]))) if held.any() else math.nan,
     }
 
 

@@ -62,11 +62,42 @@ def constraint_samples(y, mode, z, p, at):
     return qc, hd, s
 
 
-def constraints(traj: Trajectory) -> dict[str, np.ndarray]:
-    """The virtual constraints of a run of Thumper under the compliant HZD
-    controller, by name: each of :data:`NAMES` and its desired value
-    (``NAME_d``), and the phase variables :data:`PHASE_VARIABLES`, NaN in
-    the other phase (:func:`constraint_samples`)."""
+@njit(cache=True, error_model="numpy")
+def output_errors(y, mode, z, p, at):
+    """max(|y|, |ẏ|) of the phase's two outputs at every row of ``y`` (as
+    :func:`constraint_samples`)."""
+    n, n_p = y.shape[0], p.shape[0]
+    pz = np.empty(n_p + z.shape[1])
+    pz[:n_p] = p
+    err = np.empty(n)
+    for i in range(n):
+        pz[n_p:] = z[i]
+        q, qd = configuration(y[i], at)
+        o, r = outputs(mode[i], q, qd, pz, at)[:2]
+        err[i] = max(abs(o[0]), abs(o[1]), abs(r[0]), abs(r[1]))
+    return err
+
+
+def phase_entry_error(traj: Trajectory) -> float:
+    """The largest |y| or |ẏ| just after any event's update of ``traj`` (P_NOTES
+    H5: the inner loop (6.59)–(6.70) puts every phase entry on the zero
+    dynamics, y = ẏ = 0); NaN for a run without events."""
+    loop = _hzd_loop(traj)
+    if not traj.events:
+        return float("nan")
+    err = output_errors(
+        np.array([e.y_after for e in traj.events]),
+        np.array([traj.phase_names.index(e.phase_after) for e in traj.events], dtype=np.int64),
+        np.array([e.z_after for e in traj.events]),
+        loop.pack(),
+        loop.layout,
+    )
+    return float(np.max(err))
+
+
+def _hzd_loop(traj: Trajectory):
+    """The closed loop of ``traj``, which must be Thumper's under the
+    compliant HZD controller (a ParameterError says so)."""
     loop = traj.model
     if getattr(getattr(loop, "controller", None), "name", None) != "compliant-hzd":
         got = getattr(loop, "name", loop)
@@ -74,6 +105,15 @@ def constraints(traj: Trajectory) -> dict[str, np.ndarray]:
             "constraints: pass a run of Thumper closed with the compliant HZD controller "
             f"(close_loop(Thumper(), CompliantHZD(...))), got one of {got!r}"
         )
+    return loop
+
+
+def constraints(traj: Trajectory) -> dict[str, np.ndarray]:
+    """The virtual constraints of a run of Thumper under the compliant HZD
+    controller, by name: each of :data:`NAMES` and its desired value
+    (``NAME_d``), and the phase variables :data:`PHASE_VARIABLES`, NaN in
+    the other phase (:func:`constraint_samples`)."""
+    loop = _hzd_loop(traj)
     qc, hd, s = constraint_samples(
         np.ascontiguousarray(traj.y, dtype=float),
         np.ascontiguousarray(traj.mode, dtype=np.int64),

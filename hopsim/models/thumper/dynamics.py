@@ -420,10 +420,12 @@ def energy_parts(y, p):
 @njit(cache=True, error_model="numpy")
 def observe(y, mode, p, u):
     """Per sample: the five energy parts, (F^T, F^N) in stance, θ_B, toe (x, y),
-    θ̇_B, the toe velocity and, in flight, the stop's torque λ on the motor
-    shaft (:func:`phase_motion`; the locked flight (5.16) needs λ ≥ 0)."""
+    θ̇_B, the toe velocity, in flight the stop's torque λ on the motor
+    shaft (:func:`phase_motion`; the locked flight (5.16) needs λ ≥ 0), and
+    p_Tor = ∂L/∂q̇_Tor = (M q̇)_Tor, the angular momentum about the COM
+    (constant in flight whatever the torques: they act between the bodies)."""
     n = y.shape[0]
-    out = np.zeros((n, 14))
+    out = np.zeros((n, 15))
     for i in range(n):
         yi = y[i]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = energy_parts(yi, p)
@@ -439,4 +441,5 @@ def observe(y, mode, p, u):
         qd = yi[N_Q : 2 * N_Q]
         out[i, 10] = spring_deflection(qd, p)  # θ_B is linear in q
         out[i, 11], out[i, 12] = eqs.toe_velocity(q, qd, p)
+        out[i, 14] = (eqs.mass_matrix(q, p)[Q_TOR] * qd).sum()
     return out

@@ -244,9 +244,11 @@ class Thumper(Model):
     ) -> dict[str, np.ndarray]:
         """Energies by part (torso, links, transmission, spring, gravity), the
         ground reaction (F^T, F^N) (corrected (5.57)) in stance, the spring
-        deflection θ_B (5.4) and its rate, the toe and its velocity, and in
+        deflection θ_B (5.4) and its rate, the toe and its velocity, in
         flight the stop's torque on the motor shaft (≥ 0 while the stop
-        holds the spring, (5.16); 0 in stance)."""
+        holds the spring, (5.16); 0 in stance), and the angular momentum
+        about the COM p_Tor = ∂L/∂q̇_Tor (constant in flight for any torques,
+        P_NOTES G4)."""
         y = np.ascontiguousarray(y, dtype=float)
         mode = np.asarray(mode, dtype=np.int64)
         u = np.zeros((len(y), 2)) if u is None else np.ascontiguousarray(u, dtype=float)
@@ -267,6 +269,7 @@ class Thumper(Model):
             "xd_foot": o[:, 11],
             "zd_foot": o[:, 12],
             "stop_torque": o[:, 13],
+            "p_Tor": o[:, 14],
         }
 
     def drawing(self, y: np.ndarray, mode: int) -> dict[str, np.ndarray]:
