@@ -259,13 +259,12 @@ def measure(tr: Trajectory, e: dict[str, np.ndarray], delta: dict[str, float]) -
     limits = Thumper().params
     at_limit = (np.abs(obs["u_LA"]) >= limits.u_LA_max) | (np.abs(obs["u_LS"]) >= limits.u_LS_max)
     stop = obs["stop_torque"][~stance]  # the hard stop's torque on the motor, flight samples
-    z_td = np.array([ev.z_after for ev in tr.events if ev.guard == "touchdown"])
-    z_at = {name: tr.z[:, i] for i, name in enumerate(tr.model.discrete_names)}
-    theta = -1.5 * math.pi + tr.x("q_LA") + tr.x("q_Tor")  # (6.3)
-    held = stance & (z_at["kappa"] == SC) & (theta >= z_at["theta_corr_end"])  # (6.63) on
-    q_mlsd = tr.y[:, tr.state_names.index("q_mLSd")]
-    drift = phase_spread(obs["p_Tor"], tr.mode, dyn.FLIGHT)
     z_names = tr.model.discrete_names
+    z_td = np.array([ev.z_after for ev in tr.events if ev.guard == "touchdown"])
+    theta = -1.5 * math.pi + tr.x("q_LA") + tr.x("q_Tor")  # (6.3)
+    held = stance & (tr.x("kappa") == SC) & (theta >= tr.x("theta_corr_end"))  # (6.63) on
+    q_mlsd = tr.x("q_mLSd")
+    drift = phase_spread(obs["p_Tor"], tr.mode, dyn.FLIGHT)
 
     def after_touchdowns(name: str, reduce) -> float:  # a discrete state after each update
         col = z_td[:, z_names.index(name)] if len(z_td) else np.empty(0)
