@@ -144,7 +144,8 @@ def run(
 
         folder = out / "figures"
         paths = [fig.save(fig.plot_run(runs, scenario.title), folder, "run"),
-                 fig.save(fig.plot_constraints(runs, scenario.title), folder, "constraints"),
+                 fig.save(fig.plot_constraints(runs, scenario.title), folder,
+                          "virtual_constraints"),
                  fig.save(fig.plot_touchdown_errors(errors, scenario.title), folder,
                           "touchdown_errors")]  # fmt: skip
         written += [str(p.relative_to(out)) for p in paths]
