@@ -191,7 +191,7 @@ def test_kernel_ends_on_a_huge_state_past_validation():
 def test_section_map_ends_on_a_non_finite_point_past_validation():
     m = SLIP()
     rmap = ReturnMap(m, "apex")
-    status, *_ = rmap._map(NAN_START, rmap.mode0, m.pack(), 60.0, 1e-12, 1e-13)
+    status, *_ = rmap.section_map(NAN_START, rmap.mode0, m.pack(), 60.0, 1e-12, 1e-13)
     assert status == Status.NON_FINITE
 
 

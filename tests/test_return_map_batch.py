@@ -23,7 +23,7 @@ def python_call(rmap: ReturnMap, x: np.ndarray) -> MapResult:
     reduce: Section.lift, the raw section map, Section.reduce, the outcome."""
     x = np.asarray(x, dtype=float)
     y0 = rmap.lift(x)
-    status, t, y_before, y_after = rmap._map(
+    status, t, y_before, y_after = rmap.section_map(
         y0, rmap.mode0, rmap.p.copy(), rmap.t_max, rmap.rtol, rmap.atol
     )
     status = Status(status)
@@ -72,7 +72,7 @@ def maps():
     )
     apex = ReturnMap(pm, "apex")
     td = ReturnMap(pm, "touchdown")
-    y_td = td._map(apex.lift(x_apex), apex.mode0, pm.pack(), 60.0, 1e-12, 1e-13)[3]
+    y_td = td.section_map(apex.lift(x_apex), apex.mode0, pm.pack(), 60.0, 1e-12, 1e-13)[3]
     x_td = td.section.reduce(pm.state_names, y_td)
     return {
         "slip apex": (ReturnMap(SLIP(alpha_TD=0.35), "apex"), slip_points),
@@ -93,12 +93,12 @@ def test_the_sections_of_a_system_share_one_compiled_map(maps):
     compiled would compile the event loop into itself again); both still
     equal the Python pipeline (the test below)."""
     apex, td = maps["pitching apex"][0], maps["pitching touchdown"][0]
-    assert apex._map.stop != td._map.stop and apex._plan[10] != td._plan[10]
-    assert apex._map.compiled is td._map.compiled
+    assert apex.section_map.stop != td.section_map.stop and apex._plan[10] != td._plan[10]
+    assert apex.section_map.compiled is td.section_map.compiled
     assert apex._compiled is td._compiled
     other = ReturnMap(PitchingSLIP(), "apex", disable=("leg_collapsed",))
     assert other._compiled is apex._compiled and not np.array_equal(
-        other._map.enabled, apex._map.enabled
+        other.section_map.enabled, apex.section_map.enabled
     )
 
 

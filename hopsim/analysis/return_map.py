@@ -141,6 +141,12 @@ class ReturnMap:
     controller's starting values); ``disable``: further guards to ignore
     (e.g. ``("contact_lost",)`` for a law that pulls on the ground, as the
     thesis's runs of S §4.2.4 do).
+
+    ``section_map`` is the system's compiled map to the section
+    (:func:`hopsim.hybrid.compiled.build_section_map`), for code that runs
+    its own loop of strides on it (the basin study); ``coord_index`` and
+    ``coord_is_angle`` give each reduced coordinate's index in the state and
+    whether it is an angle.
     """
 
     def __init__(
@@ -160,7 +166,7 @@ class ReturnMap:
         self.mode0 = system.phase_index(sec.phase)
         observing = observing_guards(model, sec)
         self.disable = (*observing, *(g for g in disable if g not in observing))
-        self._map = build_section_map(system, sec.guard, self.disable)
+        self.section_map = build_section_map(system, sec.guard, self.disable)
         self.rtol, self.atol, self.t_max = float(rtol), float(atol), float(t_max)
         check_tolerances(self.rtol, self.atol)
         check_positive("t_max", self.t_max)
@@ -185,7 +191,7 @@ class ReturnMap:
         self._compiled = kernel_cache.load(
             return_map_template,
             {
-                "SECTION_MAP": self._map.compiled,
+                "SECTION_MAP": self.section_map.compiled,
                 "UPDATE": system.on_event,
                 "RESET": system.reset,
                 "N": system.n,
@@ -195,8 +201,8 @@ class ReturnMap:
         )
         self._plan = (  # the section, an argument of the system's compiled map
             np.int64(self.mode0),
-            np.int64(self._map.stop),
-            self._map.enabled,
+            np.int64(self.section_map.stop),
+            self.section_map.enabled,
             self.coord_index,
             self.coord_is_angle,
             np.array(set_p, dtype=np.int64),

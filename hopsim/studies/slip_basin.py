@@ -133,12 +133,12 @@ def iterate_section_map(
     X = np.empty((n, idx.size))
     st, ns = np.empty(n, np.int64), np.empty(n, np.int64)
     conv, delta, T = np.empty(n, np.bool_), np.empty(n), np.empty(n)
-    loop = _loop_for(rmap._map)
+    loop = _loop_for(rmap.section_map)
     loop(
         y0,
         np.int64(rmap.mode0),
-        np.int64(rmap._map.stop),
-        rmap._map.enabled,
+        np.int64(rmap.section_map.stop),
+        rmap.section_map.enabled,
         p,
         idx,
         rmap.coord_is_angle,
