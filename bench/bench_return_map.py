@@ -87,6 +87,18 @@ def best_per_point(fns, n: int, rounds: int = 3) -> list[float]:
     return [b / n for b in best]
 
 
+def bare_call(section_map, mode: int, p: np.ndarray, t_max: float = 60.0):
+    """The section map's compiled call on a state y, (status, t, y⁻, y⁺) at
+    RTOL, ATOL: what a ReturnMap runs, without its Python around it (no copy
+    of ``p``)."""
+    compiled, stop, enabled = section_map.compiled, section_map.stop, section_map.enabled
+
+    def call(y: np.ndarray):
+        return compiled(y, mode, p, t_max, RTOL, ATOL, stop, enabled)
+
+    return call
+
+
 def python_cost(model: SLIP, section_map, p: np.ndarray, maps: int, n_batch: int) -> dict:
     """ReturnMap single call vs raw section map, and batch vs raw loop."""
     rmap = ReturnMap(model, "apex", rtol=RTOL, atol=ATOL)
@@ -97,11 +109,7 @@ def python_cost(model: SLIP, section_map, p: np.ndarray, maps: int, n_batch: int
     Y = np.array([rmap.lift(x) for x in X])
     rmap.batch(X[:2])  # compile outside the timing
 
-    bare, stop, enabled = section_map.compiled, section_map.stop, section_map.enabled
-
-    def raw(y):  # the bare compiled call, no copy of p
-        return bare(y, 0, p, 60.0, RTOL, ATOL, stop, enabled)
-
+    raw = bare_call(section_map, 0, p)
     t_raw, t_call = interleaved_medians((lambda i: raw(Y[i]), lambda i: rmap(X[i])), range(maps))
     t_loop, t_batch = best_per_point((lambda: [raw(y) for y in Y], lambda: rmap.batch(X)), n_batch)
     loop_x = np.array([rmap.section.reduce(model.state_names, raw(y)[3]) for y in Y])
@@ -140,10 +148,10 @@ def main() -> None:
     section_map = build_section_map(model.system, "apex", disable=("bottom",))
     section_map(states[0], 0, p, 60.0, RTOL, ATOL)  # compile outside the timing
 
-    def compiled(y):  # the bare compiled call
-        return section_map.compiled(
-            y, 0, p, 60.0, RTOL, ATOL, section_map.stop, section_map.enabled
-        )[3]
+    bare = bare_call(section_map, 0, p)
+
+    def compiled(y):
+        return bare(y)[3]
 
     def via_simulate(y, backend):
         tr = simulate(

@@ -60,7 +60,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from bench_return_map import ATOL, RTOL, best_per_point, interleaved_medians, machine
+from bench_return_map import ATOL, RTOL, bare_call, best_per_point, interleaved_medians, machine
 
 from hopsim import simulate
 from hopsim.hybrid.compiled import build_section_map
@@ -89,11 +89,10 @@ def main() -> None:
         return run
 
     section_map = build_section_map(model.system, "stopper")
-    bare, stop, enabled = section_map.compiled, section_map.stop, section_map.enabled
-    flight, p = model.system.phase_index("flight"), model.pack()
+    bare = bare_call(section_map, model.system.phase_index("flight"), model.pack(), t_max=5.0)
 
-    def stride_map(y):  # the bare compiled call
-        status, _, _, y_after = bare(y, flight, p, 5.0, RTOL, ATOL, stop, enabled)
+    def stride_map(y):
+        status, _, _, y_after = bare(y)
         assert status == 0, status
         return y_after
 
