@@ -283,3 +283,22 @@ def test_largest_rejected_within_limits_also_reads_the_torques(monkeypatch):
     assert rec.largest_rejected(None, True, 30)[0] == 1.0
     scale, run = rec.largest_rejected(None, True, 30, within_limits=True)
     assert 0.39 < scale < 32.781 / 80.0 and run.metrics["max_abs_u_LA"] <= 32.781
+
+
+def test_the_kind_writes_its_figures_and_the_animation(nom, tmp_path, monkeypatch):
+    """A thumper-hzd scenario's report folder: the summary, the three figures
+    of every run (run, virtual constraints, errors at touchdown) and the
+    animation of the first run, each listed and on disk."""
+    import dataclasses
+
+    from hopsim.runs import thumper_hzd
+    from hopsim.scenarios import load
+
+    monkeypatch.setattr(rec, "nominal", lambda name, R=None: nom)  # the fixture's design
+    run = {"label": "orbit", "outer_loop": False, "scale": 0.0, "strides": 1}
+    scenario = dataclasses.replace(load("thumper-nominal"), options={"run": [run]}, compare=())
+    report = thumper_hzd.run(scenario, tmp_path, figures=True, animation=True)
+    files = report.summary["files"]
+    for name in ("summary.json", "figures/run.png", "figures/virtual_constraints.png",
+                 "figures/touchdown_errors.png", "animation.gif"):  # fmt: skip
+        assert name in files and (tmp_path / name).stat().st_size > 0, name

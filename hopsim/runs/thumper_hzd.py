@@ -38,7 +38,7 @@ from ..studies import thumper_orbit as orbit
 from ..studies import thumper_recovery as rec
 from .aslip_transients import resolve
 from .kind import Kind
-from .summary import Report, finite_or_none, log, rows_lines, write_summary
+from .summary import Report, animation_of, finite_or_none, log, rows_lines, write_summary
 
 if TYPE_CHECKING:
     from ..scenarios import Scenario
@@ -103,7 +103,8 @@ def run(
     scenario: Scenario, out: Path, backend: str = "compiled", figures: bool = True,
     animation: bool = False,
 ) -> Report:  # fmt: skip
-    """The multipliers, then every run from its perturbed touchdown."""
+    """The multipliers, then every run from its perturbed touchdown; the
+    figures of all runs, the animation of the first."""
     out.mkdir(parents=True, exist_ok=True)
     opt = scenario.options
     name = opt.get("orbit", orbit.NAME)
@@ -149,6 +150,11 @@ def run(
                  fig.save(fig.plot_touchdown_errors(errors, scenario.title), folder,
                           "touchdown_errors")]  # fmt: skip
         written += [str(p.relative_to(out)) for p in paths]
+    if animation:  # the first run: Thumper running (on a long run, sped up to 10 s of playing)
+        first = next(iter(runs.values()))
+        if first.t.size:
+            log.info("animation of %s", next(iter(runs)))
+            written += animation_of(first, out)
     summary = {
         "scenario": scenario.name,
         "title": scenario.title,
