@@ -66,6 +66,10 @@ EXPLAINED_ROWS = {
         "(6.81), saturated: torso pitch peak to peak [deg] (Fig. 6.14: about 10°)",
         "(6.81) unsaturated: peak |u_LA| [N m] (Fig. 6.16: within 32.781 N m)",
         "largest |λ| with this outer loop (6.80)",
+        "(6.81) unsaturated: largest |y| or |ẏ| of the outputs just after an event's update "
+        "(zero at every phase entry)",
+        "(6.81), saturated: largest |y| or |ẏ| of the outputs just after an event's update "
+        "(zero at every phase entry)",
     },
     "thumper-recovery": {
         "(6.81): the outer loop runs 30 strides (1 = yes)",
