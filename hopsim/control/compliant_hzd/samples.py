@@ -30,23 +30,26 @@ PHASE_VARIABLES = ("s_Tor", "s_mLS", "s_f")  # (6.6), (6.8), (6.15)
 
 @njit(cache=True, error_model="numpy")
 def constraint_samples(y, mode, z, p, at):
-    """(q_c, h^d, s) at every sample (rows of ``y``, phases ``mode``,
+    """(q_c, h^d, s, e) at every sample (rows of ``y``, phases ``mode``,
     discrete states ``z`` by rows; ``p`` without the discrete states): q_c
     and h^d in the order of :data:`NAMES`, those of the other phase NaN;
     s in the order of :data:`PHASE_VARIABLES`, unclamped (s_mLS < 0 while
     the motor holds, s > 1 past β_s,set), NaN outside their phase and s_mLS
     NaN in compression, where the correction polynomial (6.51) in its own
-    variable holds the motor and θ_mLS^min is not yet set."""
+    variable holds the motor and θ_mLS^min is not yet set; e the largest of
+    |y| and |ẏ| of the phase's two outputs."""
     n, n_p = y.shape[0], p.shape[0]
     pz = np.empty(n_p + z.shape[1])
     pz[:n_p] = p
     qc = np.full((n, 4), np.nan)
     hd = np.full((n, 4), np.nan)
     s = np.full((n, 3), np.nan)
+    err = np.empty(n)
     for i in range(n):
         pz[n_p:] = z[i]
         q, qd = configuration(y[i], at)
-        out = outputs(mode[i], q, qd, pz, at)[0]
+        out, rate = outputs(mode[i], q, qd, pz, at)[:2]
+        err[i] = max(abs(out[0]), abs(out[1]), abs(rate[0]), abs(rate[1]))
         if mode[i] == at[PH.stance]:
             c0, c1, j = q[I_TOR], q[I_MLS], 0
             theta, top = leg_angle(q), pz[at[Z.beta_set]]
@@ -59,50 +62,34 @@ def constraint_samples(y, mode, z, p, at):
             s[i, 2] = (q[I_X] - pz[at[Z.x_cm_f]]) / pz[at[Q.l_max]]
         qc[i, j], qc[i, j + 1] = c0, c1
         hd[i, j], hd[i, j + 1] = c0 - out[0], c1 - out[1]
-    return qc, hd, s
-
-
-@njit(cache=True, error_model="numpy")
-def output_errors(y, mode, z, p, at):
-    """max(|y|, |ẏ|) of the phase's two outputs at every row of ``y`` (as
-    :func:`constraint_samples`)."""
-    n, n_p = y.shape[0], p.shape[0]
-    pz = np.empty(n_p + z.shape[1])
-    pz[:n_p] = p
-    err = np.empty(n)
-    for i in range(n):
-        pz[n_p:] = z[i]
-        q, qd = configuration(y[i], at)
-        o, r = outputs(mode[i], q, qd, pz, at)[:2]
-        err[i] = max(abs(o[0]), abs(o[1]), abs(r[0]), abs(r[1]))
-    return err
+    return qc, hd, s, err
 
 
 def phase_entry_error(traj: Trajectory) -> float:
     """The largest |y| or |ẏ| just after any event's update of ``traj`` (P_NOTES
     H5: the inner loop (6.59)–(6.70) puts every phase entry on the zero
     dynamics, y = ẏ = 0); NaN for a run without events."""
-    loop = _hzd_loop(traj)
+    loop = _hzd_loop(traj, "phase_entry_error")
     if not traj.events:
         return float("nan")
-    err = output_errors(
+    err = constraint_samples(
         np.array([e.y_after for e in traj.events]),
         np.array([traj.phase_names.index(e.phase_after) for e in traj.events], dtype=np.int64),
         np.array([e.z_after for e in traj.events]),
         loop.pack(),
         loop.layout,
-    )
+    )[3]
     return float(np.max(err))
 
 
-def _hzd_loop(traj: Trajectory):
+def _hzd_loop(traj: Trajectory, caller: str):
     """The closed loop of ``traj``, which must be Thumper's under the
-    compliant HZD controller (a ParameterError says so)."""
+    compliant HZD controller (a ParameterError from ``caller`` says so)."""
     loop = traj.model
     if getattr(getattr(loop, "controller", None), "name", None) != "compliant-hzd":
         got = getattr(loop, "name", loop)
         raise ParameterError(
-            "constraints: pass a run of Thumper closed with the compliant HZD controller "
+            f"{caller}: pass a run of Thumper closed with the compliant HZD controller "
             f"(close_loop(Thumper(), CompliantHZD(...))), got one of {got!r}"
         )
     return loop
@@ -113,8 +100,8 @@ def constraints(traj: Trajectory) -> dict[str, np.ndarray]:
     controller, by name: each of :data:`NAMES` and its desired value
     (``NAME_d``), and the phase variables :data:`PHASE_VARIABLES`, NaN in
     the other phase (:func:`constraint_samples`)."""
-    loop = _hzd_loop(traj)
-    qc, hd, s = constraint_samples(
+    loop = _hzd_loop(traj, "constraints")
+    qc, hd, s, _ = constraint_samples(
         np.ascontiguousarray(traj.y, dtype=float),
         np.ascontiguousarray(traj.mode, dtype=np.int64),
         np.ascontiguousarray(traj.z, dtype=float),
